@@ -1,0 +1,80 @@
+//! The error type of reform-core.
+
+use thiserror::Error;
+
+/// Everything that can go wrong in reform-core. Each variant names the field and the value.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum CoreError {
+    /// A number that must be finite is NaN or infinite.
+    #[error("{field}: {value} is not a finite number")]
+    NotFinite {
+        /// Path of the offending field, e.g. `vehicles[2].start.x`.
+        field: String,
+        /// The offending value.
+        value: f64,
+    },
+    /// A parameter outside its allowed range or inconsistent with another.
+    #[error("{field}: {value} {reason}")]
+    InvalidParameter {
+        /// Path of the offending field.
+        field: String,
+        /// The offending value, as text.
+        value: String,
+        /// Why it is rejected, e.g. `is above v_max 20`.
+        reason: String,
+    },
+    /// Vectors or lists whose lengths do not agree.
+    #[error("{field}: expected {expected} entries, got {got}")]
+    Dimension {
+        /// Path of the offending field.
+        field: String,
+        /// Expected length.
+        expected: usize,
+        /// Actual length.
+        got: usize,
+    },
+    /// A request that the model cannot satisfy (for example an arrival time outside a window).
+    #[error("infeasible: {0}")]
+    Infeasible(String),
+}
+
+impl CoreError {
+    /// Shorthand for [`CoreError::InvalidParameter`].
+    pub fn invalid(field: impl Into<String>, value: impl ToString, reason: impl Into<String>) -> Self {
+        CoreError::InvalidParameter {
+            field: field.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    /// Returns `Err(NotFinite)` unless `value` is finite.
+    ///
+    /// # Errors
+    /// [`CoreError::NotFinite`] naming `field` when `value` is NaN or infinite.
+    pub fn check_finite(field: impl Into<String>, value: f64) -> Result<f64, Self> {
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(CoreError::NotFinite {
+                field: field.into(),
+                value,
+            })
+        }
+    }
+
+    /// Returns `Err` unless `value` is finite and strictly positive.
+    ///
+    /// # Errors
+    /// [`CoreError::NotFinite`] or [`CoreError::InvalidParameter`] naming `field`.
+    pub fn check_positive(field: impl Into<String>, value: f64) -> Result<f64, Self> {
+        let field = field.into();
+        let v = Self::check_finite(field.clone(), value)?;
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(Self::invalid(field, v, "must be > 0"))
+        }
+    }
+}

@@ -1,0 +1,287 @@
+//! The optimiser trait and what it works on: an objective over a box with periodic dimensions.
+//!
+//! The split follows argmin: the problem ([`Objective`]), the method ([`Optimizer`]), its
+//! budget ([`Budget`]) and what a run returns ([`OptimizationResult`]). Implementations live in
+//! `reform-optimizers`; optimisers are registered with typetag so a scenario names one by
+//! `type = "pso"` with its settings.
+
+use crate::error::CoreError;
+use serde::{Deserialize, Serialize};
+use std::cmp::Ordering;
+
+/// The value of one candidate: what to minimise, and how far it is from feasible.
+///
+/// Ordering follows Deb's feasibility rules (Deb 2000): a feasible candidate
+/// (`violation == 0`) beats every infeasible one; two feasible ones compare by `value`, then by
+/// `tie_break`; two infeasible ones compare by `violation`. No penalty weight is involved, so a
+/// feasible candidate provably always beats an infeasible one.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Fitness {
+    /// The objective (for the planner, the forming time T in seconds).
+    pub value: f64,
+    /// Total constraint violation, `>= 0`; `0` means feasible.
+    pub violation: f64,
+    /// Secondary key among candidates of equal `value` (lower is better); for the planner, the
+    /// documented tie-breaks (larger separation margin, then shorter total path).
+    pub tie_break: f64,
+}
+
+impl Fitness {
+    /// A feasible fitness with no tie-break.
+    pub fn feasible(value: f64) -> Self {
+        Fitness {
+            value,
+            violation: 0.0,
+            tie_break: 0.0,
+        }
+    }
+
+    /// Whether the candidate is feasible.
+    pub fn is_feasible(&self) -> bool {
+        self.violation == 0.0
+    }
+
+    /// Total order by the feasibility rules; NaN values sort last.
+    pub fn compare(&self, other: &Fitness) -> Ordering {
+        let key = |f: &Fitness| -> (u8, f64, f64) {
+            if f.value.is_nan() || f.violation.is_nan() {
+                (2, 0.0, 0.0)
+            } else if f.is_feasible() {
+                (0, f.value, f.tie_break)
+            } else {
+                (1, f.violation, f.value)
+            }
+        };
+        let (ka, kb) = (key(self), key(other));
+        ka.0.cmp(&kb.0)
+            .then(ka.1.total_cmp(&kb.1))
+            .then(ka.2.total_cmp(&kb.2))
+    }
+
+    /// Whether `self` is strictly better than `other`.
+    pub fn better_than(&self, other: &Fitness) -> bool {
+        self.compare(other) == Ordering::Less
+    }
+
+    /// A single number that preserves the feasibility order, for methods that need a scalar
+    /// cost (argmin's solvers): feasible candidates map to `value`, infeasible ones to
+    /// `infeasible_offset + violation`, where `infeasible_offset` must exceed every feasible
+    /// value the caller can meet (see [`Objective::infeasible_offset`]).
+    pub fn scalar(&self, infeasible_offset: f64) -> f64 {
+        if self.value.is_nan() || self.violation.is_nan() {
+            f64::INFINITY
+        } else if self.is_feasible() {
+            self.value
+        } else {
+            infeasible_offset + self.violation
+        }
+    }
+}
+
+/// The function an optimiser minimises. `Sync`, so that a population can be evaluated in
+/// parallel.
+pub trait Objective: Sync {
+    /// Number of decision variables.
+    fn dimension(&self) -> usize;
+
+    /// Evaluates one candidate (already inside the search space).
+    fn evaluate(&self, x: &[f64]) -> Fitness;
+
+    /// Evaluates one candidate that matters only if it beats `bound`. Returns `None` when the
+    /// objective can prove cheaply that it does not (for the planner: its forming time is
+    /// already worse, so the separation check is skipped). The default evaluates fully.
+    fn evaluate_against(&self, x: &[f64], bound: Option<&Fitness>) -> Option<Fitness> {
+        let f = self.evaluate(x);
+        match bound {
+            Some(b) if !f.better_than(b) => None,
+            _ => Some(f),
+        }
+    }
+
+    /// An upper bound of every feasible value, used by [`Fitness::scalar`]. The default is
+    /// `1e12`; objectives with a known bound should return it.
+    fn infeasible_offset(&self) -> f64 {
+        1e12
+    }
+}
+
+/// The box the optimiser searches: one interval per variable, some of them periodic.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SearchSpace {
+    /// Lower bounds.
+    pub lower: Vec<f64>,
+    /// Upper bounds.
+    pub upper: Vec<f64>,
+    /// Whether each variable wraps from `upper` back to `lower` (an angle).
+    pub periodic: Vec<bool>,
+}
+
+impl SearchSpace {
+    /// A checked search space.
+    ///
+    /// # Errors
+    /// [`CoreError`] when the lengths differ, a bound is not finite or `lower > upper`.
+    pub fn new(lower: Vec<f64>, upper: Vec<f64>, periodic: Vec<bool>) -> Result<Self, CoreError> {
+        let s = SearchSpace {
+            lower,
+            upper,
+            periodic,
+        };
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Checks the space.
+    ///
+    /// # Errors
+    /// As [`SearchSpace::new`].
+    pub fn validate(&self) -> Result<(), CoreError> {
+        let n = self.lower.len();
+        for (name, len) in [("upper", self.upper.len()), ("periodic", self.periodic.len())] {
+            if len != n {
+                return Err(CoreError::Dimension {
+                    field: format!("search_space.{name}"),
+                    expected: n,
+                    got: len,
+                });
+            }
+        }
+        for i in 0..n {
+            CoreError::check_finite(format!("search_space.lower[{i}]"), self.lower[i])?;
+            CoreError::check_finite(format!("search_space.upper[{i}]"), self.upper[i])?;
+            if self.lower[i] > self.upper[i] {
+                return Err(CoreError::invalid(
+                    format!("search_space.lower[{i}]"),
+                    self.lower[i],
+                    format!("is above upper {}", self.upper[i]),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Number of variables.
+    pub fn dimension(&self) -> usize {
+        self.lower.len()
+    }
+
+    /// Brings a point into the box: periodic variables wrap, the others are clamped.
+    pub fn project(&self, x: &mut [f64]) {
+        for i in 0..x.len().min(self.lower.len()) {
+            let (lo, hi) = (self.lower[i], self.upper[i]);
+            if self.periodic[i] && hi > lo {
+                let w = hi - lo;
+                let mut r = (x[i] - lo).rem_euclid(w);
+                if r >= w {
+                    r = 0.0;
+                }
+                x[i] = lo + r;
+            } else {
+                x[i] = x[i].clamp(lo, hi);
+            }
+        }
+    }
+
+    /// Shortest signed displacement from `a` to `b` along variable `i` (across the wrap for a
+    /// periodic one).
+    pub fn displacement(&self, i: usize, a: f64, b: f64) -> f64 {
+        let d = b - a;
+        if self.periodic[i] {
+            let w = self.upper[i] - self.lower[i];
+            if w > 0.0 {
+                return d - w * (d / w).round();
+            }
+        }
+        d
+    }
+}
+
+/// How much work an optimiser may do.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Budget {
+    /// At most this many objective evaluations.
+    Evaluations(usize),
+    /// At most this many iterations (generations, sweeps).
+    Iterations(usize),
+}
+
+/// One entry of the convergence history.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct HistoryPoint {
+    /// Iteration index (0 = initialisation).
+    pub iteration: usize,
+    /// Evaluations spent so far.
+    pub evaluations: usize,
+    /// Best fitness so far.
+    pub best: Fitness,
+}
+
+/// What an optimiser run returns.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OptimizationResult {
+    /// Name of the optimiser.
+    pub optimizer: String,
+    /// Best point found.
+    pub best_x: Vec<f64>,
+    /// Its fitness.
+    pub best: Fitness,
+    /// Objective evaluations spent.
+    pub evaluations: usize,
+    /// Iterations done.
+    pub iterations: usize,
+    /// Best fitness per iteration.
+    pub history: Vec<HistoryPoint>,
+    /// The seed used.
+    pub seed: u64,
+    /// Wall time of the run, seconds.
+    pub wall_time_s: f64,
+}
+
+/// A search method over a [`SearchSpace`].
+#[typetag::serde(tag = "type")]
+pub trait Optimizer: Send + Sync + std::fmt::Debug {
+    /// Short name, e.g. `pso`.
+    fn name(&self) -> String;
+
+    /// Minimises `objective` over `space` within `budget`; every random choice derives from
+    /// `seed`, so the same seed gives the same result whatever the number of threads.
+    ///
+    /// # Errors
+    /// [`CoreError`] when the space does not match the objective's dimension or a setting is
+    /// invalid.
+    fn minimize(
+        &self,
+        objective: &dyn Objective,
+        space: &SearchSpace,
+        budget: Budget,
+        seed: u64,
+    ) -> Result<OptimizationResult, CoreError>;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn feasible_beats_infeasible() {
+        let f = Fitness::feasible(1e9);
+        let g = Fitness {
+            value: 1.0,
+            violation: 1e-9,
+            tie_break: 0.0,
+        };
+        assert!(f.better_than(&g));
+        assert!(!g.better_than(&f));
+    }
+
+    #[test]
+    fn project_wraps_periodic_and_clamps_others() {
+        let s = SearchSpace::new(vec![0.0, 1.0], vec![10.0, 2.0], vec![true, false]).unwrap();
+        let mut x = [12.5, 3.0];
+        s.project(&mut x);
+        assert!((x[0] - 2.5).abs() < 1e-12);
+        assert_eq!(x[1], 2.0);
+        assert!((s.displacement(0, 9.0, 1.0) - 2.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,86 @@
+//! A vehicle: its start pose and its flight envelope.
+
+use crate::error::CoreError;
+use crate::math::GRAVITY_MPS2;
+use crate::pose::Pose;
+use serde::{Deserialize, Serialize};
+
+/// Default longitudinal acceleration limit, m/s^2, when none is given (a small electric
+/// fixed-wing such as the paper's 6.4 kg aircraft changes airspeed by about 1 m/s per second).
+pub const DEFAULT_ACCEL_MAX_MPS2: f64 = 1.0;
+
+/// One fixed-wing vehicle of the group.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Vehicle {
+    /// Identifier, unique in a problem.
+    pub id: String,
+    /// Start pose (heading in radians in code; degrees in scenario files).
+    pub start: Pose,
+    /// Current airspeed at the start, m/s (`None`: not given; speed models that need it take
+    /// the constant speed of the plan).
+    pub speed_mps: Option<f64>,
+    /// Minimum speed, m/s.
+    pub v_min_mps: f64,
+    /// Maximum speed, m/s.
+    pub v_max_mps: f64,
+    /// Minimum turning radius, metres.
+    pub r_min_m: f64,
+    /// Bank-angle limit, radians, if known (MODEL.md (2) links it to `r_min_m`).
+    pub bank_max_rad: Option<f64>,
+    /// Longitudinal acceleration limit, m/s^2.
+    pub accel_max_mps2: f64,
+}
+
+impl Vehicle {
+    /// A vehicle with the given envelope and no bank or start-speed data.
+    pub fn new(id: impl Into<String>, start: Pose, v_min_mps: f64, v_max_mps: f64, r_min_m: f64) -> Self {
+        Vehicle {
+            id: id.into(),
+            start,
+            speed_mps: None,
+            v_min_mps,
+            v_max_mps,
+            r_min_m,
+            bank_max_rad: None,
+            accel_max_mps2: DEFAULT_ACCEL_MAX_MPS2,
+        }
+    }
+
+    /// Minimum turning radius at speed `v` for bank limit `phi_max`, MODEL.md (2).
+    pub fn r_min_from_bank(speed_mps: f64, bank_max_rad: f64) -> f64 {
+        speed_mps * speed_mps / (GRAVITY_MPS2 * bank_max_rad.tan())
+    }
+
+    /// Checks every number; `field` prefixes error paths (e.g. `vehicles[2]`).
+    ///
+    /// # Errors
+    /// [`CoreError`] naming the field and value, e.g. `vehicles[2].v_min: 25 is above v_max 20`.
+    pub fn validate(&self, field: &str) -> Result<(), CoreError> {
+        self.start.validated(&format!("{field}.start"))?;
+        CoreError::check_positive(format!("{field}.v_min"), self.v_min_mps)?;
+        CoreError::check_positive(format!("{field}.v_max"), self.v_max_mps)?;
+        if self.v_min_mps > self.v_max_mps {
+            return Err(CoreError::invalid(
+                format!("{field}.v_min"),
+                self.v_min_mps,
+                format!("is above v_max {}", self.v_max_mps),
+            ));
+        }
+        CoreError::check_positive(format!("{field}.r_min"), self.r_min_m)?;
+        CoreError::check_positive(format!("{field}.accel_max"), self.accel_max_mps2)?;
+        if let Some(v) = self.speed_mps {
+            CoreError::check_positive(format!("{field}.speed"), v)?;
+        }
+        if let Some(b) = self.bank_max_rad {
+            CoreError::check_positive(format!("{field}.bank_max"), b)?;
+            if b >= std::f64::consts::FRAC_PI_2 {
+                return Err(CoreError::invalid(
+                    format!("{field}.bank_max"),
+                    b,
+                    "must be below 90 degrees",
+                ));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,30 @@
+//! The subcommands of `reform`, one module each.
+
+pub mod dubins;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Plan the re-forming of a group of fixed-wing UAVs.
+#[derive(Debug, Parser)]
+#[command(name = "reform", version, about)]
+pub struct Cli {
+    /// What to do; with none, the built-in default runs.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Shortest Dubins path between two poses, or a batch of them from CSV.
+    Dubins(dubins::DubinsArgs),
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    match cli.command {
+        Some(Command::Dubins(a)) => dubins::run(a),
+        None => dubins::run_default(),
+    }
+}
