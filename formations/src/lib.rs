@@ -4,3 +4,7 @@
 //! circle, triangle, line, arbitrary slot sets and the usual shapes of formation flight.
 //! Each is registered with typetag, so scenario files name them by `type`.
 #![warn(missing_docs)]
+
+pub mod circle;
+
+pub use circle::{Circle, CircleDirection};
