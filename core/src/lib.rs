@@ -19,8 +19,10 @@ pub mod formation;
 pub mod math;
 pub mod optimizer;
 pub mod path;
+pub mod plan;
 pub mod pose;
 pub mod problem;
+pub mod speed_profile;
 pub mod steering;
 pub mod vehicle;
 

@@ -47,7 +47,11 @@ impl Formation for Circle {
             CoreError::check_finite("formation.theta_o1_rad", t)?;
         }
         if n == 0 {
-            return Err(CoreError::invalid("vehicles", 0, "a circle needs at least one vehicle"));
+            return Err(CoreError::invalid(
+                "vehicles",
+                0,
+                "a circle needs at least one vehicle",
+            ));
         }
         Ok(())
     }
