@@ -13,18 +13,24 @@
 #![warn(missing_docs)]
 
 pub mod angle;
+pub mod arrival;
+pub mod assignment;
 pub mod dubins;
 pub mod error;
 pub mod formation;
 pub mod math;
+pub mod objective;
 pub mod optimizer;
 pub mod path;
 pub mod plan;
+pub mod planner;
 pub mod pose;
 pub mod problem;
+pub mod separation;
 pub mod speed_profile;
 pub mod steering;
 pub mod vehicle;
 
 pub use error::CoreError;
+pub use planner::Planner;
 pub use pose::Pose;

@@ -6,5 +6,6 @@
 #![warn(missing_docs)]
 
 pub mod circle;
+pub mod paper_cases;
 
 pub use circle::{Circle, CircleDirection};

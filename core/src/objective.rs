@@ -1,0 +1,395 @@
+//! The reconfiguration objective, MODEL.md (13): a decision vector (the formation's free
+//! placement variables, then one turning radius per vehicle) mapped to the forming time T and
+//! the constraint violation, for any [`crate::optimizer::Optimizer`].
+//!
+//! For a candidate `x`: the placement gives the slot poses (formation), the slot assignment
+//! gives each vehicle its slot ([`crate::assignment`]), each vehicle flies the shortest Dubins
+//! path to its slot with its radius `rho_i`; its arrival window is `[l_i / v_max, l_i / v_min]`
+//! (MODEL.md (4), [`crate::arrival`]); the forming time is `T = max_i l_i / v_max` (MODEL.md
+//! (6), (13)); each vehicle then flies at `v_i = l_i / T`, and the separation (5) is checked on
+//! those constant-speed tracks ([`crate::separation`]).
+//!
+//! Constraints follow Deb's feasibility rules through [`Fitness`] (a feasible candidate always
+//! beats an infeasible one, no penalty weight). The violation is measurable: the sum over
+//! vehicles of how late T is for the vehicle's window (`max(0, T - l_i / v_min)`, seconds),
+//! plus the separation shortfall `max(0, d_min - min d_ij)` in metres.
+//!
+//! Ties, on purpose: T is set by the slowest vehicle, and the radii of the others are free
+//! within their windows, so many candidates share the same T (in the paper's case the minimum
+//! separation ranges from about 40 m to 111 m among them). The value is T rounded to
+//! [`T_TIE_RESOLUTION_S`], and among equal values the candidate with the larger minimum
+//! separation (in steps of [`SEPARATION_TIE_RESOLUTION_M`]) wins, then the one with the shorter
+//! total path. Both keys are packed into [`Fitness::tie_break`] (lower is better): the integer
+//! part is minus the separation in resolution steps, the fractional part grows with the total
+//! length.
+
+use crate::arrival::arrival_window_s;
+use crate::assignment::{bottleneck_assignment, perfect_matching};
+use crate::dubins::{self, DubinsPath, WordSet};
+use crate::error::CoreError;
+use crate::optimizer::{Fitness, Objective, SearchSpace};
+use crate::plan::MinSeparation;
+use crate::pose::Pose;
+use crate::problem::{Problem, SlotAssignment};
+use crate::separation::{min_separation_until, ConstantSpeedTrack};
+
+/// Forming times closer than this are ties, seconds. A millisecond is 2 cm of flight at
+/// 20 m/s: two orders of magnitude below the path-following error of the paper's flight test
+/// (cross-track error below 2 m), so no vehicle can tell such plans apart by their timing,
+/// while their separation can differ by tens of metres.
+pub const T_TIE_RESOLUTION_S: f64 = 1e-3;
+
+/// Separations closer than this are ties in the tie-break, metres (a centimetre: below any
+/// positioning accuracy of the vehicles).
+pub const SEPARATION_TIE_RESOLUTION_M: f64 = 0.01;
+
+/// Scale of the total-length term of the tie-break, metres: the fraction
+/// `L / (L + TIE_LENGTH_SCALE_M)` increases with the total length `L` and stays below 1, so it
+/// never outweighs one step of separation. 1 km keeps the fraction well resolved (far from 0
+/// and 1) for the few-kilometre paths of a reconfiguration.
+pub const TIE_LENGTH_SCALE_M: f64 = 1000.0;
+
+/// Default upper bound of each turning radius, as a multiple of the vehicle's `R_min`. The
+/// radius stretches a short path so that it arrives with the others; a path around a circle
+/// of radius `rho` grows by about `2 pi (rho - R_min)` per loop, and four times `R_min`
+/// (600 m for the paper's 150 m) lets a path grow by several kilometres, more than the spread
+/// of arrival times of any reconfiguration within a few kilometres, while keeping the search
+/// box small.
+pub const DEFAULT_RHO_MAX_FACTOR: f64 = 4.0;
+
+/// Violation charged for a vehicle that no word of the chosen word set can take to its slot
+/// (possible only for word sets without all four CSC words). Larger than any timing violation
+/// (seconds) or separation shortfall (metres) of a real case, so such candidates rank last
+/// among the infeasible ones.
+pub const NO_PATH_VIOLATION: f64 = 1e6;
+
+/// Everything the objective computes for one candidate: what a [`crate::plan::Plan`] reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// The full placement vector (pinned values included).
+    pub placement: Vec<f64>,
+    /// The slot poses, indexed by slot.
+    pub slots: Vec<Pose>,
+    /// The slot of each vehicle.
+    pub assignment: Vec<usize>,
+    /// The path of each vehicle (with the chosen word set; when no word of the set joins the
+    /// poses, the shortest path of the full set, and the candidate is infeasible).
+    pub paths: Vec<DubinsPath>,
+    /// Whether each vehicle has a path of the chosen word set.
+    pub has_path: Vec<bool>,
+    /// Arrival window of each vehicle, seconds.
+    pub windows_s: Vec<[f64; 2]>,
+    /// Forming time T, seconds (exact, not rounded).
+    pub formation_time_s: f64,
+    /// Constant speed of each vehicle, `l_i / T`, m/s.
+    pub speeds_mps: Vec<f64>,
+    /// Sum of the window violations, seconds.
+    pub speed_violation_s: f64,
+    /// Closest approach (`None` for a single vehicle, or when not computed).
+    pub separation: Option<MinSeparation>,
+    /// The fitness.
+    pub fitness: Fitness,
+}
+
+/// The objective of the reconfiguration problem, MODEL.md (13).
+#[derive(Debug)]
+pub struct ReconfigurationObjective<'a> {
+    problem: &'a Problem,
+    template: Vec<f64>,
+    free: Vec<usize>,
+    space: SearchSpace,
+}
+
+impl<'a> ReconfigurationObjective<'a> {
+    /// The objective of a validated problem.
+    ///
+    /// # Errors
+    /// [`CoreError`] when the problem does not validate, or when `rho_max_m` is below a
+    /// vehicle's `R_min`.
+    pub fn new(problem: &'a Problem) -> Result<Self, CoreError> {
+        problem.validate()?;
+        let vars = problem.target.variables();
+        let mut template = Vec::with_capacity(vars.len());
+        let mut free = Vec::new();
+        let (mut lower, mut upper, mut periodic) = (Vec::new(), Vec::new(), Vec::new());
+        for (k, v) in vars.iter().enumerate() {
+            match v.pinned {
+                Some(p) => template.push(p),
+                None => {
+                    template.push(v.lower);
+                    free.push(k);
+                    lower.push(v.lower);
+                    upper.push(v.upper);
+                    periodic.push(v.periodic);
+                }
+            }
+        }
+        for (i, veh) in problem.vehicles.iter().enumerate() {
+            let rho_max = rho_max_m(problem, i);
+            if rho_max < veh.r_min_m {
+                return Err(CoreError::invalid(
+                    "rho_max_m",
+                    rho_max,
+                    format!("is below vehicles[{i}].r_min {}", veh.r_min_m),
+                ));
+            }
+            lower.push(veh.r_min_m);
+            upper.push(rho_max);
+            periodic.push(false);
+        }
+        let space = SearchSpace::new(lower, upper, periodic)?;
+        Ok(ReconfigurationObjective {
+            problem,
+            template,
+            free,
+            space,
+        })
+    }
+
+    /// The search box: free placement variables, then `rho_i` in `[R_min_i, rho_max]`.
+    pub fn search_space(&self) -> &SearchSpace {
+        &self.space
+    }
+
+    /// The problem.
+    pub fn problem(&self) -> &Problem {
+        self.problem
+    }
+
+    /// Number of free placement variables (the first entries of a decision vector).
+    pub fn placement_dimension(&self) -> usize {
+        self.free.len()
+    }
+
+    fn placement_of(&self, x: &[f64]) -> Vec<f64> {
+        let mut p = self.template.clone();
+        for (k, &idx) in self.free.iter().enumerate() {
+            p[idx] = x[k];
+        }
+        p
+    }
+
+    /// Shortest path of vehicle `i` to `slot` with radius `rho`, and whether the word set has
+    /// one.
+    fn path_to(&self, i: usize, slot: Pose, rho: f64) -> (DubinsPath, bool) {
+        let start = self.problem.vehicles[i].start;
+        match dubins::shortest_in(start, slot, rho, self.problem.options.words) {
+            Ok(p) => (p, true),
+            Err(_) => match dubins::shortest_in(start, slot, rho, WordSet::ALL) {
+                Ok(p) => (p, false),
+                // Unreachable for validated, finite inputs; a degenerate stand-in keeps the
+                // evaluation total (and the candidate infeasible).
+                Err(_) => (
+                    DubinsPath {
+                        start,
+                        radius_m: rho,
+                        word: dubins::DubinsWord::Lsl,
+                        segment_lengths_m: [f64::NAN; 3],
+                    },
+                    false,
+                ),
+            },
+        }
+    }
+
+    /// The assignment for these slots and radii (module docs of [`crate::assignment`]): for
+    /// `optimal`, the bottleneck assignment of the earliest arrivals; among the assignments that
+    /// reach that bottleneck, one where every vehicle's window contains it when one exists.
+    fn assign(&self, slots: &[Pose], radii: &[f64]) -> Vec<usize> {
+        let n = self.problem.vehicles.len();
+        match self.problem.options.assignment {
+            SlotAssignment::Fixed => (0..n).collect(),
+            SlotAssignment::Optimal => {
+                let model = self.problem.options.speed_model;
+                let windows: Vec<Vec<[f64; 2]>> = (0..n)
+                    .map(|i| {
+                        (0..n)
+                            .map(|j| {
+                                let (p, ok) = self.path_to(i, slots[j], radii[i]);
+                                if ok {
+                                    arrival_window_s(&self.problem.vehicles[i], p.length(), model)
+                                } else {
+                                    [f64::NAN, f64::NAN]
+                                }
+                            })
+                            .collect()
+                    })
+                    .collect();
+                let cost: Vec<Vec<f64>> = windows
+                    .iter()
+                    .map(|row| row.iter().map(|w| w[0]).collect())
+                    .collect();
+                let Some((bottleneck, t_star)) = bottleneck_assignment(&cost) else {
+                    return (0..n).collect();
+                };
+                perfect_matching(n, |i, j| windows[i][j][0] <= t_star && windows[i][j][1] >= t_star)
+                    .unwrap_or(bottleneck)
+            }
+        }
+    }
+
+    /// The timing part of a candidate (no separation yet).
+    fn timing(&self, x: &[f64]) -> Evaluation {
+        let n = self.problem.vehicles.len();
+        let k = self.free.len();
+        let placement = self.placement_of(x);
+        let radii = &x[k..k + n];
+        let slots = match self.problem.target.slots(&placement, n) {
+            Ok(s) => s,
+            Err(_) => vec![Pose::new(f64::NAN, f64::NAN, 0.0); n],
+        };
+        let assignment = self.assign(&slots, radii);
+        let mut paths = Vec::with_capacity(n);
+        let mut has_path = Vec::with_capacity(n);
+        let mut windows_s = Vec::with_capacity(n);
+        for i in 0..n {
+            let (p, ok) = self.path_to(i, slots[assignment[i]], radii[i]);
+            windows_s.push(arrival_window_s(
+                &self.problem.vehicles[i],
+                p.length(),
+                self.problem.options.speed_model,
+            ));
+            paths.push(p);
+            has_path.push(ok);
+        }
+        let t = windows_s.iter().map(|w| w[0]).fold(0.0, f64::max);
+        let mut violation = 0.0;
+        for (w, ok) in windows_s.iter().zip(&has_path) {
+            violation += (t - w[1]).max(0.0);
+            if !ok {
+                violation += NO_PATH_VIOLATION;
+            }
+        }
+        let speeds_mps = paths
+            .iter()
+            .map(|p| if t > 0.0 { p.length() / t } else { 0.0 })
+            .collect();
+        let value = (t / T_TIE_RESOLUTION_S).round() * T_TIE_RESOLUTION_S;
+        Evaluation {
+            placement,
+            slots,
+            assignment,
+            paths,
+            has_path,
+            windows_s,
+            formation_time_s: t,
+            speeds_mps,
+            speed_violation_s: violation,
+            separation: None,
+            fitness: Fitness {
+                value,
+                violation,
+                tie_break: 0.0,
+            },
+        }
+    }
+
+    /// Adds the separation to a timed candidate, stopping early below `stop_below_m`.
+    fn add_separation(&self, e: &mut Evaluation, stop_below_m: f64) {
+        let tracks: Vec<ConstantSpeedTrack<'_>> = e
+            .paths
+            .iter()
+            .zip(&e.speeds_mps)
+            .map(|(path, &speed_mps)| ConstantSpeedTrack { path, speed_mps })
+            .collect();
+        e.separation = min_separation_until(&tracks, e.formation_time_s, stop_below_m);
+        let d_min = self.problem.options.d_min_m;
+        let total_length: f64 = e.paths.iter().map(DubinsPath::length).sum();
+        let (shortfall, steps) = match e.separation {
+            Some(s) => (
+                (d_min - s.distance_m).max(0.0),
+                (s.distance_m / SEPARATION_TIE_RESOLUTION_M).floor(),
+            ),
+            None => (0.0, 0.0),
+        };
+        e.fitness.violation = e.speed_violation_s + shortfall;
+        e.fitness.tie_break = -steps + total_length / (total_length + TIE_LENGTH_SCALE_M);
+        if !e.fitness.violation.is_finite() || !e.fitness.tie_break.is_finite() {
+            e.fitness.value = f64::NAN;
+        }
+    }
+
+    /// The full evaluation of a candidate: timing, paths and the true minimum separation.
+    ///
+    /// # Errors
+    /// [`CoreError::Dimension`] when `x` does not match [`Objective::dimension`].
+    pub fn evaluation(&self, x: &[f64]) -> Result<Evaluation, CoreError> {
+        self.check_dimension(x)?;
+        let mut e = self.timing(x);
+        self.add_separation(&mut e, 0.0);
+        Ok(e)
+    }
+
+    fn check_dimension(&self, x: &[f64]) -> Result<(), CoreError> {
+        if x.len() != self.dimension() {
+            return Err(CoreError::Dimension {
+                field: "x".into(),
+                expected: self.dimension(),
+                got: x.len(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The radius bound of vehicle `i`: the problem's `rho_max_m`, or [`DEFAULT_RHO_MAX_FACTOR`]
+/// times its `R_min`.
+pub fn rho_max_m(problem: &Problem, i: usize) -> f64 {
+    problem
+        .options
+        .rho_max_m
+        .unwrap_or(DEFAULT_RHO_MAX_FACTOR * problem.vehicles[i].r_min_m)
+}
+
+impl Objective for ReconfigurationObjective<'_> {
+    fn dimension(&self) -> usize {
+        self.free.len() + self.problem.vehicles.len()
+    }
+
+    fn evaluate(&self, x: &[f64]) -> Fitness {
+        if self.check_dimension(x).is_err() {
+            return Fitness {
+                value: f64::NAN,
+                violation: f64::NAN,
+                tie_break: 0.0,
+            };
+        }
+        let mut e = self.timing(x);
+        self.add_separation(&mut e, 0.0);
+        e.fitness
+    }
+
+    /// Skips the separation scan when the timing alone shows the candidate cannot beat
+    /// `bound`, and stops the scan as soon as a feasible bound is out of reach.
+    fn evaluate_against(&self, x: &[f64], bound: Option<&Fitness>) -> Option<Fitness> {
+        let Some(b) = bound else {
+            return Some(self.evaluate(x));
+        };
+        if self.check_dimension(x).is_err() {
+            return None;
+        }
+        let mut e = self.timing(x);
+        let stop_below_m = if b.is_feasible() {
+            // Must be feasible and no later than the bound.
+            if e.speed_violation_s > 0.0 || e.fitness.value > b.value {
+                return None;
+            }
+            self.problem.options.d_min_m
+        } else {
+            // The separation shortfall only adds to the violation.
+            if e.speed_violation_s > b.violation {
+                return None;
+            }
+            0.0
+        };
+        self.add_separation(&mut e, stop_below_m);
+        e.fitness.better_than(b).then_some(e.fitness)
+    }
+
+    /// The largest forming time a feasible candidate can have: every vehicle's longest path
+    /// is below the distance to the farthest slot plus a few loops of the largest radius, far
+    /// below this bound for any real problem.
+    fn infeasible_offset(&self) -> f64 {
+        1e9
+    }
+}

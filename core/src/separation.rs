@@ -1,0 +1,372 @@
+//! The minimum pairwise separation of vehicles flying known tracks, MODEL.md (5): the value, the
+//! pair and the time of the closest approach over `[0, T]`.
+//!
+//! Exact stepping (the scheme of issue 4, after the conflict-free intervals of Chen et al.
+//! 2018's separation test): two vehicles close in on each other at most at `v_i + v_j`, so from
+//! a distance `d` their distance cannot fall below a target `d*` for `(d - d*) / (v_i + v_j)`
+//! seconds. A second bound uses the accelerations: the distance `r(t) = |p_i - p_j|` satisfies
+//! `r'' = r_hat . a_rel + (|v_rel|^2 - r'^2) / r >= -|a_rel| >= -(a_i + a_j)`, so
+//! `r(t + h) >= r + r' h - (a_i + a_j) h^2 / 2`; the step is the larger of the two safe steps.
+//! The target is the running minimum minus [`SEPARATION_GUARD_M`], so no sample skips a dip
+//! deeper than that guard; every sampled local minimum is then refined by golden-section search
+//! on its bracket, which gives the true minimum (to [`GOLDEN_TOL_S`]) on the smooth local piece.
+
+use crate::dubins::DubinsPath;
+use crate::plan::MinSeparation;
+
+/// No step of the scan skips an approach more than this below the running minimum, metres.
+/// Half a metre is far below any safety distance in use (tens of metres) and far above the
+/// rounding of positions; each sampled local minimum is refined further, so the reported
+/// minimum is exact in practice and never more than this above the true minimum.
+pub const SEPARATION_GUARD_M: f64 = 0.5;
+
+/// Golden-section refinement stops when the bracket is shorter than this, seconds. At the
+/// closing speeds of small fixed-wing aircraft (below 100 m/s) the distance changes by less
+/// than a millimetre over such a bracket near its minimum (the change is second order there).
+pub const GOLDEN_TOL_S: f64 = 1e-5;
+
+/// A sampled local minimum is refined when it lies within this of the running minimum, metres:
+/// any local minimum higher than that cannot become the overall minimum after refinement,
+/// because the scan bounds every dip between samples by the guard.
+const REFINE_BAND_M: f64 = SEPARATION_GUARD_M;
+
+/// A vehicle's motion over time, as the separation scan needs it.
+pub trait Track: Sync {
+    /// Position `(x, y)` in metres and velocity `(vx, vy)` in m/s at time `t` seconds.
+    fn state_at(&self, t: f64) -> ([f64; 2], [f64; 2]);
+    /// An upper bound of the speed over the horizon, m/s.
+    fn speed_bound_mps(&self) -> f64;
+    /// An upper bound of the norm of the acceleration over the horizon, m/s^2.
+    fn accel_bound_mps2(&self) -> f64;
+}
+
+/// A Dubins path flown at one constant speed from time 0 (the paper's model).
+#[derive(Debug, Clone, Copy)]
+pub struct ConstantSpeedTrack<'a> {
+    /// The path.
+    pub path: &'a DubinsPath,
+    /// The speed, m/s.
+    pub speed_mps: f64,
+}
+
+impl Track for ConstantSpeedTrack<'_> {
+    fn state_at(&self, t: f64) -> ([f64; 2], [f64; 2]) {
+        let p = self.path.pose_at(self.speed_mps * t.max(0.0));
+        let (s, c) = p.heading.sin_cos();
+        ([p.x, p.y], [self.speed_mps * c, self.speed_mps * s])
+    }
+
+    fn speed_bound_mps(&self) -> f64 {
+        self.speed_mps
+    }
+
+    /// Centripetal acceleration on the arcs, `v^2 / rho`; zero on the straight.
+    fn accel_bound_mps2(&self) -> f64 {
+        self.speed_mps * self.speed_mps / self.path.radius_m
+    }
+}
+
+/// Distance and its rate of change between two tracks at time `t`.
+fn distance_and_rate<A: Track, B: Track>(a: &A, b: &B, t: f64) -> (f64, f64) {
+    let (pa, va) = a.state_at(t);
+    let (pb, vb) = b.state_at(t);
+    let r = [pa[0] - pb[0], pa[1] - pb[1]];
+    let v = [va[0] - vb[0], va[1] - vb[1]];
+    let d = r[0].hypot(r[1]);
+    let rate = if d > 0.0 {
+        (r[0] * v[0] + r[1] * v[1]) / d
+    } else {
+        0.0
+    };
+    (d, rate)
+}
+
+/// The longest step from a state at distance `d` with rate `rate` over which the distance
+/// provably stays at or above `d - gap`, for closing speed bound `v_sum` and acceleration bound
+/// `a_sum` (module docs).
+fn safe_step_s(gap: f64, rate: f64, v_sum: f64, a_sum: f64) -> f64 {
+    let first = if v_sum > 0.0 { gap / v_sum } else { f64::INFINITY };
+    let second = if a_sum > 0.0 {
+        (rate + (rate * rate + 2.0 * a_sum * gap).sqrt()) / a_sum
+    } else if rate < 0.0 {
+        gap / -rate
+    } else {
+        f64::INFINITY
+    };
+    first.max(second)
+}
+
+/// Golden-section search of the minimum distance on `[lo, hi]`; returns `(distance, time)`.
+fn golden_minimum<A: Track, B: Track>(a: &A, b: &B, mut lo: f64, mut hi: f64) -> (f64, f64) {
+    const INV_PHI: f64 = 0.618_033_988_749_894_9;
+    let dist = |t: f64| distance_and_rate(a, b, t).0;
+    let mut x1 = hi - INV_PHI * (hi - lo);
+    let mut x2 = lo + INV_PHI * (hi - lo);
+    let (mut f1, mut f2) = (dist(x1), dist(x2));
+    while hi - lo > GOLDEN_TOL_S {
+        if f1 <= f2 {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - INV_PHI * (hi - lo);
+            f1 = dist(x1);
+        } else {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + INV_PHI * (hi - lo);
+            f2 = dist(x2);
+        }
+    }
+    if f1 <= f2 {
+        (f1, x1)
+    } else {
+        (f2, x2)
+    }
+}
+
+/// Scans one pair over `[0, horizon_s]`, lowering `best` (value and time) when the pair comes
+/// closer. Stops early once `best` falls below `stop_below_m`.
+fn scan_pair<A: Track, B: Track>(
+    a: &A,
+    b: &B,
+    horizon_s: f64,
+    best: &mut (f64, f64),
+    stop_below_m: f64,
+) -> bool {
+    let v_sum = a.speed_bound_mps() + b.speed_bound_mps();
+    let a_sum = a.accel_bound_mps2() + b.accel_bound_mps2();
+    let mut improved = false;
+    // The last two samples (time, distance); before t = 0 a virtual sample at +inf, so a
+    // minimum at the start is bracketed too.
+    let mut prev2 = (0.0, f64::INFINITY);
+    let mut prev1 = (0.0, f64::INFINITY);
+    let mut t = 0.0;
+    loop {
+        let (d, rate) = distance_and_rate(a, b, t);
+        if d < best.0 {
+            *best = (d, t);
+            improved = true;
+        }
+        // prev1 is a sampled local minimum: refine it on its bracket.
+        if prev1.1 <= prev2.1 && prev1.1 <= d && prev1.1 <= best.0 + REFINE_BAND_M {
+            let (dm, tm) = golden_minimum(a, b, prev2.0, t);
+            if dm < best.0 {
+                *best = (dm, tm);
+                improved = true;
+            }
+        }
+        if best.0 < stop_below_m {
+            return improved;
+        }
+        if t >= horizon_s {
+            // A minimum at the end: bracket with a virtual sample at +inf after it.
+            if d <= prev1.1 && d <= best.0 + REFINE_BAND_M && prev1.0 < t {
+                let (dm, tm) = golden_minimum(a, b, prev1.0, t);
+                if dm < best.0 {
+                    *best = (dm, tm);
+                    improved = true;
+                }
+            }
+            return improved;
+        }
+        let gap = d - best.0 + SEPARATION_GUARD_M;
+        let h = safe_step_s(gap, rate, v_sum, a_sum);
+        prev2 = prev1;
+        prev1 = (t, d);
+        t = (t + h).min(horizon_s);
+    }
+}
+
+/// The closest approach of any two of `tracks` over `[0, horizon_s]`, or `None` for fewer than
+/// two tracks. The scan of a pair stops as soon as the minimum falls below `stop_below_m`
+/// (pass `0.0` for the full minimum; a positive value answers "is the separation at least
+/// this?" faster, and the returned distance is then below it but not necessarily the minimum).
+pub fn min_separation_until<T: Track>(
+    tracks: &[T],
+    horizon_s: f64,
+    stop_below_m: f64,
+) -> Option<MinSeparation> {
+    if tracks.len() < 2 {
+        return None;
+    }
+    let horizon_s = horizon_s.max(0.0);
+    let mut best = (f64::INFINITY, 0.0);
+    let mut pair = [0, 1];
+    for i in 0..tracks.len() {
+        for j in i + 1..tracks.len() {
+            if scan_pair(&tracks[i], &tracks[j], horizon_s, &mut best, stop_below_m) {
+                pair = [i, j];
+            }
+            if best.0 < stop_below_m {
+                return Some(MinSeparation {
+                    distance_m: best.0,
+                    pair,
+                    time_s: best.1,
+                });
+            }
+        }
+    }
+    Some(MinSeparation {
+        distance_m: best.0,
+        pair,
+        time_s: best.1,
+    })
+}
+
+/// The true closest approach of any two of `tracks` over `[0, horizon_s]` (value, pair, time),
+/// MODEL.md (5); `None` for fewer than two tracks.
+pub fn min_separation<T: Track>(tracks: &[T], horizon_s: f64) -> Option<MinSeparation> {
+    min_separation_until(tracks, horizon_s, 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dubins;
+    use crate::pose::Pose;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Straight-line track, for closed forms.
+    struct Line {
+        p0: [f64; 2],
+        v: [f64; 2],
+    }
+    impl Track for Line {
+        fn state_at(&self, t: f64) -> ([f64; 2], [f64; 2]) {
+            ([self.p0[0] + self.v[0] * t, self.p0[1] + self.v[1] * t], self.v)
+        }
+        fn speed_bound_mps(&self) -> f64 {
+            self.v[0].hypot(self.v[1])
+        }
+        fn accel_bound_mps2(&self) -> f64 {
+            0.0
+        }
+    }
+
+    #[test]
+    fn crossing_lines_match_closed_form() {
+        // A along +x from (-1000, 0) at 20 m/s, B along +y from (0, -900) at 15 m/s.
+        let a = Line {
+            p0: [-1000.0, 0.0],
+            v: [20.0, 0.0],
+        };
+        let b = Line {
+            p0: [0.0, -900.0],
+            v: [0.0, 15.0],
+        };
+        // Relative r(t) = r0 + w t with r0 = (-1000, 900), w = (20, -15).
+        let (r0, w) = ([-1000.0f64, 900.0f64], [20.0f64, -15.0f64]);
+        let t_star = -(r0[0] * w[0] + r0[1] * w[1]) / (w[0] * w[0] + w[1] * w[1]);
+        let d_star = (r0[0] + w[0] * t_star).hypot(r0[1] + w[1] * t_star);
+        let m = min_separation(&[a, b], 200.0).unwrap();
+        assert!((m.distance_m - d_star).abs() < 1e-6, "{m:?} vs {d_star}");
+        assert!((m.time_s - t_star).abs() < 1e-3, "{m:?} vs {t_star}");
+        assert_eq!(m.pair, [0, 1]);
+    }
+
+    #[test]
+    fn minimum_at_the_ends_is_found() {
+        // Diverging: minimum at t = 0; converging: at the horizon.
+        let a = Line {
+            p0: [0.0, 0.0],
+            v: [10.0, 0.0],
+        };
+        let b = Line {
+            p0: [0.0, 100.0],
+            v: [-10.0, 0.0],
+        };
+        let m = min_separation(&[a, b], 30.0).unwrap();
+        assert!((m.distance_m - 100.0).abs() < 1e-9 && m.time_s < 1e-3, "{m:?}");
+        let a = Line {
+            p0: [0.0, 0.0],
+            v: [10.0, 0.0],
+        };
+        let b = Line {
+            p0: [1000.0, 0.0],
+            v: [-10.0, 0.0],
+        };
+        let m = min_separation(&[a, b], 30.0).unwrap();
+        assert!(
+            (m.distance_m - 400.0).abs() < 1e-6 && (m.time_s - 30.0).abs() < 1e-3,
+            "{m:?}"
+        );
+    }
+
+    /// Dense sampling every `dt` seconds; the truth the scan must match.
+    fn dense_min(tracks: &[ConstantSpeedTrack<'_>], horizon: f64, dt: f64) -> (f64, [usize; 2]) {
+        let mut best = (f64::INFINITY, [0, 0]);
+        let n = (horizon / dt).ceil() as usize;
+        for k in 0..=n {
+            let t = (k as f64 * dt).min(horizon);
+            for i in 0..tracks.len() {
+                for j in i + 1..tracks.len() {
+                    let d = distance_and_rate(&tracks[i], &tracks[j], t).0;
+                    if d < best.0 {
+                        best = (d, [i, j]);
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn dubins_tracks_match_dense_sampling() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for _case in 0..40 {
+            let n = 3;
+            let mut paths = Vec::new();
+            for _ in 0..n {
+                let from = Pose::new(
+                    rng.random_range(-300.0..300.0),
+                    rng.random_range(-300.0..300.0),
+                    rng.random_range(0.0..std::f64::consts::TAU),
+                );
+                let to = Pose::new(
+                    rng.random_range(-300.0..300.0),
+                    rng.random_range(-300.0..300.0),
+                    rng.random_range(0.0..std::f64::consts::TAU),
+                );
+                let rho = rng.random_range(50.0..200.0);
+                paths.push(dubins::shortest(from, to, rho).unwrap());
+            }
+            let horizon = paths.iter().map(|p| p.length()).fold(0.0, f64::max) / 20.0;
+            let tracks: Vec<_> = paths
+                .iter()
+                .map(|p| ConstantSpeedTrack {
+                    path: p,
+                    speed_mps: p.length() / horizon,
+                })
+                .collect();
+            let m = min_separation(&tracks, horizon).unwrap();
+            let (dense, _) = dense_min(&tracks, horizon, 1e-3);
+            // The scan is never above the dense minimum (up to its refinement tolerance) and,
+            // being a value actually attained, never below the true minimum; the dense grid is
+            // at most v_rel * dt / 2 (a few centimetres) above the true minimum.
+            assert!(m.distance_m <= dense + 1e-6, "{} vs dense {dense}", m.distance_m);
+            assert!(m.distance_m >= dense - 0.05, "{} vs dense {dense}", m.distance_m);
+            let (i, j) = (m.pair[0], m.pair[1]);
+            let at = distance_and_rate(&tracks[i], &tracks[j], m.time_s).0;
+            assert!(
+                (at - m.distance_m).abs() < 1e-9,
+                "reported time and pair reproduce it"
+            );
+        }
+    }
+
+    #[test]
+    fn early_stop_reports_a_value_below_the_threshold() {
+        let a = Line {
+            p0: [-1000.0, 0.0],
+            v: [20.0, 0.0],
+        };
+        let b = Line {
+            p0: [0.0, -1000.0],
+            v: [0.0, 20.0],
+        };
+        let m = min_separation_until(&[a, b], 100.0, 40.0).unwrap();
+        assert!(m.distance_m < 40.0);
+    }
+}

@@ -1,0 +1,334 @@
+//! Particle swarm optimisation as in Chen et al. 2018: MODEL.md (14) velocity and position
+//! update with `c1 = c2 = 2`, (15) inertia decreasing linearly from `w_max = 0.9` to
+//! `w_min = 0.4`, periodic variables (slot angles) initialised spread uniformly over their
+//! period (the paper's initialisation), velocity clamping, wrapping of periodic variables and
+//! clamping of bounded ones.
+//!
+//! The swarm is synchronous: each iteration moves and evaluates every particle in parallel
+//! (rayon) against the global best of the previous iteration, then reduces the global best in
+//! particle order. Each particle draws from its own ChaCha8 stream derived from the seed
+//! (`set_stream(k)`), so the result is the same for the same seed whatever the number of
+//! threads.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use reform_core::optimizer::{
+    Budget, Fitness, HistoryPoint, Objective, OptimizationResult, Optimizer, SearchSpace,
+};
+use reform_core::CoreError;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// Default swarm size: 30 particles, the usual size for problems of a few to a dozen
+/// variables (Kennedy and Eberhart; the paper does not state its own).
+pub const DEFAULT_PARTICLES: usize = 30;
+
+/// Default velocity limit per variable, as a fraction of the variable's range. A fifth of the
+/// range keeps particles from jumping across the whole box in one step (which turns the swarm
+/// into random search) while letting them cross it in a few iterations.
+pub const DEFAULT_VELOCITY_CLAMP: f64 = 0.2;
+
+/// The particle swarm optimiser (typetag name `pso`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Pso {
+    /// Number of particles.
+    pub particles: usize,
+    /// Cognitive coefficient `c1` of (14).
+    pub c1: f64,
+    /// Social coefficient `c2` of (14).
+    pub c2: f64,
+    /// Inertia at the first iteration, (15).
+    pub w_max: f64,
+    /// Inertia at the last iteration, (15).
+    pub w_min: f64,
+    /// Largest velocity per variable, as a fraction of the variable's range.
+    pub velocity_clamp: f64,
+}
+
+impl Default for Pso {
+    fn default() -> Self {
+        Pso {
+            particles: DEFAULT_PARTICLES,
+            c1: 2.0,
+            c2: 2.0,
+            w_max: 0.9,
+            w_min: 0.4,
+            velocity_clamp: DEFAULT_VELOCITY_CLAMP,
+        }
+    }
+}
+
+/// One particle: position, velocity, personal best and its own random stream.
+struct Particle {
+    x: Vec<f64>,
+    v: Vec<f64>,
+    best_x: Vec<f64>,
+    best: Fitness,
+    rng: ChaCha8Rng,
+}
+
+impl Pso {
+    fn check(&self, objective: &dyn Objective, space: &SearchSpace) -> Result<(), CoreError> {
+        space.validate()?;
+        if space.dimension() != objective.dimension() {
+            return Err(CoreError::Dimension {
+                field: "search_space".into(),
+                expected: objective.dimension(),
+                got: space.dimension(),
+            });
+        }
+        if self.particles == 0 {
+            return Err(CoreError::invalid("optimizer.particles", 0, "must be at least 1"));
+        }
+        for (name, value) in [
+            ("optimizer.c1", self.c1),
+            ("optimizer.c2", self.c2),
+            ("optimizer.w_max", self.w_max),
+            ("optimizer.w_min", self.w_min),
+        ] {
+            CoreError::check_finite(name, value)?;
+            if value < 0.0 {
+                return Err(CoreError::invalid(name, value, "must be >= 0"));
+            }
+        }
+        CoreError::check_positive("optimizer.velocity_clamp", self.velocity_clamp)?;
+        Ok(())
+    }
+
+    /// Number of iterations after the initial evaluation that `budget` allows.
+    fn iterations(&self, budget: Budget) -> Result<usize, CoreError> {
+        match budget {
+            Budget::Iterations(q) => Ok(q),
+            Budget::Evaluations(e) if e < self.particles => Err(CoreError::invalid(
+                "budget.evaluations",
+                e,
+                format!("is below one evaluation per particle ({})", self.particles),
+            )),
+            Budget::Evaluations(e) => Ok(e / self.particles - 1),
+        }
+    }
+
+    /// The initial particle `k`: periodic variables stratified over their period (particle
+    /// `k` in the `k`-th of `N` equal sectors, the paper's uniform spread of slot angles),
+    /// the others uniform in their interval; velocities uniform within the clamp.
+    fn initial(&self, k: usize, space: &SearchSpace, clamp: &[f64], seed: u64) -> Particle {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(k as u64);
+        let n = space.dimension();
+        let mut x = Vec::with_capacity(n);
+        let mut v = Vec::with_capacity(n);
+        for (d, &c) in clamp.iter().enumerate().take(n) {
+            let (lo, hi) = (space.lower[d], space.upper[d]);
+            let u: f64 = rng.random();
+            x.push(if space.periodic[d] {
+                lo + (hi - lo) * (k as f64 + u) / self.particles as f64
+            } else {
+                lo + (hi - lo) * u
+            });
+            v.push(c * (2.0 * rng.random::<f64>() - 1.0));
+        }
+        space.project(&mut x);
+        Particle {
+            best_x: x.clone(),
+            x,
+            v,
+            best: Fitness {
+                value: f64::NAN,
+                violation: f64::NAN,
+                tie_break: 0.0,
+            },
+            rng,
+        }
+    }
+
+    /// One move of a particle, (14) with inertia `w`, then clamping and wrapping.
+    fn step(&self, p: &mut Particle, g: &[f64], w: f64, space: &SearchSpace, clamp: &[f64]) {
+        for d in 0..p.x.len() {
+            let r1: f64 = p.rng.random();
+            let r2: f64 = p.rng.random();
+            let to_own = space.displacement(d, p.x[d], p.best_x[d]);
+            let to_global = space.displacement(d, p.x[d], g[d]);
+            let v = w * p.v[d] + self.c1 * r1 * to_own + self.c2 * r2 * to_global;
+            p.v[d] = v.clamp(-clamp[d], clamp[d]);
+            p.x[d] += p.v[d];
+            if !space.periodic[d] && (p.x[d] < space.lower[d] || p.x[d] > space.upper[d]) {
+                // Stop at the wall: the velocity component that left the box is spent.
+                p.v[d] = 0.0;
+            }
+        }
+        space.project(&mut p.x);
+    }
+}
+
+/// Index of the best personal best, the lowest index among equals.
+fn global_best(swarm: &[Particle]) -> usize {
+    let mut g = 0;
+    for (k, p) in swarm.iter().enumerate().skip(1) {
+        if p.best.better_than(&swarm[g].best) {
+            g = k;
+        }
+    }
+    g
+}
+
+#[typetag::serde(name = "pso")]
+impl Optimizer for Pso {
+    fn name(&self) -> String {
+        "pso".into()
+    }
+
+    fn minimize(
+        &self,
+        objective: &dyn Objective,
+        space: &SearchSpace,
+        budget: Budget,
+        seed: u64,
+    ) -> Result<OptimizationResult, CoreError> {
+        let started = Instant::now();
+        self.check(objective, space)?;
+        let q_max = self.iterations(budget)?;
+        let clamp: Vec<f64> = (0..space.dimension())
+            .map(|d| {
+                let range = space.upper[d] - space.lower[d];
+                // A zero-width variable (lower = upper) never moves.
+                self.velocity_clamp * range
+            })
+            .collect();
+        let mut swarm: Vec<Particle> = (0..self.particles)
+            .map(|k| self.initial(k, space, &clamp, seed))
+            .collect();
+        swarm.par_iter_mut().for_each(|p| {
+            p.best = objective.evaluate(&p.x);
+        });
+        let mut evaluations = self.particles;
+        let mut g = global_best(&swarm);
+        let mut g_x = swarm[g].best_x.clone();
+        let mut g_f = swarm[g].best;
+        let mut history = vec![HistoryPoint {
+            iteration: 0,
+            evaluations,
+            best: g_f,
+        }];
+        for q in 1..=q_max {
+            let w = if q_max > 1 {
+                self.w_max - (self.w_max - self.w_min) * (q - 1) as f64 / (q_max - 1) as f64
+            } else {
+                self.w_max
+            };
+            let g_ref = &g_x;
+            swarm.par_iter_mut().for_each(|p| {
+                self.step(p, g_ref, w, space, &clamp);
+                if let Some(f) = objective.evaluate_against(&p.x, Some(&p.best)) {
+                    if f.better_than(&p.best) {
+                        p.best = f;
+                        p.best_x.clone_from(&p.x);
+                    }
+                }
+            });
+            evaluations += self.particles;
+            g = global_best(&swarm);
+            if swarm[g].best.better_than(&g_f) {
+                g_f = swarm[g].best;
+                g_x.clone_from(&swarm[g].best_x);
+            }
+            history.push(HistoryPoint {
+                iteration: q,
+                evaluations,
+                best: g_f,
+            });
+        }
+        Ok(OptimizationResult {
+            optimizer: self.name(),
+            best_x: g_x,
+            best: g_f,
+            evaluations,
+            iterations: q_max,
+            history,
+            seed,
+            wall_time_s: started.elapsed().as_secs_f64(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A shifted sphere with a periodic first variable whose optimum sits across the wrap.
+    struct Sphere;
+    impl Objective for Sphere {
+        fn dimension(&self) -> usize {
+            3
+        }
+        fn evaluate(&self, x: &[f64]) -> Fitness {
+            let da = reform_core::angle::signed_difference(6.2, x[0]);
+            Fitness::feasible(da * da + (x[1] - 1.0).powi(2) + (x[2] + 2.0).powi(2))
+        }
+    }
+
+    fn space() -> SearchSpace {
+        SearchSpace::new(
+            vec![0.0, -5.0, -5.0],
+            vec![std::f64::consts::TAU, 5.0, 5.0],
+            vec![true, false, false],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn finds_the_minimum_of_a_sphere_across_the_wrap() {
+        let r = Pso::default()
+            .minimize(&Sphere, &space(), Budget::Iterations(150), 3)
+            .unwrap();
+        assert!(r.best.value < 1e-6, "{:?}", r.best);
+        assert!((r.best_x[0] - 6.2).abs() < 1e-3, "{:?}", r.best_x);
+        assert_eq!(r.evaluations, 30 * 151);
+        assert_eq!(r.history.len(), 151);
+        // The history is monotone: the global best never gets worse.
+        for w in r.history.windows(2) {
+            assert!(!w[0].best.better_than(&w[1].best));
+        }
+    }
+
+    #[test]
+    fn same_seed_same_result_any_thread_count() {
+        let run = |threads: usize, seed: u64| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| {
+                    Pso::default()
+                        .minimize(&Sphere, &space(), Budget::Evaluations(900), seed)
+                        .unwrap()
+                })
+        };
+        let (a, b, c) = (run(1, 9), run(3, 9), run(2, 10));
+        assert_eq!(a.best_x, b.best_x);
+        assert_eq!(a.history, b.history);
+        assert_ne!(a.best_x, c.best_x);
+        assert_eq!(a.iterations, 900 / 30 - 1);
+    }
+
+    #[test]
+    fn bad_settings_are_errors() {
+        let bad = Pso {
+            particles: 0,
+            ..Pso::default()
+        };
+        assert!(bad.minimize(&Sphere, &space(), Budget::Iterations(1), 1).is_err());
+        assert!(Pso::default()
+            .minimize(&Sphere, &space(), Budget::Evaluations(10), 1)
+            .is_err());
+    }
+
+    #[test]
+    fn scenario_settings_deserialize_with_defaults() {
+        let o: Box<dyn Optimizer> = serde_json::from_str(r#"{"type": "pso", "particles": 12}"#).unwrap();
+        assert_eq!(o.name(), "pso");
+        let typo: Result<Box<dyn Optimizer>, _> = serde_json::from_str(r#"{"type": "pso", "particle": 12}"#);
+        assert!(typo.is_err());
+    }
+}
