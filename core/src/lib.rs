@@ -22,6 +22,7 @@ pub mod path;
 pub mod plan;
 pub mod pose;
 pub mod problem;
+pub mod scenario;
 pub mod speed_profile;
 pub mod steering;
 pub mod vehicle;

@@ -1,0 +1,589 @@
+//! Scenario files: the vehicles, the target formation, the planner options, the optimiser and
+//! the seed of one reconfiguration, in TOML or in the same structure as JSON.
+//!
+//! [`ScenarioFile`] is the file as written (headings in degrees, every optional field kept as
+//! given); [`Scenario`] is what the planner takes: a validated [`Problem`] (the vehicles of
+//! MODEL.md (1)-(2), the target formation of MODEL.md (8)-(9) or any other [`Formation`], and
+//! the options of MODEL.md (5), (13)), plus the optimiser, its budget and the seed.
+//!
+//! # Layout and defaults (the one place where they are written down)
+//!
+//! ```toml
+//! seed = 7                   # optional; default DEFAULT_SEED = 0
+//! [planner]                  # optional table, every key optional
+//! d_min_m = 40.0             # default 40 m (problem::DEFAULT_D_MIN_M, the paper's simulation)
+//! words = "all"              # "all" (default), "csc" or a list such as ["LSL", "RSR"]
+//! assignment = "fixed"       # "fixed" (default: vehicle i takes slot i) or "optimal"
+//! rho_max_m = 600.0          # default: none (the planner chooses)
+//! speed_model = "constant"   # "constant" (default) or "profile"
+//! [optimizer]                # optional; default: none (the planner chooses). typetag:
+//! type = "pso"               # `type` names the optimiser, the other keys are its settings
+//! [budget]                   # optional; default: none (the planner chooses)
+//! iterations = 200           # or evaluations = 6000
+//! [[vehicles]]               # one table per vehicle, at least one
+//! id = "uav1"                # required, unique, not empty
+//! x_m = 0.0                  # required: start east, metres
+//! y_m = 0.0                  # required: start north, metres
+//! heading_deg = 0.0          # required: start heading, degrees counter-clockwise from east
+//! v_min_mps = 15.0           # required
+//! v_max_mps = 20.0           # required, >= v_min_mps
+//! r_min_m = 150.0            # minimum turning radius; or bank_max_deg (below)
+//! bank_max_deg = 30.0        # bank limit; R_min = v_max^2 / (g tan phi_max), MODEL.md (2)
+//! speed_mps = 18.0           # optional current speed; default none
+//! accel_max_mps2 = 1.0       # optional; default vehicle::DEFAULT_ACCEL_MAX_MPS2 = 1 m/s^2
+//! [formation]                # required; typetag: `type` names the formation
+//! type = "circle"
+//! centre_x_m = 300.0
+//! centre_y_m = 300.0
+//! radius_m = 200.0
+//! direction = "anticlockwise"
+//! ```
+//!
+//! A vehicle needs `r_min_m` or `bank_max_deg`. With both, the larger radius holds (the vehicle
+//! must satisfy both limits); the bank limit is kept for the speed-profile model either way.
+//!
+//! Every error names the field by its path in the file and the bad value
+//! (`vehicles[2].v_min_mps: 25 is above v_max_mps 20`); syntax and type errors also give the
+//! line and column (TOML) or line and column (JSON). Nothing here panics on bad input.
+
+use crate::dubins::WordSet;
+use crate::error::CoreError;
+use crate::formation::Formation;
+use crate::optimizer::{Budget, Optimizer};
+use crate::pose::Pose;
+use crate::problem::{PlannerOptions, Problem, SlotAssignment, SpeedModel};
+use crate::vehicle::{Vehicle, DEFAULT_ACCEL_MAX_MPS2};
+use serde::{Deserialize, Serialize};
+
+/// Seed used when a scenario gives none.
+pub const DEFAULT_SEED: u64 = 0;
+
+/// The `[planner]` table: every key optional, defaults as in [`PlannerOptions::default`].
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlannerSection {
+    /// Safety distance, metres (MODEL.md (5)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub d_min_m: Option<f64>,
+    /// Dubins words.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub words: Option<WordSet>,
+    /// Slot assignment rule.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub assignment: Option<SlotAssignment>,
+    /// Upper bound of each turning radius, metres.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rho_max_m: Option<f64>,
+    /// Speed model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_model: Option<SpeedModel>,
+}
+
+impl PlannerSection {
+    /// The planner options, with the defaults of [`PlannerOptions::default`] for every key
+    /// left out.
+    pub fn to_options(&self) -> PlannerOptions {
+        let d = PlannerOptions::default();
+        PlannerOptions {
+            d_min_m: self.d_min_m.unwrap_or(d.d_min_m),
+            words: self.words.unwrap_or(d.words),
+            assignment: self.assignment.unwrap_or(d.assignment),
+            rho_max_m: self.rho_max_m.or(d.rho_max_m),
+            speed_model: self.speed_model.unwrap_or(d.speed_model),
+        }
+    }
+}
+
+/// One `[[vehicles]]` table as written in the file (heading and bank in degrees).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSpec {
+    /// Identifier, unique in the scenario.
+    pub id: String,
+    /// Start east, metres.
+    pub x_m: f64,
+    /// Start north, metres.
+    pub y_m: f64,
+    /// Start heading, degrees counter-clockwise from east.
+    pub heading_deg: f64,
+    /// Minimum speed, m/s.
+    pub v_min_mps: f64,
+    /// Maximum speed, m/s.
+    pub v_max_mps: f64,
+    /// Minimum turning radius, metres.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub r_min_m: Option<f64>,
+    /// Bank-angle limit, degrees (MODEL.md (2)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bank_max_deg: Option<f64>,
+    /// Current speed, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_mps: Option<f64>,
+    /// Longitudinal acceleration limit, m/s^2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub accel_max_mps2: Option<f64>,
+}
+
+impl VehicleSpec {
+    /// The vehicle in code units, checked; `field` is its path in the file (`vehicles[2]`).
+    ///
+    /// # Errors
+    /// [`CoreError`] naming `{field}.<key>` and the bad value: a number that is not finite,
+    /// `v_min_mps > v_max_mps`, a non-positive limit, an empty id, no turning limit at all, a
+    /// bank limit outside (0, 90) degrees.
+    pub fn to_vehicle(&self, field: &str) -> Result<Vehicle, CoreError> {
+        if self.id.trim().is_empty() {
+            return Err(CoreError::invalid(
+                format!("{field}.id"),
+                format!("{:?}", self.id),
+                "must not be empty",
+            ));
+        }
+        CoreError::check_finite(format!("{field}.x_m"), self.x_m)?;
+        CoreError::check_finite(format!("{field}.y_m"), self.y_m)?;
+        CoreError::check_finite(format!("{field}.heading_deg"), self.heading_deg)?;
+        CoreError::check_positive(format!("{field}.v_min_mps"), self.v_min_mps)?;
+        CoreError::check_positive(format!("{field}.v_max_mps"), self.v_max_mps)?;
+        if self.v_min_mps > self.v_max_mps {
+            return Err(CoreError::invalid(
+                format!("{field}.v_min_mps"),
+                self.v_min_mps,
+                format!("is above v_max_mps {}", self.v_max_mps),
+            ));
+        }
+        if let Some(r) = self.r_min_m {
+            CoreError::check_positive(format!("{field}.r_min_m"), r)?;
+        }
+        let bank_max_rad = match self.bank_max_deg {
+            Some(b) => {
+                CoreError::check_positive(format!("{field}.bank_max_deg"), b)?;
+                if b >= 90.0 {
+                    return Err(CoreError::invalid(
+                        format!("{field}.bank_max_deg"),
+                        b,
+                        "must be below 90 degrees",
+                    ));
+                }
+                Some(b.to_radians())
+            }
+            None => None,
+        };
+        let from_bank = bank_max_rad.map(|b| Vehicle::r_min_from_bank(self.v_max_mps, b));
+        let r_min_m = match (self.r_min_m, from_bank) {
+            (Some(r), Some(rb)) => r.max(rb),
+            (Some(r), None) => r,
+            (None, Some(rb)) => rb,
+            (None, None) => {
+                return Err(CoreError::invalid(
+                    format!("{field}.r_min_m"),
+                    "none",
+                    "is missing: give r_min_m or bank_max_deg",
+                ))
+            }
+        };
+        if let Some(v) = self.speed_mps {
+            CoreError::check_positive(format!("{field}.speed_mps"), v)?;
+        }
+        if let Some(a) = self.accel_max_mps2 {
+            CoreError::check_positive(format!("{field}.accel_max_mps2"), a)?;
+        }
+        let vehicle = Vehicle {
+            id: self.id.clone(),
+            start: Pose::new(self.x_m, self.y_m, self.heading_deg.to_radians()),
+            speed_mps: self.speed_mps,
+            v_min_mps: self.v_min_mps,
+            v_max_mps: self.v_max_mps,
+            r_min_m,
+            bank_max_rad,
+            accel_max_mps2: self.accel_max_mps2.unwrap_or(DEFAULT_ACCEL_MAX_MPS2),
+        };
+        vehicle.validate(field)?;
+        Ok(vehicle)
+    }
+}
+
+/// A scenario file as written: see the [module documentation](self) for the layout and the
+/// defaults.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Seed of every random choice; default [`DEFAULT_SEED`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// Planner options.
+    #[serde(default)]
+    pub planner: PlannerSection,
+    /// The optimiser and its settings (typetag, `type = "..."`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimizer: Option<Box<dyn Optimizer>>,
+    /// The optimiser's budget.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub budget: Option<Budget>,
+    /// The vehicles, in order.
+    pub vehicles: Vec<VehicleSpec>,
+    /// The target formation (typetag, `type = "..."`).
+    pub formation: Box<dyn Formation>,
+}
+
+/// Line and column (1-based, column in characters) of byte offset `offset` of `text`.
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    (line, before[line_start..].chars().count() + 1)
+}
+
+/// The path that serde_path_to_error reports, with `.` for the document itself.
+fn path_text(path: &serde_path_to_error::Path) -> String {
+    let p = path.to_string();
+    if p.is_empty() {
+        ".".into()
+    } else {
+        p
+    }
+}
+
+fn toml_error(text: &str, field: String, e: &toml::de::Error) -> CoreError {
+    let (line, column) = match e.span() {
+        Some(span) => {
+            let (l, c) = line_column(text, span.start);
+            (Some(l), Some(c))
+        }
+        None => (None, None),
+    };
+    CoreError::Parse {
+        field,
+        line,
+        column,
+        message: e.message().trim().to_string(),
+    }
+}
+
+fn json_error(field: String, e: &serde_json::Error) -> CoreError {
+    let known = e.line() > 0;
+    // serde_json appends " at line L column C" to its message; the location has its own fields.
+    let message = e.to_string();
+    let message = match message.rfind(" at line ") {
+        Some(i) if known => message[..i].to_string(),
+        _ => message,
+    };
+    CoreError::Parse {
+        field,
+        line: known.then(|| e.line()),
+        column: known.then(|| e.column()),
+        message,
+    }
+}
+
+impl ScenarioFile {
+    /// Parses a TOML scenario (no validation beyond types; see [`ScenarioFile::into_scenario`]).
+    ///
+    /// # Errors
+    /// [`CoreError::Parse`] with the field path, the line and column and the parser's message
+    /// (syntax error, wrong type, missing field, unknown key, unknown formation or optimiser
+    /// type).
+    pub fn from_toml_str(text: &str) -> Result<Self, CoreError> {
+        let de = toml::Deserializer::parse(text).map_err(|e| toml_error(text, ".".into(), &e))?;
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            let field = path_text(e.path());
+            toml_error(text, field, e.inner())
+        })
+    }
+
+    /// Parses a JSON scenario of the same structure as the TOML one.
+    ///
+    /// # Errors
+    /// As [`ScenarioFile::from_toml_str`].
+    pub fn from_json_str(text: &str) -> Result<Self, CoreError> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        let file: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let field = path_text(e.path());
+            json_error(field, e.inner())
+        })?;
+        de.end().map_err(|e| json_error(".".into(), &e))?;
+        Ok(file)
+    }
+
+    /// Writes the scenario as TOML.
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidParameter`] when a value has no TOML form.
+    pub fn to_toml_string(&self) -> Result<String, CoreError> {
+        toml::to_string(self).map_err(|e| CoreError::invalid("scenario", "toml", e.to_string()))
+    }
+
+    /// Writes the scenario as pretty JSON.
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidParameter`] when a value has no JSON form (a NaN).
+    pub fn to_json_string(&self) -> Result<String, CoreError> {
+        serde_json::to_string_pretty(self).map_err(|e| CoreError::invalid("scenario", "json", e.to_string()))
+    }
+
+    /// Converts and validates: vehicles in code units, defaults filled in, the problem checked
+    /// ([`Problem::validate`]: at least one vehicle, unique ids, options, the formation holds
+    /// the vehicles).
+    ///
+    /// # Errors
+    /// [`CoreError`] naming the first bad field (`vehicles[2].v_min_mps`, `formation.radius_m`,
+    /// `planner.d_min_m`, ...) and its value.
+    pub fn into_scenario(self) -> Result<Scenario, CoreError> {
+        let vehicles = self
+            .vehicles
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v.to_vehicle(&format!("vehicles[{i}]")))
+            .collect::<Result<Vec<_>, _>>()?;
+        let problem = Problem {
+            vehicles,
+            target: self.formation,
+            options: self.planner.to_options(),
+        };
+        problem.validate().map_err(planner_field)?;
+        Ok(Scenario {
+            problem,
+            optimizer: self.optimizer,
+            budget: self.budget,
+            seed: self.seed.unwrap_or(DEFAULT_SEED),
+        })
+    }
+}
+
+/// [`Problem::validate`] names the options without their table; in a file they sit under
+/// `[planner]`.
+fn planner_field(e: CoreError) -> CoreError {
+    match e {
+        CoreError::NotFinite { field, value } if is_option(&field) => CoreError::NotFinite {
+            field: format!("planner.{field}"),
+            value,
+        },
+        CoreError::InvalidParameter { field, value, reason } if is_option(&field) => {
+            CoreError::InvalidParameter {
+                field: format!("planner.{field}"),
+                value,
+                reason,
+            }
+        }
+        other => other,
+    }
+}
+
+fn is_option(field: &str) -> bool {
+    matches!(field, "d_min_m" | "rho_max_m" | "words")
+}
+
+/// A validated scenario: the problem, the optimiser and its budget, the seed.
+#[derive(Debug)]
+pub struct Scenario {
+    /// The reconfiguration problem (validated).
+    pub problem: Problem,
+    /// The optimiser named in the file; `None` lets the planner choose.
+    pub optimizer: Option<Box<dyn Optimizer>>,
+    /// The budget named in the file; `None` lets the planner choose.
+    pub budget: Option<Budget>,
+    /// The seed ([`DEFAULT_SEED`] when the file gives none).
+    pub seed: u64,
+}
+
+impl Scenario {
+    /// Parses and validates a TOML scenario.
+    ///
+    /// # Errors
+    /// As [`ScenarioFile::from_toml_str`] and [`ScenarioFile::into_scenario`].
+    pub fn from_toml_str(text: &str) -> Result<Self, CoreError> {
+        ScenarioFile::from_toml_str(text)?.into_scenario()
+    }
+
+    /// Parses and validates a JSON scenario.
+    ///
+    /// # Errors
+    /// As [`ScenarioFile::from_json_str`] and [`ScenarioFile::into_scenario`].
+    pub fn from_json_str(text: &str) -> Result<Self, CoreError> {
+        ScenarioFile::from_json_str(text)?.into_scenario()
+    }
+
+    /// Reads, parses and validates a scenario file: JSON when the name ends in `.json`, TOML
+    /// otherwise.
+    ///
+    /// # Errors
+    /// [`CoreError::Io`] when the file cannot be read, else as [`Scenario::from_toml_str`].
+    pub fn from_path(path: impl AsRef<std::path::Path>) -> Result<Self, CoreError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| CoreError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        if is_json {
+            Self::from_json_str(&text)
+        } else {
+            Self::from_toml_str(&text)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formation::PlacementVariable;
+
+    /// A one-slot-per-vehicle formation for these tests (the real ones live in
+    /// reform-formations, which core cannot depend on): vehicle i sits at (spacing_m * i, 0).
+    #[derive(Debug, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct TestRow {
+        spacing_m: f64,
+        capacity: usize,
+    }
+
+    #[typetag::serde(name = "test_row")]
+    impl Formation for TestRow {
+        fn validate(&self, n: usize) -> Result<(), CoreError> {
+            CoreError::check_positive("formation.spacing_m", self.spacing_m)?;
+            if n > self.capacity {
+                return Err(CoreError::invalid("vehicles", n, "exceed the capacity"));
+            }
+            Ok(())
+        }
+        fn variables(&self) -> Vec<PlacementVariable> {
+            Vec::new()
+        }
+        fn slots(&self, _placement: &[f64], n: usize) -> Result<Vec<Pose>, CoreError> {
+            Ok((0..n)
+                .map(|i| Pose::new(self.spacing_m * i as f64, 0.0, 0.0))
+                .collect())
+        }
+    }
+
+    const GOOD: &str = r#"
+seed = 7
+[planner]
+d_min_m = 20.0
+words = "csc"
+
+[budget]
+iterations = 50
+
+[[vehicles]]
+id = "a"
+x_m = 1.0
+y_m = 2.0
+heading_deg = 90.0
+v_min_mps = 15.0
+v_max_mps = 20.0
+r_min_m = 150.0
+
+[[vehicles]]
+id = "b"
+x_m = 0.0
+y_m = 0.0
+heading_deg = 0.0
+v_min_mps = 15.0
+v_max_mps = 20.0
+bank_max_deg = 30.0
+
+[formation]
+type = "test_row"
+spacing_m = 50.0
+capacity = 3
+"#;
+
+    #[test]
+    fn good_file_converts_with_units_and_defaults() {
+        let s = Scenario::from_toml_str(GOOD).unwrap();
+        assert_eq!(s.seed, 7);
+        assert_eq!(s.budget, Some(Budget::Iterations(50)));
+        assert!(s.optimizer.is_none());
+        let o = &s.problem.options;
+        assert_eq!(o.d_min_m, 20.0);
+        assert_eq!(o.words, WordSet::CSC);
+        assert_eq!(o.assignment, SlotAssignment::Fixed);
+        let a = &s.problem.vehicles[0];
+        assert!((a.start.heading - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert_eq!(a.accel_max_mps2, DEFAULT_ACCEL_MAX_MPS2);
+        // MODEL.md (2) at v_max: 400 / (g tan 30 deg).
+        let b = &s.problem.vehicles[1];
+        let expected = 400.0 / (crate::math::GRAVITY_MPS2 * 30f64.to_radians().tan());
+        assert!((b.r_min_m - expected).abs() < 1e-9, "{}", b.r_min_m);
+    }
+
+    #[test]
+    fn toml_and_json_forms_agree() {
+        let file = ScenarioFile::from_toml_str(GOOD).unwrap();
+        let json = file.to_json_string().unwrap();
+        let back = ScenarioFile::from_json_str(&json).unwrap();
+        assert_eq!(back.vehicles, file.vehicles);
+        assert_eq!(back.planner, file.planner);
+        let toml_again = back.to_toml_string().unwrap();
+        let again = ScenarioFile::from_toml_str(&toml_again).unwrap();
+        assert_eq!(again.vehicles, file.vehicles);
+        assert_eq!(again.seed, Some(7));
+    }
+
+    fn err_of(text: &str) -> String {
+        Scenario::from_toml_str(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn syntax_error_has_line_and_column() {
+        let bad = GOOD.replace("d_min_m = 20.0", "d_min_m = = 20.0");
+        let e = Scenario::from_toml_str(&bad).unwrap_err();
+        let CoreError::Parse { line, column, .. } = &e else {
+            panic!("{e:?}")
+        };
+        assert_eq!(*line, Some(4), "{e}");
+        assert!(column.is_some(), "{e}");
+    }
+
+    #[test]
+    fn wrong_type_names_the_path() {
+        let bad = GOOD.replace("v_max_mps = 20.0\nr_min_m", "v_max_mps = \"fast\"\nr_min_m");
+        let e = err_of(&bad);
+        assert!(e.contains("vehicles[0].v_max_mps"), "{e}");
+        assert!(e.contains("line 16, column 13"), "{e}");
+    }
+
+    #[test]
+    fn v_min_above_v_max_names_both_values() {
+        let bad = GOOD.replace(
+            "v_min_mps = 15.0\nv_max_mps = 20.0\nbank",
+            "v_min_mps = 25.0\nv_max_mps = 20.0\nbank",
+        );
+        assert_eq!(err_of(&bad), "vehicles[1].v_min_mps: 25 is above v_max_mps 20");
+    }
+
+    #[test]
+    fn json_errors_have_path_and_line() {
+        let file = ScenarioFile::from_toml_str(GOOD).unwrap();
+        let json = file
+            .to_json_string()
+            .unwrap()
+            .replace("\"d_min_m\": 20.0", "\"d_min_m\": true");
+        let e = Scenario::from_json_str(&json).unwrap_err();
+        let CoreError::Parse { field, line, .. } = &e else {
+            panic!("{e:?}")
+        };
+        assert_eq!(field, "planner.d_min_m");
+        assert!(line.is_some());
+    }
+
+    #[test]
+    fn planner_option_errors_are_under_planner() {
+        let bad = GOOD.replace("d_min_m = 20.0", "d_min_m = -1.0");
+        assert!(
+            err_of(&bad).starts_with("planner.d_min_m: -1"),
+            "{}",
+            err_of(&bad)
+        );
+    }
+
+    #[test]
+    fn line_column_counts_characters() {
+        assert_eq!(line_column("ab\ncdé f", 7), (2, 4));
+        assert_eq!(line_column("x", 99), (1, 2));
+    }
+}
