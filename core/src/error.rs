@@ -37,6 +37,20 @@ pub enum CoreError {
     /// A request that the model cannot satisfy (for example an arrival time outside a window).
     #[error("infeasible: {0}")]
     Infeasible(String),
+    /// A requested arrival time outside the arrival window that a path allows under the speed
+    /// limits (see `speed_envelope::arrival_window`).
+    #[error("arrival time {requested_s} s is outside the arrival window [{earliest_s}, {latest_s}] s")]
+    ArrivalOutsideWindow {
+        /// The requested arrival time, s.
+        requested_s: f64,
+        /// Earliest feasible arrival, s.
+        earliest_s: f64,
+        /// Latest feasible arrival, s.
+        latest_s: f64,
+    },
+    /// The convex solver (Clarabel) did not return a solution.
+    #[error("solver: {0}")]
+    Solver(String),
 }
 
 impl CoreError {

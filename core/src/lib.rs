@@ -22,7 +22,9 @@ pub mod path;
 pub mod plan;
 pub mod pose;
 pub mod problem;
+pub mod speed_envelope;
 pub mod speed_profile;
+pub mod speed_qp;
 pub mod steering;
 pub mod vehicle;
 
