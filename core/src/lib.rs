@@ -26,8 +26,11 @@ pub mod plan;
 pub mod planner;
 pub mod pose;
 pub mod problem;
+pub mod scenario;
 pub mod separation;
+pub mod speed_envelope;
 pub mod speed_profile;
+pub mod speed_qp;
 pub mod steering;
 pub mod vehicle;
 
