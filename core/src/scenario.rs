@@ -248,19 +248,57 @@ fn path_text(path: &serde_path_to_error::Path) -> String {
 }
 
 fn toml_error(text: &str, field: String, e: &toml::de::Error) -> CoreError {
-    let (line, column) = match e.span() {
-        Some(span) => {
-            let (l, c) = line_column(text, span.start);
+    let mut offset = e.span().map(|span| span.start);
+    // An error from inside a typetag'd table (the formation, the optimiser) passes through
+    // erased-serde, which keeps the path but not the span: the span is the whole table's. The
+    // key's own line is the first `key =` line from there on.
+    if let (Some(start), Some(key)) = (offset, last_key(&field)) {
+        if text[start..].starts_with('[') {
+            offset = find_key_value(text, start, key).or(offset);
+        }
+    }
+    let (line, column) = match offset {
+        Some(o) => {
+            let (l, c) = line_column(text, o);
             (Some(l), Some(c))
         }
         None => (None, None),
     };
+    // erased-serde flattens the inner error to text and appends "in `key`" lines; the path
+    // already says where.
+    let message = e.message().split("\n\n").next().unwrap_or("").trim();
     CoreError::Parse {
         field,
         line,
         column,
-        message: e.message().trim().to_string(),
+        message: message.to_string(),
     }
+}
+
+/// The last key of a field path (`radius_m` of `formation.radius_m`, `x_range_m` of
+/// `formation.placement.x_range_m[1]`).
+fn last_key(field: &str) -> Option<&str> {
+    let key = field.rsplit('.').next()?;
+    let key = key.split('[').next()?;
+    (!key.is_empty() && field.contains('.')).then_some(key)
+}
+
+/// Byte offset of the value of the first line `key = value` at or after `start`.
+fn find_key_value(text: &str, start: usize, key: &str) -> Option<usize> {
+    let mut line_start = start;
+    for line in text[start..].split_inclusive('\n') {
+        let trimmed = line.trim_start();
+        if let Some(rest) = trimmed.strip_prefix(key) {
+            if let Some(value) = rest.trim_start().strip_prefix('=') {
+                let indent = line.len() - trimmed.len();
+                let value_at = indent + key.len() + (rest.len() - value.len());
+                let value_at = value_at + (value.len() - value.trim_start().len());
+                return Some(line_start + value_at);
+            }
+        }
+        line_start += line.len();
+    }
+    None
 }
 
 fn json_error(field: String, e: &serde_json::Error) -> CoreError {

@@ -1,0 +1,337 @@
+//! Scenario files with the built-in formations: every shipped file in `scenarios/` loads, and
+//! each class of bad input comes back as a typed error with the field path and the value.
+
+use reform_core::optimizer::{Budget, Objective, OptimizationResult, Optimizer, SearchSpace};
+use reform_core::problem::SlotAssignment;
+use reform_core::scenario::{Scenario, ScenarioFile};
+use reform_core::CoreError;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+// Links the built-in formations (their typetag registrations) into this test binary, which
+// otherwise names no item of the crate: without it every `type = "circle"` is unknown.
+use reform_formations as _;
+
+/// A stand-in optimiser for these tests (the real ones live in reform-optimizers): parsing a
+/// scenario only needs the type registered.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TestSweep {
+    steps: usize,
+}
+
+#[typetag::serde(name = "test_sweep")]
+impl Optimizer for TestSweep {
+    fn name(&self) -> String {
+        "test_sweep".into()
+    }
+    fn minimize(
+        &self,
+        _objective: &dyn Objective,
+        _space: &SearchSpace,
+        _budget: Budget,
+        _seed: u64,
+    ) -> Result<OptimizationResult, CoreError> {
+        Err(CoreError::Infeasible("test stand-in".into()))
+    }
+}
+
+fn scenarios_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
+}
+
+#[test]
+fn every_shipped_scenario_loads_and_validates() {
+    let mut names = Vec::new();
+    for entry in std::fs::read_dir(scenarios_dir()).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let s = Scenario::from_path(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            // And its slots exist for the middle of every variable's range.
+            let p = &s.problem;
+            let x: Vec<f64> = p
+                .target
+                .variables()
+                .iter()
+                .map(|v| v.pinned.unwrap_or(0.5 * (v.lower + v.upper)))
+                .collect();
+            let slots = p.target.slots(&x, p.vehicles.len()).unwrap();
+            assert_eq!(slots.len(), p.vehicles.len());
+            names.push(path.file_stem().unwrap().to_string_lossy().into_owned());
+        }
+    }
+    names.sort();
+    for required in [
+        "circle_to_triangle",
+        "flight_test",
+        "ten_circle_to_circle",
+        "triangle_to_circle",
+        "triangle_to_circle_alt",
+    ] {
+        assert!(
+            names.iter().any(|n| n == required),
+            "{required} missing: {names:?}"
+        );
+    }
+}
+
+#[test]
+fn paper_cases_read_as_documented() {
+    let s = Scenario::from_path(scenarios_dir().join("triangle_to_circle.toml")).unwrap();
+    assert!(s.problem.vehicles.iter().all(|v| v.start.heading == 0.0));
+    assert_eq!(s.problem.options.d_min_m, 40.0);
+    let alt = Scenario::from_path(scenarios_dir().join("triangle_to_circle_alt.toml")).unwrap();
+    for (a, b) in s.problem.vehicles.iter().zip(&alt.problem.vehicles) {
+        assert_eq!((a.start.x, a.start.y), (b.start.x, b.start.y));
+        assert!((b.start.heading - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    }
+    let ten = Scenario::from_path(scenarios_dir().join("ten_circle_to_circle.toml")).unwrap();
+    assert_eq!(ten.problem.vehicles.len(), 10);
+    assert_eq!(ten.problem.options.assignment, SlotAssignment::Optimal);
+    // The ten start on a circle of radius 300 m around the origin, headings tangent.
+    for v in &ten.problem.vehicles {
+        let r = v.start.x.hypot(v.start.y);
+        assert!((r - 300.0).abs() < 1e-3, "{r}");
+        let tangent = v.start.y.atan2(v.start.x) + std::f64::consts::FRAC_PI_2;
+        assert!(reform_core::angle::signed_difference(v.start.heading, tangent).abs() < 1e-7);
+    }
+    let flight = Scenario::from_path(scenarios_dir().join("flight_test.toml")).unwrap();
+    assert_eq!(flight.problem.options.d_min_m, 20.0);
+    let back = Scenario::from_path(scenarios_dir().join("circle_to_triangle.toml")).unwrap();
+    let vars = back.problem.target.variables();
+    assert_eq!(vars.iter().filter(|v| v.is_free()).count(), 2, "{vars:?}");
+}
+
+#[test]
+fn json_form_of_a_shipped_file_is_the_same_scenario() {
+    let text = std::fs::read_to_string(scenarios_dir().join("circle_to_triangle.toml")).unwrap();
+    let file = ScenarioFile::from_toml_str(&text).unwrap();
+    let json = file.to_json_string().unwrap();
+    let a = Scenario::from_toml_str(&text).unwrap();
+    let b = Scenario::from_json_str(&json).unwrap();
+    assert_eq!(a.problem.vehicles, b.problem.vehicles);
+    assert_eq!(a.problem.options, b.problem.options);
+    assert_eq!(a.problem.target.variables(), b.problem.target.variables());
+    assert_eq!(a.seed, b.seed);
+}
+
+const BASE: &str = r#"
+seed = 3
+[optimizer]
+type = "test_sweep"
+steps = 12
+
+[[vehicles]]
+id = "a"
+x_m = 0.0
+y_m = 0.0
+heading_deg = 0.0
+v_min_mps = 15.0
+v_max_mps = 20.0
+r_min_m = 150.0
+
+[[vehicles]]
+id = "b"
+x_m = -100.0
+y_m = -100.0
+heading_deg = 0.0
+v_min_mps = 15.0
+v_max_mps = 20.0
+r_min_m = 150.0
+
+[[vehicles]]
+id = "c"
+x_m = 100.0
+y_m = -100.0
+heading_deg = 0.0
+v_min_mps = 15.0
+v_max_mps = 20.0
+r_min_m = 150.0
+
+[formation]
+type = "circle"
+centre_x_m = 300.0
+centre_y_m = 300.0
+radius_m = 200.0
+"#;
+
+fn error_of(text: &str) -> CoreError {
+    Scenario::from_toml_str(text).expect_err("the file must be rejected")
+}
+
+/// Replaces the `k`-th (0-based) occurrence of `from`.
+fn replace_nth(text: &str, from: &str, to: &str, k: usize) -> String {
+    let (i, _) = text.match_indices(from).nth(k).expect("pattern present");
+    format!("{}{}{}", &text[..i], to, &text[i + from.len()..])
+}
+
+#[test]
+fn base_file_is_valid_with_the_optimizer() {
+    let s = Scenario::from_toml_str(BASE).unwrap();
+    assert_eq!(s.seed, 3);
+    assert_eq!(s.optimizer.as_ref().unwrap().name(), "test_sweep");
+}
+
+#[test]
+fn missing_field() {
+    let e = error_of(&replace_nth(BASE, "v_max_mps = 20.0\n", "", 1));
+    let CoreError::Parse {
+        field, message, line, ..
+    } = &e
+    else {
+        panic!("{e:?}")
+    };
+    assert_eq!(field, "vehicles[1]", "{e}");
+    assert!(message.contains("missing field `v_max_mps`"), "{e}");
+    assert!(line.is_some(), "{e}");
+    let e = error_of(&BASE.replace("radius_m = 200.0\n", "")).to_string();
+    assert!(
+        e.contains("formation") && e.contains("missing field `radius_m`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn wrong_type() {
+    let text = replace_nth(BASE, "y_m = -100.0", "y_m = \"south\"", 1);
+    let line = 1 + text.lines().position(|l| l.contains("south")).unwrap();
+    let e = error_of(&text);
+    assert_eq!(
+        e.to_string(),
+        format!("line {line}, column 7: vehicles[2].y_m: invalid type: string \"south\", expected f64")
+    );
+    let text = BASE.replace("seed = 3", "seed = -3");
+    assert_eq!(
+        error_of(&text).to_string(),
+        "line 2, column 8: seed: invalid value: integer `-3`, expected u64"
+    );
+    // Inside a typetag'd table (the formation) the path and the key's line survive too.
+    let text = BASE.replace("radius_m = 200.0", "radius_m = [200.0]");
+    let line = 1 + text.lines().position(|l| l.starts_with("radius_m")).unwrap();
+    assert_eq!(
+        error_of(&text).to_string(),
+        format!("line {line}, column 12: formation.radius_m: invalid type: sequence, expected f64")
+    );
+}
+
+#[test]
+fn unknown_formation_type_lists_the_known_ones() {
+    let e = error_of(&BASE.replace("type = \"circle\"", "type = \"hexagon\"")).to_string();
+    assert!(e.contains("formation"), "{e}");
+    assert!(e.contains("hexagon") && e.contains("`triangle`"), "{e}");
+    let e = error_of(&BASE.replace("type = \"test_sweep\"", "type = \"annealing\"")).to_string();
+    assert!(e.contains("optimizer") && e.contains("annealing"), "{e}");
+}
+
+#[test]
+fn unknown_key_is_an_error() {
+    let e = error_of(&BASE.replace("seed = 3", "seed = 3\nsede = 4")).to_string();
+    assert!(e.contains("sede"), "{e}");
+    let e = error_of(&replace_nth(BASE, "r_min_m", "rmin_m", 0)).to_string();
+    assert!(e.contains("vehicles[0]") && e.contains("rmin_m"), "{e}");
+}
+
+#[test]
+fn nan_or_infinite_number() {
+    let e = error_of(&replace_nth(BASE, "x_m = 100.0", "x_m = nan", 0));
+    assert_eq!(e.to_string(), "vehicles[2].x_m: NaN is not a finite number");
+    let e = error_of(&replace_nth(BASE, "heading_deg = 0.0", "heading_deg = inf", 1));
+    assert_eq!(
+        e.to_string(),
+        "vehicles[1].heading_deg: inf is not a finite number"
+    );
+    let e = error_of(&BASE.replace("centre_x_m = 300.0", "centre_x_m = -inf"));
+    assert_eq!(e.to_string(), "formation.centre_x_m: -inf is not a finite number");
+}
+
+#[test]
+fn v_min_above_v_max() {
+    let e = error_of(&replace_nth(BASE, "v_min_mps = 15.0", "v_min_mps = 25.0", 2));
+    assert_eq!(e.to_string(), "vehicles[2].v_min_mps: 25 is above v_max_mps 20");
+}
+
+#[test]
+fn radius_not_positive() {
+    for r in ["0.0", "-200.0"] {
+        let e = error_of(&BASE.replace("radius_m = 200.0", &format!("radius_m = {r}")));
+        assert!(e.to_string().starts_with("formation.radius_m: "), "{e}");
+        assert!(e.to_string().ends_with("must be > 0"), "{e}");
+    }
+    let e = error_of(&replace_nth(BASE, "r_min_m = 150.0", "r_min_m = 0.0", 1));
+    assert_eq!(e.to_string(), "vehicles[1].r_min_m: 0 must be > 0");
+    let e = error_of(&replace_nth(BASE, "r_min_m = 150.0", "", 0));
+    assert!(e.to_string().contains("give r_min_m or bank_max_deg"), "{e}");
+}
+
+#[test]
+fn duplicate_vehicle_id() {
+    let e = error_of(&BASE.replace("id = \"c\"", "id = \"a\""));
+    assert_eq!(e.to_string(), "vehicles[2].id: a is a duplicate id");
+}
+
+#[test]
+fn zero_vehicles() {
+    let start = BASE.find("[[vehicles]]").unwrap();
+    let end = BASE.find("[formation]").unwrap();
+    let none = format!("vehicles = []\n{}{}", &BASE[..start], &BASE[end..]);
+    let e = error_of(&none);
+    assert!(e.to_string().starts_with("vehicles: "), "{e}");
+    let missing = format!("{}{}", &BASE[..start], &BASE[end..]);
+    let e = error_of(&missing).to_string();
+    assert!(e.contains("missing field `vehicles`"), "{e}");
+}
+
+#[test]
+fn more_vehicles_than_slots() {
+    let start = BASE.find("[formation]").unwrap();
+    let diamond_of_two = format!(
+        "{}[formation]\ntype = \"arbitrary\"\nslots = [{{ dx_m = 0.0, dy_m = 0.0 }}, {{ dx_m = -50.0, dy_m = 50.0 }}]\n[formation.placement]\nx_range_m = [0.0, 100.0]\ny_range_m = [0.0, 100.0]\n",
+        &BASE[..start]
+    );
+    let e = error_of(&diamond_of_two);
+    assert_eq!(
+        e.to_string(),
+        "vehicles: 3 are more than the 2 slots of the formation"
+    );
+}
+
+#[test]
+fn syntax_error_has_line_and_column() {
+    let e = error_of(&BASE.replace("steps = 12", "steps = 12 13"));
+    let CoreError::Parse { line, column, .. } = &e else {
+        panic!("{e:?}")
+    };
+    assert_eq!(*line, Some(5), "{e}");
+    assert!(column.is_some(), "{e}");
+    let e = Scenario::from_json_str("{\"seed\": 1,\n \"vehicles\": [}").unwrap_err();
+    let CoreError::Parse { line, .. } = &e else {
+        panic!("{e:?}")
+    };
+    assert_eq!(*line, Some(2), "{e}");
+}
+
+#[test]
+fn bad_formation_placement_names_the_field() {
+    let start = BASE.find("[formation]").unwrap();
+    let tri = format!(
+        "{}[formation]\ntype = \"triangle\"\nspacing_along_m = 100.0\nspacing_lateral_m = 100.0\n[formation.placement]\nx_range_m = [500.0, 100.0]\ny_m = 0.0\n",
+        &BASE[..start]
+    );
+    let e = error_of(&tri);
+    assert_eq!(
+        e.to_string(),
+        "formation.placement.x_range_m[0]: 500 is above the upper bound 100"
+    );
+    let e = error_of(&tri.replace("x_range_m = [500.0, 100.0]", "x_range_m = [0.0, \"a\"]"));
+    let CoreError::Parse { field, line, .. } = &e else {
+        panic!("{e:?}")
+    };
+    assert_eq!(field, "formation.placement.x_range_m[1]", "{e}");
+    let expected = 1 + tri.lines().position(|l| l.starts_with("x_range_m")).unwrap();
+    assert_eq!(*line, Some(expected), "{e}");
+}
+
+#[test]
+fn missing_file_is_an_io_error() {
+    let e = Scenario::from_path(scenarios_dir().join("no_such_file.toml")).unwrap_err();
+    assert!(matches!(e, CoreError::Io { .. }), "{e:?}");
+}
