@@ -1,5 +1,6 @@
 //! Tests of the `reform` binary, one module per subcommand; each runs the built binary.
 
+mod check;
 mod dubins;
 mod plan;
 

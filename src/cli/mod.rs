@@ -1,5 +1,6 @@
 //! The subcommands of `reform`, one module each.
 
+pub mod check;
 pub mod dubins;
 pub mod plan;
 
@@ -22,6 +23,8 @@ pub enum Command {
     Dubins(dubins::DubinsArgs),
     /// Plan a reconfiguration (the paper's triangle-to-circle case without a scenario file).
     Plan(plan::PlanArgs),
+    /// Validate a scenario file and print what it holds.
+    Check(check::CheckArgs),
 }
 
 /// Runs the parsed command line.
@@ -30,5 +33,6 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Dubins(a)) => dubins::run(a),
         Some(Command::Plan(a)) => plan::run(a),
         None => plan::run_default(),
+        Some(Command::Check(a)) => check::run(a),
     }
 }
