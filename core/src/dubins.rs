@@ -1,10 +1,23 @@
 //! Dubins shortest paths: curves of bounded curvature between two poses (Dubins 1957), with
 //! all six words (LSL, RSR, LSR, RSL, RLR, LRL) or a restricted set such as the paper's four
-//! CSC words. MODEL.md (10)-(12).
+//! CSC words (Chen et al. 2018). MODEL.md (10)-(12).
 //!
-//! The computation works in coordinates normalised by the radius, with the start at the origin
-//! and the goal on the +x axis (Shkel and Lumelsky 2001): `d = D / rho`,
-//! `alpha = psi_start - theta`, `beta = psi_goal - theta`, `theta` the bearing to the goal.
+//! The closed forms are those of Shkel and Lumelsky (2001), rewritten on the vectors that join
+//! the turning-circle centres (MODEL.md (10)) in units of the radius: no bearing to the goal is
+//! needed, so a query costs two `sin_cos`, four square roots and one `atan2` (plus one `acos`
+//! for a CCC word) per word evaluated. Instead of Shkel and Lumelsky's case table, the words
+//! are pruned with cheap lower bounds (the total turn of LSL and RSR is fixed by the heading
+//! change up to a full loop; LSR and RSL are at least their tangent; a CCC word's middle arc is
+//! at least pi): words are evaluated in increasing order of bound and evaluation stops when the
+//! next bound exceeds the best length found, so the result is identical to evaluating all six
+//! words ([`shortest_in_exhaustive`]).
+//!
+//! Robustness (where Dubins code usually breaks: a needless full loop of `2 pi rho`): segment
+//! angles within [`ANGLE_SNAP_RAD`] of `2 pi` are taken as 0; a squared tangent a rounding
+//! below zero is a zero tangent ([`P2_SNAP`]); CCC `acos` arguments a rounding beyond -1 are
+//! clamped ([`ACOS_SNAP`]); and when the start and goal circles of LSL or RSR coincide
+//! ([`COINCIDENT_CIRCLES`]) the path is the single arc of the heading change, whatever
+//! direction rounding gives the (vanishing) tangent.
 
 use crate::angle::normalize;
 use crate::error::CoreError;
@@ -12,7 +25,7 @@ use crate::path::{Path, Segment};
 use crate::pose::Pose;
 use crate::steering::Steering;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 use std::fmt;
 
 /// A normalised segment angle within this of `2 pi` is taken as `0`: such values arise from
@@ -21,15 +34,36 @@ use std::fmt;
 /// rounding of `atan2`/`rem_euclid` (about 1e-15) and far below any angle a real turn needs.
 pub const ANGLE_SNAP_RAD: f64 = 1e-9;
 
-/// A squared tangent length `p^2` in `[-P2_SNAP, 0)` (normalised units) is taken as `0`: the
-/// tangent exists and has zero length (the two circles touch), and a strict `p^2 >= 0` test would
-/// reject it because of rounding. 1e-10 is well above the rounding of the terms (each O(d^2))
-/// for normalised distances up to about 1e3.
+/// A squared LSR/RSL tangent length `p^2 = |v|^2 - 4` in `[-P2_SNAP, 0)` (normalised units) is
+/// taken as `0`: the circles touch, the tangent exists with zero length, and a strict
+/// `p^2 >= 0` test would reject it because of rounding. The rounding of `|v|^2 - 4` near
+/// touching is a few ulps of 4 (about 1e-15); a true `p^2` of `-1e-10` means the circles
+/// overlap by 2.5e-11 radii, so accepting it moves the end by that much, far inside the 1e-9
+/// accuracy the tests demand.
 pub const P2_SNAP: f64 = 1e-10;
 
-/// The argument of `acos` for CCC words may exceed 1 by rounding when the circles touch; within
-/// this margin it is clamped to 1 instead of rejecting the word.
+/// The CCC `acos` argument `c = 1 - |v|^2 / 8` falls below -1 by rounding when the circle
+/// centres are 4 radii apart (`|v|^2 = 16`, rounding a few ulps of 16, about 1e-14); within
+/// this margin it is clamped to -1 instead of rejecting the word. A true `c = -1 - 1e-10` means
+/// centres `4 + 1e-10` radii apart, so clamping moves the end by about 1e-10 radii.
 pub const ACOS_SNAP: f64 = 1e-10;
+
+/// LSL (RSR) tangents shorter than this (normalised units, i.e. `1e-10 rho`) mean that the start
+/// and goal circles coincide: the path is the single arc of the heading change. Without this,
+/// the direction of the vanishing tangent is rounding noise and adds a full loop about half of
+/// the time (goal on the start's turning circle with the tangent heading, goal equal to the
+/// start). The rounding of the centre vector is a few ulps of the normalised distance, below
+/// 1e-10 for distances up to about 1e5 radii (coordinates of 1e6 m with radii of 10 m); taking
+/// the arc instead moves the end by at most twice the tangent, 2e-10 rho, inside the 1e-9
+/// accuracy the tests demand.
+pub const COINCIDENT_CIRCLES: f64 = 1e-10;
+
+/// Relative slack of the lower bounds used for pruning. A bound and the length it bounds are
+/// computed along different rounding paths, and snapping ([`ANGLE_SNAP_RAD`], twice per word)
+/// can make a length fall below its bound by up to 2e-9; a word is skipped only when its bound
+/// exceeds the best length by more than `1e-8 (1 + bound)`, so no word that could win (or tie)
+/// is ever skipped, while words longer by more than that are never computed.
+pub const LOWER_BOUND_SLACK: f64 = 1e-8;
 
 /// One of the six Dubins words; L = left (counter-clockwise), R = right, S = straight.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -284,6 +318,7 @@ impl Path for DubinsPath {
 }
 
 /// Normalises an angle to `[0, 2 pi)` and snaps values within [`ANGLE_SNAP_RAD`] of `2 pi` to 0.
+#[inline]
 fn mod2pi_snap(a: f64) -> f64 {
     let r = normalize(a);
     if TAU - r < ANGLE_SNAP_RAD {
@@ -293,51 +328,8 @@ fn mod2pi_snap(a: f64) -> f64 {
     }
 }
 
-/// Normalised segment angles `(t, p, q)` of `word` in the canonical frame, or `None` when the
-/// word does not exist for this geometry.
-fn word_angles(word: DubinsWord, d: f64, a: f64, b: f64) -> Option<[f64; 3]> {
-    let (sa, ca, sb, cb) = (a.sin(), a.cos(), b.sin(), b.cos());
-    let cab = (a - b).cos();
-    match word {
-        DubinsWord::Lsl => {
-            let p2 = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sa - sb);
-            let p = snap_sqrt(p2)?;
-            let tmp = (cb - ca).atan2(d + sa - sb);
-            Some([mod2pi_snap(tmp - a), p, mod2pi_snap(b - tmp)])
-        }
-        DubinsWord::Rsr => {
-            let p2 = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sb - sa);
-            let p = snap_sqrt(p2)?;
-            let tmp = (ca - cb).atan2(d - sa + sb);
-            Some([mod2pi_snap(a - tmp), p, mod2pi_snap(tmp - b)])
-        }
-        DubinsWord::Lsr => {
-            let p2 = -2.0 + d * d + 2.0 * cab + 2.0 * d * (sa + sb);
-            let p = snap_sqrt(p2)?;
-            let tmp = (-ca - cb).atan2(d + sa + sb) - (-2.0f64).atan2(p);
-            Some([mod2pi_snap(tmp - a), p, mod2pi_snap(tmp - b)])
-        }
-        DubinsWord::Rsl => {
-            let p2 = -2.0 + d * d + 2.0 * cab - 2.0 * d * (sa + sb);
-            let p = snap_sqrt(p2)?;
-            let tmp = (ca + cb).atan2(d - sa - sb) - 2.0f64.atan2(p);
-            Some([mod2pi_snap(a - tmp), p, mod2pi_snap(b - tmp)])
-        }
-        DubinsWord::Rlr => {
-            let c = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sa - sb)) / 8.0;
-            let p = mod2pi_snap(TAU - snap_acos(c)?);
-            let t = mod2pi_snap(a - (ca - cb).atan2(d - sa + sb) + p / 2.0);
-            Some([t, p, mod2pi_snap(a - b - t + p)])
-        }
-        DubinsWord::Lrl => {
-            let c = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sb - sa)) / 8.0;
-            let p = mod2pi_snap(TAU - snap_acos(c)?);
-            let t = mod2pi_snap(-a - (ca - cb).atan2(d + sa - sb) + p / 2.0);
-            Some([t, p, mod2pi_snap(b - a - t + p)])
-        }
-    }
-}
-
+/// `sqrt(p2)`, with `p2` in `[-P2_SNAP, 0)` taken as `0` and `None` below that.
+#[inline]
 fn snap_sqrt(p2: f64) -> Option<f64> {
     if p2 >= 0.0 {
         Some(p2.sqrt())
@@ -348,6 +340,8 @@ fn snap_sqrt(p2: f64) -> Option<f64> {
     }
 }
 
+/// `acos(c)`, with `c` within [`ACOS_SNAP`] outside `[-1, 1]` clamped and `None` beyond.
+#[inline]
 fn snap_acos(c: f64) -> Option<f64> {
     if c.abs() <= 1.0 {
         Some(c.acos())
@@ -358,50 +352,258 @@ fn snap_acos(c: f64) -> Option<f64> {
     }
 }
 
-/// Checks the inputs of a query.
-fn check_query(from: &Pose, to: &Pose, radius_m: f64) -> Result<(), CoreError> {
-    from.validated("from")?;
-    to.validated("to")?;
-    CoreError::check_positive("radius", radius_m)?;
-    Ok(())
+/// Index of a word in [`DubinsWord::ALL`] (the tie-break order: among equally long words the
+/// first in that order wins, in the pruned and in the exhaustive evaluation alike).
+#[inline]
+fn index_of(word: DubinsWord) -> usize {
+    word as usize
 }
 
-/// The shortest Dubins path from `from` to `to` with turning radius `radius_m`, over all six
-/// words.
+/// One query in units of the radius, with everything the six words share computed once.
 ///
-/// # Errors
-/// [`CoreError::NotFinite`] for a non-finite pose or radius, [`CoreError::InvalidParameter`]
-/// for a radius `<= 0`.
-pub fn shortest(from: Pose, to: Pose, radius_m: f64) -> Result<DubinsPath, CoreError> {
-    shortest_in(from, to, radius_m, WordSet::ALL)
+/// Works in the world frame translated to the start and scaled by `1 / rho`, so it needs no
+/// bearing to the goal (no `atan2` for it) and stays exact when the goal equals the start.
+/// The four vectors join turning-circle centres, MODEL.md (10): from the start's left (right)
+/// circle to the goal's left (right) circle. A word's first angle is the heading of its
+/// tangent (or of its centre line) relative to the start heading, read off by rotating the
+/// vector by `-psi_start` instead of subtracting angles.
+#[derive(Debug, Clone, Copy)]
+struct Query {
+    /// `cos` and `sin` of the start heading.
+    cos0: f64,
+    sin0: f64,
+    /// Heading change `psi_goal - psi_start` in `[0, 2 pi)`, snapped as [`mod2pi_snap`].
+    delta: f64,
+    /// Start-left to goal-left centre (LSL, LRL).
+    v_ll: [f64; 2],
+    /// Start-right to goal-right centre (RSR, RLR).
+    v_rr: [f64; 2],
+    /// Start-left to goal-right centre (LSR).
+    v_lr: [f64; 2],
+    /// Start-right to goal-left centre (RSL).
+    v_rl: [f64; 2],
+    /// Tangent lengths of LSL, RSR, LSR, RSL (`None`: the word does not exist).
+    p_csc: [Option<f64>; 4],
+    /// `cos` of the middle arc's supplement for RLR and LRL (`1 - |v|^2 / 8`).
+    c_ccc: [f64; 2],
 }
 
-/// The shortest Dubins path among the words of `words`.
-///
-/// # Errors
-/// As [`shortest`], plus [`CoreError::InvalidParameter`] for an empty word set and
-/// [`CoreError::Infeasible`] when no word of the set joins the poses (possible only for sets
-/// without all four CSC words).
-pub fn shortest_in(from: Pose, to: Pose, radius_m: f64, words: WordSet) -> Result<DubinsPath, CoreError> {
-    check_query(&from, &to, radius_m)?;
-    if words.is_empty() {
-        return Err(CoreError::invalid("words", "[]", "the word set is empty"));
+impl Query {
+    /// Prepares a query; `None` when the distance in radii overflows.
+    #[inline]
+    fn new(from: &Pose, to: &Pose, radius_m: f64) -> Option<Query> {
+        let gx = (to.x - from.x) / radius_m;
+        let gy = (to.y - from.y) / radius_m;
+        if !(gx.is_finite() && gy.is_finite()) {
+            return None;
+        }
+        let (s0, c0) = from.heading.sin_cos();
+        let (s1, c1) = to.heading.sin_cos();
+        let v_ll = [gx - s1 + s0, gy + c1 - c0];
+        let v_rr = [gx + s1 - s0, gy - c1 + c0];
+        let v_lr = [gx + s1 + s0, gy - c1 - c0];
+        let v_rl = [gx - s1 - s0, gy + c1 + c0];
+        let n2 = |v: [f64; 2]| v[0] * v[0] + v[1] * v[1];
+        let (n_ll, n_rr) = (n2(v_ll), n2(v_rr));
+        Some(Query {
+            cos0: c0,
+            sin0: s0,
+            delta: mod2pi_snap(to.heading - from.heading),
+            v_ll,
+            v_rr,
+            v_lr,
+            v_rl,
+            p_csc: [
+                Some(n_ll.sqrt()),
+                Some(n_rr.sqrt()),
+                snap_sqrt(n2(v_lr) - 4.0),
+                snap_sqrt(n2(v_rl) - 4.0),
+            ],
+            c_ccc: [1.0 - n_rr / 8.0, 1.0 - n_ll / 8.0],
+        })
     }
-    let dx = to.x - from.x;
-    let dy = to.y - from.y;
-    let d = dx.hypot(dy) / radius_m;
-    let theta = if d > 0.0 { dy.atan2(dx) } else { 0.0 };
-    let a = normalize(from.heading - theta);
-    let b = normalize(to.heading - theta);
-    let mut best: Option<(DubinsWord, [f64; 3], f64)> = None;
-    for w in words.words() {
-        if let Some(seg) = word_angles(w, d, a, b) {
+
+    /// `v` rotated by `-psi_start`: the vector in the start's body frame.
+    #[inline]
+    fn body(&self, v: [f64; 2]) -> [f64; 2] {
+        [
+            v[0] * self.cos0 + v[1] * self.sin0,
+            v[1] * self.cos0 - v[0] * self.sin0,
+        ]
+    }
+
+    /// A cheap lower bound on the normalised length of `word` (no `atan2`, no `acos`), or
+    /// `None` when the word does not exist. LSL turns by `delta` in total (or `delta + 2 pi`),
+    /// RSR by `2 pi - delta` (or that plus `2 pi`), LSR and RSL at least their tangent, and a
+    /// CCC word's middle arc is `2 pi - acos(c) >= pi`.
+    #[inline]
+    fn lower_bound(&self, word: DubinsWord) -> Option<f64> {
+        match word {
+            DubinsWord::Lsl => self.p_csc[0].map(|p| p + self.delta),
+            DubinsWord::Rsr => self.p_csc[1].map(|p| p + mod2pi_snap(-self.delta)),
+            DubinsWord::Lsr => self.p_csc[2],
+            DubinsWord::Rsl => self.p_csc[3],
+            DubinsWord::Rlr => (self.c_ccc[0] >= -1.0 - ACOS_SNAP).then_some(PI),
+            DubinsWord::Lrl => (self.c_ccc[1] >= -1.0 - ACOS_SNAP).then_some(PI),
+        }
+    }
+
+    /// Normalised segment angles `(t, p, q)` of `word`, or `None` when it does not exist.
+    /// These are the closed forms of Shkel and Lumelsky (2001), rewritten on the centre
+    /// vectors (MODEL.md (11)-(12)).
+    #[inline]
+    fn angles(&self, word: DubinsWord) -> Option<[f64; 3]> {
+        let delta = self.delta;
+        match word {
+            DubinsWord::Lsl => {
+                let p = self.p_csc[0]?;
+                if p < COINCIDENT_CIRCLES {
+                    return Some([delta, p, 0.0]);
+                }
+                let [x, y] = self.body(self.v_ll);
+                let t = mod2pi_snap(y.atan2(x));
+                Some([t, p, mod2pi_snap(delta - t)])
+            }
+            DubinsWord::Rsr => {
+                let p = self.p_csc[1]?;
+                if p < COINCIDENT_CIRCLES {
+                    return Some([mod2pi_snap(-delta), p, 0.0]);
+                }
+                let [x, y] = self.body(self.v_rr);
+                let t = mod2pi_snap(-y.atan2(x));
+                Some([t, p, mod2pi_snap(-delta - t)])
+            }
+            DubinsWord::Lsr => {
+                let p = self.p_csc[2]?;
+                // The tangent leaves the centre line turned left by atan2(2, p): multiply by
+                // (p + 2i).
+                let [x, y] = self.body(self.v_lr);
+                let t = mod2pi_snap((y * p + 2.0 * x).atan2(x * p - 2.0 * y));
+                Some([t, p, mod2pi_snap(t - delta)])
+            }
+            DubinsWord::Rsl => {
+                let p = self.p_csc[3]?;
+                // Mirror of LSR: multiply by (p - 2i).
+                let [x, y] = self.body(self.v_rl);
+                let t = mod2pi_snap(-(y * p - 2.0 * x).atan2(x * p + 2.0 * y));
+                Some([t, p, mod2pi_snap(delta + t)])
+            }
+            DubinsWord::Rlr => {
+                let m = TAU - snap_acos(self.c_ccc[0])?;
+                let [x, y] = self.body(self.v_rr);
+                let t = mod2pi_snap(-y.atan2(x) + m / 2.0);
+                Some([t, m, mod2pi_snap(m - delta - t)])
+            }
+            DubinsWord::Lrl => {
+                let m = TAU - snap_acos(self.c_ccc[1])?;
+                let [x, y] = self.body(self.v_ll);
+                let t = mod2pi_snap(y.atan2(x) + m / 2.0);
+                Some([t, m, mod2pi_snap(delta - t + m)])
+            }
+        }
+    }
+}
+
+/// The best word so far: word, normalised angles, normalised cost.
+type Best = Option<(DubinsWord, [f64; 3], f64)>;
+
+/// Whether `(cost, word)` beats `best`: shorter, or as long and earlier in
+/// [`DubinsWord::ALL`]. A total order, so the result does not depend on evaluation order.
+#[inline]
+fn beats(cost: f64, word: DubinsWord, best: &Best) -> bool {
+    match best {
+        None => true,
+        Some((w, _, c)) => cost < *c || (cost == *c && index_of(word) < index_of(*w)),
+    }
+}
+
+/// Chooses the shortest word of `words`, evaluating words in increasing order of their cheap
+/// lower bound and stopping as soon as the next bound exceeds the best length found: words
+/// that cannot win are never computed. Returns exactly what [`select_exhaustive`] returns.
+#[inline]
+fn select_pruned(q: &Query, words: WordSet) -> Best {
+    let mut bounds = [f64::INFINITY; 6];
+    for w in DubinsWord::ALL {
+        if words.contains(w) {
+            if let Some(lb) = q.lower_bound(w) {
+                bounds[index_of(w)] = lb;
+            }
+        }
+    }
+    let mut best: Best = None;
+    loop {
+        let mut k = 0;
+        for i in 1..6 {
+            if bounds[i] < bounds[k] {
+                k = i;
+            }
+        }
+        let lb = bounds[k];
+        if lb == f64::INFINITY {
+            break;
+        }
+        if let Some((_, _, c)) = best {
+            if lb - LOWER_BOUND_SLACK * (1.0 + lb) > c {
+                break;
+            }
+        }
+        bounds[k] = f64::INFINITY;
+        let w = DubinsWord::ALL[k];
+        if let Some(seg) = q.angles(w) {
             let cost = seg[0] + seg[1] + seg[2];
-            if best.is_none_or(|(_, _, c)| cost < c) {
+            if beats(cost, w, &best) {
                 best = Some((w, seg, cost));
             }
         }
     }
+    best
+}
+
+/// Chooses the shortest word of `words` by computing every one of them.
+fn select_exhaustive(q: &Query, words: WordSet) -> Best {
+    let mut best: Best = None;
+    for w in words.words() {
+        if let Some(seg) = q.angles(w) {
+            let cost = seg[0] + seg[1] + seg[2];
+            if beats(cost, w, &best) {
+                best = Some((w, seg, cost));
+            }
+        }
+    }
+    best
+}
+
+/// Checks the inputs of a query and prepares it. The common case (all finite, radius > 0) is
+/// decided without building any error text.
+fn prepare(from: &Pose, to: &Pose, radius_m: f64, words: WordSet) -> Result<Query, CoreError> {
+    let all_finite = from.x.is_finite()
+        && from.y.is_finite()
+        && from.heading.is_finite()
+        && to.x.is_finite()
+        && to.y.is_finite()
+        && to.heading.is_finite();
+    if !(all_finite && radius_m.is_finite() && radius_m > 0.0) {
+        from.validated("from")?;
+        to.validated("to")?;
+        CoreError::check_positive("radius", radius_m)?;
+    }
+    if words.is_empty() {
+        return Err(CoreError::invalid("words", "[]", "the word set is empty"));
+    }
+    Query::new(from, to, radius_m).ok_or_else(|| {
+        CoreError::invalid(
+            "radius",
+            radius_m,
+            format!(
+                "is too small for the distance {} m: the distance in radii overflows",
+                from.distance_to(to)
+            ),
+        )
+    })
+}
+
+/// Turns a selection into a path, or the error of an empty choice.
+fn build(from: Pose, to: Pose, radius_m: f64, words: WordSet, best: Best) -> Result<DubinsPath, CoreError> {
     let (word, seg, _) = best.ok_or_else(|| {
         CoreError::Infeasible(format!(
             "no word of the set {:?} joins {from:?} to {to:?}",
@@ -416,6 +618,65 @@ pub fn shortest_in(from: Pose, to: Pose, radius_m: f64, words: WordSet) -> Resul
     })
 }
 
+/// The shortest Dubins path from `from` to `to` with turning radius `radius_m`, over all six
+/// words.
+///
+/// # Errors
+/// [`CoreError::NotFinite`] for a non-finite pose or radius, [`CoreError::InvalidParameter`]
+/// for a radius `<= 0` or so small that the distance in radii overflows.
+pub fn shortest(from: Pose, to: Pose, radius_m: f64) -> Result<DubinsPath, CoreError> {
+    shortest_in(from, to, radius_m, WordSet::ALL)
+}
+
+/// The shortest Dubins path among the words of `words`. Words that cannot win (their cheap
+/// lower bound exceeds a length already found) are not computed; the result is identical to
+/// [`shortest_in_exhaustive`].
+///
+/// # Errors
+/// As [`shortest`], plus [`CoreError::InvalidParameter`] for an empty word set and
+/// [`CoreError::Infeasible`] when no word of the set joins the poses (possible only for sets
+/// without all four CSC words).
+pub fn shortest_in(from: Pose, to: Pose, radius_m: f64, words: WordSet) -> Result<DubinsPath, CoreError> {
+    let q = prepare(&from, &to, radius_m, words)?;
+    build(from, to, radius_m, words, select_pruned(&q, words))
+}
+
+/// As [`shortest_in`], but computing every word of the set (no pruning): the reference that
+/// the tests compare the pruned evaluation with.
+///
+/// # Errors
+/// As [`shortest_in`].
+pub fn shortest_in_exhaustive(
+    from: Pose,
+    to: Pose,
+    radius_m: f64,
+    words: WordSet,
+) -> Result<DubinsPath, CoreError> {
+    let q = prepare(&from, &to, radius_m, words)?;
+    build(from, to, radius_m, words, select_exhaustive(&q, words))
+}
+
+/// Length in metres of [`shortest_in`]'s path, without building the path (the planner's fast
+/// path). Equal, bit for bit, to `shortest_in(..)?.length()`.
+///
+/// # Errors
+/// As [`shortest_in`].
+pub fn shortest_length_in(from: Pose, to: Pose, radius_m: f64, words: WordSet) -> Result<f64, CoreError> {
+    let q = prepare(&from, &to, radius_m, words)?;
+    match select_pruned(&q, words) {
+        Some((_, seg, _)) => Ok(seg[0] * radius_m + seg[1] * radius_m + seg[2] * radius_m),
+        None => build(from, to, radius_m, words, None).map(|p| p.length()),
+    }
+}
+
+/// Length in metres of [`shortest`]'s path, without building the path.
+///
+/// # Errors
+/// As [`shortest`].
+pub fn shortest_length(from: Pose, to: Pose, radius_m: f64) -> Result<f64, CoreError> {
+    shortest_length_in(from, to, radius_m, WordSet::ALL)
+}
+
 /// The path of one given word, or `None` when that word does not join the poses.
 ///
 /// # Errors
@@ -426,11 +687,14 @@ pub fn path_of_word(
     radius_m: f64,
     word: DubinsWord,
 ) -> Result<Option<DubinsPath>, CoreError> {
-    match shortest_in(from, to, radius_m, WordSet::from_words(&[word])) {
-        Ok(p) => Ok(Some(p)),
-        Err(CoreError::Infeasible(_)) => Ok(None),
-        Err(e) => Err(e),
-    }
+    let words = WordSet::from_words(&[word]);
+    let q = prepare(&from, &to, radius_m, words)?;
+    Ok(q.angles(word).map(|seg| DubinsPath {
+        start: from,
+        radius_m,
+        word,
+        segment_lengths_m: [seg[0] * radius_m, seg[1] * radius_m, seg[2] * radius_m],
+    }))
 }
 
 /// The Dubins steering family with a chosen word set.
@@ -445,6 +709,10 @@ impl Steering for Dubins {
 
     fn steer(&self, from: Pose, to: Pose, radius_m: f64) -> Result<DubinsPath, CoreError> {
         shortest_in(from, to, radius_m, self.words)
+    }
+
+    fn shortest_length(&self, from: Pose, to: Pose, radius_m: f64) -> Result<f64, CoreError> {
+        shortest_length_in(from, to, radius_m, self.words)
     }
 }
 
