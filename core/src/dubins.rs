@@ -432,17 +432,26 @@ impl Query {
         ]
     }
 
+    /// The least total turn of an LSR or RSL word: its arcs `t` and `q = t - delta` (LSR) or
+    /// `q = t + delta` (RSL), both wrapped to `[0, 2 pi)`, add up to at least
+    /// `min(delta, 2 pi - delta)` whatever `t` is.
+    #[inline]
+    fn min_turn(&self) -> f64 {
+        self.delta.min(TAU - self.delta)
+    }
+
     /// A cheap lower bound on the normalised length of `word` (no `atan2`, no `acos`), or
     /// `None` when the word does not exist. LSL turns by `delta` in total (or `delta + 2 pi`),
-    /// RSR by `2 pi - delta` (or that plus `2 pi`), LSR and RSL at least their tangent, and a
-    /// CCC word's middle arc is `2 pi - acos(c) >= pi`.
+    /// RSR by `2 pi - delta` (or that plus `2 pi`), LSR and RSL by at least
+    /// [`Query::min_turn`] besides their tangent, and a CCC word's middle arc is
+    /// `2 pi - acos(c) >= pi`.
     #[inline]
     fn lower_bound(&self, word: DubinsWord) -> Option<f64> {
         match word {
             DubinsWord::Lsl => self.p_csc[0].map(|p| p + self.delta),
             DubinsWord::Rsr => self.p_csc[1].map(|p| p + mod2pi_snap(-self.delta)),
-            DubinsWord::Lsr => self.p_csc[2],
-            DubinsWord::Rsl => self.p_csc[3],
+            DubinsWord::Lsr => self.p_csc[2].map(|p| p + self.min_turn()),
+            DubinsWord::Rsl => self.p_csc[3].map(|p| p + self.min_turn()),
             DubinsWord::Rlr => (self.c_ccc[0] >= -1.0 - ACOS_SNAP).then_some(PI),
             DubinsWord::Lrl => (self.c_ccc[1] >= -1.0 - ACOS_SNAP).then_some(PI),
         }
