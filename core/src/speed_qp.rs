@@ -38,6 +38,7 @@ use crate::error::CoreError;
 use crate::path::Path;
 use crate::speed_envelope::{
     exact_envelope, node_times_s, travel_time_s, ArrivalWindow, Envelope, SpeedGrid, SpeedLimits,
+    ENVELOPE_TOLERANCE_B,
 };
 use crate::speed_profile::SpeedProfile;
 use clarabel::algebra::CscMatrix;
@@ -154,6 +155,10 @@ impl SpeedQp {
             verbose: false,
             presolve_enable: false,
             input_sparse_dropzeros: false,
+            // Refinement of each KKT solve halves the speed and buys accuracy that is not
+            // needed: every solution is clipped into the envelope and its time measured with
+            // (E6), and the loop re-solves until the time is within tolerance.
+            iterative_refinement_enable: false,
             ..DefaultSettings::default()
         };
         let solver = DefaultSolver::new(&p, &q, &a, &rhs, &cones, settings)
@@ -232,8 +237,7 @@ impl SpeedQp {
         if arrival_s >= w.latest_s - ARRIVAL_TOLERANCE_S {
             return Ok(self.slowest());
         }
-        let env = &self.envelope;
-        let mut b = blend_on_time(&self.grid.s_m, &env.lower_b, &env.upper_b, arrival_s);
+        let mut b = self.start_point(arrival_s);
         for solve in 0..MAX_QP_SOLVES {
             self.last_solves = solve + 1;
             match self.solve_linearised(&b, arrival_s) {
@@ -255,6 +259,30 @@ impl SpeedQp {
         let other = if t > arrival_s { &env.upper_b } else { &env.lower_b };
         let b = blend_on_time(&self.grid.s_m, &b, other, arrival_s);
         Ok(self.profile_of(&b))
+    }
+
+    /// A feasible profile on time to linearise (Q5) at first: the constant-acceleration profile
+    /// (`b` linear from `b_start` to `b_end`, the minimiser of (Q1) under (Q2)) clipped into the
+    /// envelope (clipping is a lattice operation, so (Q2)-(Q4) hold), then blended with `U` or
+    /// `L` until it arrives at `arrival_s`.
+    fn start_point(&self, arrival_s: f64) -> Vec<f64> {
+        let s = &self.grid.s_m;
+        let length = s[s.len() - 1];
+        let env = &self.envelope;
+        let linear: Vec<f64> = s
+            .iter()
+            .enumerate()
+            .map(|(k, x)| {
+                let b = self.b_start + (self.b_end - self.b_start) * x / length;
+                b.clamp(env.lower_b[k], env.upper_b[k])
+            })
+            .collect();
+        let other = if travel_time_s(s, &linear) > arrival_s {
+            &env.upper_b
+        } else {
+            &env.lower_b
+        };
+        blend_on_time(s, &linear, other, arrival_s)
     }
 
     /// One QP solve with (Q5) linearised at `b_lin`; the solution clipped into the envelope.
@@ -351,14 +379,20 @@ fn time_gradient(s: &[f64], b: &[f64]) -> Vec<f64> {
     g
 }
 
-/// Upper triangle of `P` with `J(b) = b^T P b / 2` the smoothness (Q1).
+/// Upper triangle of `P` with `J(b) = b^T P b / 2` the smoothness (Q1), times `h^3` with
+/// `h = l / N` the mean interval. A positive factor does not move the minimiser; this one makes
+/// the entries of `P` (of order `1 / (2 ds^3)`) of order one like those of `A`, which takes the
+/// interior-point method from 14 to 11 iterations on the benchmark problem.
 fn smoothness_matrix(s: &[f64]) -> CscMatrix<f64> {
     let n = s.len();
+    let h = s[n - 1] / (n - 1) as f64;
+    let h3 = h * h * h;
     let (mut rows, mut cols, mut vals) = (Vec::new(), Vec::new(), Vec::new());
     for k in 0..n.saturating_sub(2) {
         let (ds0, ds1) = (s[k + 1] - s[k], s[k + 2] - s[k + 1]);
-        let weight = 2.0 / (0.5 * (ds0 + ds1)); // factor 2: J = b^T P b / 2
-                                                // a_{k+1} - a_k = d . (b_k, b_{k+1}, b_{k+2})
+        // Factor 2: J = b^T P b / 2; factor h^3: see the doc comment.
+        let weight = h3 * 2.0 / (0.5 * (ds0 + ds1));
+        // a_{k+1} - a_k = d . (b_k, b_{k+1}, b_{k+2})
         let d = [
             1.0 / (2.0 * ds0),
             -1.0 / (2.0 * ds1) - 1.0 / (2.0 * ds0),
@@ -376,9 +410,14 @@ fn smoothness_matrix(s: &[f64]) -> CscMatrix<f64> {
 }
 
 /// `A` and `b` of `A x + s = b`, `s` in (zero cone of [`ZERO_ROWS`]) x (nonnegative cone):
-/// rows (Q2), (Q5') (placeholder values, set before each solve), then (Q3) at the inner nodes
-/// (the end nodes are fixed by (Q2); bounding them too would leave the inequalities without a
-/// strict interior) and (Q4).
+/// rows (Q2), (Q5') (placeholder values, set before each solve), then (Q3) and (Q4).
+///
+/// (Q3) is written only at the inner nodes where the envelope touches the raw cap
+/// (`U_k = cap_k`) or floor (`L_k = v_min^2`). Elsewhere it is implied: `U_k` is a min-plus
+/// convolution `min_j (cap_j + 2 a_max |s_k - s_j|)` (and the end cones), whose minimiser `j`
+/// has `U_j = cap_j`, so `b_k <= U_k` follows from the row at `j` and the rows (Q4) between;
+/// likewise for `L`. The end nodes are fixed by (Q2); bounding them too would leave the
+/// inequalities without a strict interior. Fewer rows make the KKT system smaller.
 fn constraint_matrix(
     grid: &SpeedGrid,
     env: &Envelope,
@@ -402,10 +441,14 @@ fn constraint_matrix(
         put(TIME_ROW, j, -1.0 / n as f64);
     }
     for j in 1..n - 1 {
-        put(rhs.len(), j, 1.0);
-        rhs.push(env.upper_b[j]);
-        put(rhs.len(), j, -1.0);
-        rhs.push(-env.lower_b[j]);
+        if env.upper_b[j] >= grid.node_cap(j) - ENVELOPE_TOLERANCE_B {
+            put(rhs.len(), j, 1.0);
+            rhs.push(env.upper_b[j]);
+        }
+        if env.lower_b[j] <= grid.floor_b + ENVELOPE_TOLERANCE_B {
+            put(rhs.len(), j, -1.0);
+            rhs.push(-env.lower_b[j]);
+        }
     }
     for k in 0..n - 1 {
         let step = grid.slope_b * (s[k + 1] - s[k]);
