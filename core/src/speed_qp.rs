@@ -67,6 +67,13 @@ pub const MIN_INTERVALS: usize = 2;
 /// kinks).
 pub const DEFAULT_INTERVALS: usize = 199;
 
+/// The coarse problem of a [`SpeedQp`] has this many times fewer intervals.
+pub const COARSE_FACTOR: usize = 8;
+
+/// No coarse problem below this many coarse intervals: on such small grids the fine solve is
+/// cheap already and a coarse one would not resolve the profile.
+const MIN_COARSE_INTERVALS: usize = 12;
+
 /// Rows of the QP before the inequalities: `b_0`, `b_N`, time row (Q5').
 const ZERO_ROWS: usize = 3;
 /// Row index of (Q5') in `A`.
@@ -91,6 +98,9 @@ pub struct SpeedQp {
     last_solves: usize,
     /// Whether the last call needed the blend correction after the QP solves.
     last_corrected: bool,
+    /// The same problem on a grid [`COARSE_FACTOR`] times coarser, whose solution is the first
+    /// linearisation point (so that one fine solve is usually enough).
+    coarse: Option<Box<SpeedQp>>,
 }
 
 impl std::fmt::Debug for SpeedQp {
@@ -128,7 +138,23 @@ impl SpeedQp {
         // The kink grid (segment boundaries and envelope kinks), each interval then split.
         let (kink_grid, _) = exact_envelope(path, limits, v_start_mps, v_end_mps)?;
         let (b_start, b_end) = (v_start_mps * v_start_mps, v_end_mps * v_end_mps);
-        let grid = kink_grid.refined(intervals, &[]);
+        let coarse_intervals = intervals / COARSE_FACTOR;
+        let coarse = if coarse_intervals >= MIN_COARSE_INTERVALS {
+            let grid = kink_grid.refined(coarse_intervals, &[]);
+            Some(Box::new(Self::on_grid(grid, b_start, b_end, None)?))
+        } else {
+            None
+        };
+        Self::on_grid(kink_grid.refined(intervals, &[]), b_start, b_end, coarse)
+    }
+
+    /// The problem on `grid`, with an optional coarser problem for the first linearisation.
+    fn on_grid(
+        grid: SpeedGrid,
+        b_start: f64,
+        b_end: f64,
+        coarse: Option<Box<SpeedQp>>,
+    ) -> Result<Self, CoreError> {
         let envelope = Envelope::of_grid(&grid, b_start, b_end)?;
         let window = ArrivalWindow {
             earliest_s: travel_time_s(&grid.s_m, &envelope.upper_b),
@@ -175,6 +201,7 @@ impl SpeedQp {
             rhs,
             last_solves: 0,
             last_corrected: false,
+            coarse,
         })
     }
 
@@ -189,8 +216,8 @@ impl SpeedQp {
         &self.grid.s_m
     }
 
-    /// QP solves spent by the last [`SpeedQp::solve`] (0 at a window end, where the profile is
-    /// the envelope itself).
+    /// QP solves spent by the last [`SpeedQp::solve`], those of the coarse problem included
+    /// (0 at a window end, where the profile is the envelope itself).
     pub fn last_solves(&self) -> usize {
         self.last_solves
     }
@@ -238,8 +265,9 @@ impl SpeedQp {
             return Ok(self.slowest());
         }
         let mut b = self.start_point(arrival_s);
+        let coarse_solves = self.coarse.as_ref().map_or(0, |c| c.last_solves);
         for solve in 0..MAX_QP_SOLVES {
-            self.last_solves = solve + 1;
+            self.last_solves = coarse_solves + solve + 1;
             match self.solve_linearised(&b, arrival_s) {
                 Ok(next) => {
                     b = next;
@@ -261,28 +289,37 @@ impl SpeedQp {
         Ok(self.profile_of(&b))
     }
 
-    /// A feasible profile on time to linearise (Q5) at first: the constant-acceleration profile
-    /// (`b` linear from `b_start` to `b_end`, the minimiser of (Q1) under (Q2)) clipped into the
-    /// envelope (clipping is a lattice operation, so (Q2)-(Q4) hold), then blended with `U` or
-    /// `L` until it arrives at `arrival_s`.
-    fn start_point(&self, arrival_s: f64) -> Vec<f64> {
+    /// A feasible profile on time to linearise (Q5) at first: the solution of the coarse
+    /// problem interpolated onto this grid (linear interpolation keeps (Q2) and (Q4)), or
+    /// without one the constant-acceleration profile (`b` linear from `b_start` to `b_end`, the
+    /// minimiser of (Q1) under (Q2)); clipped into the envelope (a lattice operation, so
+    /// (Q2)-(Q4) hold), then blended with `U` or `L` until it arrives at `arrival_s`.
+    fn start_point(&mut self, arrival_s: f64) -> Vec<f64> {
+        let coarse_b = self.coarse.as_mut().and_then(|c| {
+            let p = c.solve(arrival_s).ok()?;
+            let b: Vec<f64> = p.speed_mps.iter().map(|v| v * v).collect();
+            Some((p.s_m, b))
+        });
         let s = &self.grid.s_m;
         let length = s[s.len() - 1];
         let env = &self.envelope;
-        let linear: Vec<f64> = s
+        let guess: Vec<f64> = s
             .iter()
             .enumerate()
-            .map(|(k, x)| {
-                let b = self.b_start + (self.b_end - self.b_start) * x / length;
+            .map(|(k, &x)| {
+                let b = match &coarse_b {
+                    Some((sc, bc)) => interpolate(sc, bc, x),
+                    None => self.b_start + (self.b_end - self.b_start) * x / length,
+                };
                 b.clamp(env.lower_b[k], env.upper_b[k])
             })
             .collect();
-        let other = if travel_time_s(s, &linear) > arrival_s {
+        let other = if travel_time_s(s, &guess) > arrival_s {
             &env.upper_b
         } else {
             &env.lower_b
         };
-        blend_on_time(s, &linear, other, arrival_s)
+        blend_on_time(s, &guess, other, arrival_s)
     }
 
     /// One QP solve with (Q5) linearised at `b_lin`; the solution clipped into the envelope.
@@ -363,6 +400,19 @@ fn blend_on_time(s: &[f64], x: &[f64], y: &[f64], arrival_s: f64) -> Vec<f64> {
         }
     }
     mix(0.5 * (lo + hi))
+}
+
+/// The piecewise-linear function through `(xs, ys)` at `x` (clamped to the ends).
+fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let k = xs.partition_point(|&v| v <= x);
+    if k == 0 {
+        return ys[0];
+    }
+    if k >= xs.len() {
+        return ys[ys.len() - 1];
+    }
+    let w = (x - xs[k - 1]) / (xs[k] - xs[k - 1]);
+    ys[k - 1] + w * (ys[k] - ys[k - 1])
 }
 
 /// Gradient of the travel time (E6) with respect to the squared speeds, (Q5').
