@@ -11,8 +11,9 @@ use reform_core::speed_qp::{smooth_profile, SpeedQp, DEFAULT_INTERVALS};
 use reform_core::Pose;
 
 fn bench(c: &mut Criterion) {
-    // A Dubins path of the paper's scale (about 900 m at R = 150 m), a 30 deg bank limit that
-    // binds on its arcs at 20 m/s (cap 18.8 m/s), start at 19 m/s, join at 16 m/s.
+    // A Dubins path of the paper's scale (R = 150 m), a 15 deg bank limit that binds on its
+    // arcs (cap sqrt(150 g tan 15 deg) = 19.85 m/s < v_max 22 m/s), start at 19 m/s, join at
+    // 16 m/s.
     let path = dubins::shortest(
         Pose::new(0.0, 0.0, 0.0),
         Pose::new(300.0, 500.0, std::f64::consts::PI),
@@ -23,7 +24,7 @@ fn bench(c: &mut Criterion) {
         v_min_mps: 15.0,
         v_max_mps: 22.0,
         accel_max_mps2: 0.5,
-        bank_max_rad: Some(30f64.to_radians()),
+        bank_max_rad: Some(15f64.to_radians()),
     };
     let (v0, v1) = (19.0, 16.0);
     let w = arrival_window(&path, &limits, v0, v1).expect("a window");
@@ -37,8 +38,9 @@ fn bench(c: &mut Criterion) {
     });
     let mut qp = SpeedQp::new(&path, &limits, v0, v1, DEFAULT_INTERVALS).expect("a problem");
     eprintln!(
-        "profile grid: {} nodes, window [{:.3}, {:.3}] s, T = {:.3} s",
+        "profile grid: {} nodes, path {:.1} m, window [{:.3}, {:.3}] s, T = {:.3} s",
         qp.nodes_m().len(),
+        path.length(),
         w.earliest_s,
         w.latest_s,
         t
