@@ -1,6 +1,7 @@
 //! The subcommands of `reform`, one module each.
 
 pub mod dubins;
+pub mod plan;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -19,12 +20,15 @@ pub struct Cli {
 pub enum Command {
     /// Shortest Dubins path between two poses, or a batch of them from CSV.
     Dubins(dubins::DubinsArgs),
+    /// Plan a reconfiguration (the paper's triangle-to-circle case without a scenario file).
+    Plan(plan::PlanArgs),
 }
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Some(Command::Dubins(a)) => dubins::run(a),
-        None => dubins::run_default(),
+        Some(Command::Plan(a)) => plan::run(a),
+        None => plan::run_default(),
     }
 }
