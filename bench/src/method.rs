@@ -11,6 +11,7 @@ use reform_core::optimizer::{Budget, Objective, OptimizationResult, Optimizer, S
 use reform_core::problem::Problem;
 use reform_core::CoreError;
 use reform_optimizers::counted::CountedObjective;
+use reform_optimizers::structured::StructuredSearch;
 use std::sync::Arc;
 
 /// Builds the objective of a problem and its search space (the planner's reduced problem,
@@ -67,6 +68,41 @@ impl Method for OptimizerMethod {
             started,
             claimed.best_x,
         );
+        result.wall_time_s = started.elapsed().as_secs_f64();
+        Ok(result)
+    }
+}
+
+/// The structure-exploiting solver ([`reform_optimizers::structured`]) over the same
+/// objective, counted the same way.
+pub struct StructuredMethod {
+    /// Its settings.
+    pub search: StructuredSearch,
+    /// How a problem becomes an objective.
+    pub formulation: Arc<Formulation>,
+}
+
+impl std::fmt::Debug for StructuredMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("StructuredMethod")
+            .field("search", &self.search)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Method for StructuredMethod {
+    fn name(&self) -> String {
+        reform_optimizers::structured::NAME.into()
+    }
+
+    fn solve(&self, problem: &Problem, budget: usize, seed: u64) -> Result<OptimizationResult, BenchError> {
+        let (objective, space) = (self.formulation)(problem)?;
+        let counted = CountedObjective::new(objective.as_ref(), Some(budget));
+        let started = std::time::Instant::now();
+        let mut result = self.search.solve(problem, &counted, &space, budget, seed)?;
+        // Full evaluations are capped by the bench's counter; the inner Dubins work is charged
+        // by the solver on top (see its module documentation).
+        result.evaluations = result.evaluations.max(counted.evaluations());
         result.wall_time_s = started.elapsed().as_secs_f64();
         Ok(result)
     }

@@ -4,7 +4,7 @@
 //! merge back to the full sweep, cancellation keeps finished problems, files are written.
 
 use reform_bench::generator::{random_problem, ProblemSpec};
-use reform_bench::method::{Formulation, Method, OptimizerMethod};
+use reform_bench::method::{Formulation, Method, OptimizerMethod, StructuredMethod};
 use reform_bench::output::{merge, read_runs, write_sweep, CONVERGENCE_SVG, RUNS_CSV, SUMMARY_MD};
 use reform_bench::runner::{run_sweep, Case};
 use reform_bench::shard::Shard;
@@ -12,6 +12,7 @@ use reform_core::dubins::shortest;
 use reform_core::optimizer::{Budget, Fitness, Objective, OptimizationResult, Optimizer, SearchSpace};
 use reform_core::problem::Problem;
 use reform_core::CoreError;
+use reform_optimizers::structured::StructuredSearch;
 use reform_optimizers::{NelderMead, RandomSearch};
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -248,4 +249,81 @@ fn cancellation_keeps_the_finished_problems() {
     .unwrap();
     assert!(sweep.cancelled);
     assert_eq!(sweep.records.len(), 2 * 3);
+}
+
+fn structured(calls: Arc<AtomicUsize>) -> StructuredMethod {
+    StructuredMethod {
+        search: StructuredSearch::default(),
+        formulation: formulation(calls),
+    }
+}
+
+/// Length of vehicle i's shortest path to its slot of placement theta at radius rho.
+fn length(p: &Problem, theta: f64, i: usize, rho: f64) -> f64 {
+    let slots = p.target.slots(&[theta], p.vehicles.len()).unwrap();
+    shortest(p.vehicles[i].start, slots[i], rho).unwrap().length()
+}
+
+#[test]
+fn structured_fits_radii_so_t_is_the_shortest_length_bound() {
+    let calls = Arc::new(AtomicUsize::new(0));
+    let mut feasible = 0;
+    for case in cases(4) {
+        let p = &case.problem;
+        let r = structured(calls.clone()).solve(p, 1500, case.seed).unwrap();
+        assert!(r.evaluations <= 1500, "{}", r.evaluations);
+        if !r.best.is_feasible() {
+            continue;
+        }
+        feasible += 1;
+        let theta = r.best_x[0];
+        // T is the latest vehicle's shortest length at full speed, at the found placement.
+        let bound = (0..p.vehicles.len())
+            .map(|i| length(p, theta, i, p.vehicles[i].r_min_m) / p.vehicles[i].v_max_mps)
+            .fold(0.0, f64::max);
+        assert!(
+            (r.best.value - bound).abs() < 1e-9,
+            "{}: T {} vs bound {bound}",
+            case.name,
+            r.best.value
+        );
+        // Every fitted length lies in its window [T v_min, T v_max].
+        for (i, v) in p.vehicles.iter().enumerate() {
+            let l = length(p, theta, i, r.best_x[1 + i]);
+            assert!(l >= r.best.value * v.v_min_mps - 1e-6 && l <= r.best.value * v.v_max_mps + 1e-6);
+        }
+    }
+    assert!(feasible >= 2, "only {feasible} of 4 problems solved");
+}
+
+#[test]
+fn structured_matches_a_brute_force_minimum_over_the_placement() {
+    // One vehicle: T(theta) = min over rho of l / v_max; brute force over a fine theta grid
+    // and a rho grid is the independent truth.
+    let spec = ProblemSpec {
+        vehicles: 1,
+        ..ProblemSpec::default()
+    };
+    let calls = Arc::new(AtomicUsize::new(0));
+    for i in 0..3 {
+        let p = random_problem(&spec, 55, i).unwrap();
+        let v = &p.vehicles[0];
+        let mut brute = f64::INFINITY;
+        for a in 0..720 {
+            let theta = std::f64::consts::TAU * a as f64 / 720.0;
+            for k in 0..8 {
+                let rho = v.r_min_m * (1.0 + 3.0 * k as f64 / 7.0);
+                brute = brute.min(length(&p, theta, 0, rho) / v.v_max_mps);
+            }
+        }
+        let r = structured(calls.clone()).solve(&p, 3000, 1).unwrap();
+        assert!(r.best.is_feasible());
+        // Brute force on a 0.5 degree grid can miss the minimum by a little; the solver may
+        // not be above it by more than 0.1 %.
+        assert!(
+            r.best.value <= brute * 1.001,
+            "problem {i}: {} vs brute {brute}",
+            r.best.value
+        );
+    }
 }

@@ -15,6 +15,7 @@ pub mod nelder_mead;
 pub mod random_search;
 pub mod run;
 pub mod simulated_annealing;
+pub mod structured;
 
 pub use argmin_pso::ArgminPso;
 pub use grid_search::GridSearch;

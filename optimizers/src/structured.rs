@@ -1,0 +1,335 @@
+//! The structure-exploiting solver of the reconfiguration problem (MODEL.md (13)): an outer
+//! search over the formation's placement variables only, and for each placement an inner,
+//! per-vehicle fitting of the turning radii.
+//!
+//! For a fixed placement the slots are fixed, and with them each vehicle's path length
+//! `l_i(rho_i)`. The forming time cannot be below `T = max_i l_i(R_min_i) / v_max_i` (the
+//! latest vehicle flying its shortest path at full speed), and every other vehicle only has to
+//! fit its length into `[T v_min_i, T v_max_i]` (MODEL.md (4)) by its radius: a
+//! one-dimensional search per vehicle (a scan of `rho` then bisection). Separation (5) is the
+//! only coupling; it is checked by the full objective on the fitted candidate, and when it
+//! fails the fitting is retried with the stretched vehicles aimed at other points of their
+//! windows. The cost per placement grows linearly in `n`.
+//!
+//! The outer search is a seeded grid over the placement box (offset by a random fraction of a
+//! cell) followed by a compass search (Torczon's pattern search) from the best grid points.
+//!
+//! Evaluation accounting, so that the bench compares equal budgets: each call of the full
+//! objective counts one evaluation; each single-vehicle Dubins computation counts `1 / n`
+//! evaluation (an evaluation computes `n` of them, plus the separation test, so this charges
+//! the inner work at least its share). The run stops when the total reaches the budget.
+//!
+//! The decision vector is the planner's (free placement variables, then `rho_1..rho_n`), with
+//! vehicle `i` in slot `i` (the fixed assignment; with the optimal assignment the objective
+//! reassigns, and the fitting, done for the identity, is a heuristic).
+
+use crate::counted::{CountedObjective, EXHAUSTED};
+use crate::run::{check_space, rng_of};
+use rand::Rng;
+use reform_core::dubins::shortest_in;
+use reform_core::optimizer::{Fitness, HistoryPoint, Objective, OptimizationResult, SearchSpace};
+use reform_core::problem::Problem;
+use reform_core::{CoreError, Pose};
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+/// The name under which the bench lists this solver.
+pub const NAME: &str = "structured";
+
+/// Default number of radius samples of the inner scan: the length is smooth in `rho` except
+/// where the shortest word changes, and 16 samples over `[R_min, rho_max]` (a factor 4) find
+/// the first radius long enough without missing a word change of practical width.
+pub const DEFAULT_RHO_SAMPLES: usize = 16;
+
+/// Bisection stops when the fitted length is within this of its target, metres: a
+/// millimetre is a microsecond of arrival at formation speeds, far below the T resolution.
+pub const LENGTH_TOLERANCE_M: f64 = 1e-3;
+
+/// Most bisection steps of one fit: the radius interval shrinks by 2^40, below any metre.
+pub const MAX_BISECTIONS: usize = 40;
+
+/// Points of the window `[T v_min, T v_max]` (as fractions from `v_min` to `v_max`) at which
+/// a stretched vehicle is aimed, tried in order while separation fails: just inside the
+/// slowest speed (least stretch), then the middle, then near full speed.
+pub const WINDOW_TARGETS: [f64; 3] = [0.02, 0.5, 0.9];
+
+/// Default grid points per placement variable (the grid has `points^k` points for `k`
+/// variables, capped by a third of the budget).
+pub const DEFAULT_GRID_POINTS: usize = 24;
+
+/// The compass search stops when its step falls below this fraction of a variable's range:
+/// 1e-6 of a full turn moves a slot on a 200 m circle by about a millimetre.
+pub const STEP_TOLERANCE: f64 = 1e-6;
+
+/// Settings of the structured solver.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StructuredSearch {
+    /// Grid points per placement variable of the outer search.
+    pub grid_points: usize,
+    /// Number of best grid points the compass search starts from.
+    pub refine_starts: usize,
+    /// Radius samples of the inner scan.
+    pub rho_samples: usize,
+}
+
+impl Default for StructuredSearch {
+    fn default() -> Self {
+        StructuredSearch {
+            grid_points: DEFAULT_GRID_POINTS,
+            refine_starts: 3,
+            rho_samples: DEFAULT_RHO_SAMPLES,
+        }
+    }
+}
+
+/// The inner problem of one run: counts, problem structure, and the full objective.
+struct Inner<'a> {
+    problem: &'a Problem,
+    objective: &'a CountedObjective<'a, dyn Objective + 'a>,
+    space: &'a SearchSpace,
+    template: Vec<f64>,
+    free: Vec<usize>,
+    k: usize,
+    dubins_calls: AtomicUsize,
+    budget: usize,
+    rho_samples: usize,
+    /// Improvements of the best fitness, indexed by evaluations spent (equivalents).
+    history: RefCell<Vec<HistoryPoint>>,
+}
+
+impl Inner<'_> {
+    fn note(&self, f: Fitness) {
+        let mut h = self.history.borrow_mut();
+        if f.value.is_nan() || h.last().is_some_and(|p| !f.better_than(&p.best)) {
+            return;
+        }
+        let spent = self.spent();
+        h.push(HistoryPoint {
+            iteration: spent,
+            evaluations: spent,
+            best: f,
+        });
+    }
+
+    /// Evaluations spent: full ones plus Dubins calls at `1 / n` each.
+    fn spent(&self) -> usize {
+        let n = self.problem.vehicles.len().max(1);
+        self.objective.evaluations() + self.dubins_calls.load(Ordering::SeqCst).div_ceil(n)
+    }
+
+    /// Length of vehicle `i`'s path to `slot` with radius `rho`; NaN once the budget is spent
+    /// (NaN compares false, so a fit stops at once and the placement is dropped).
+    fn length(&self, i: usize, slot: Pose, rho: f64) -> f64 {
+        if self.spent() >= self.budget {
+            return f64::NAN;
+        }
+        self.dubins_calls.fetch_add(1, Ordering::SeqCst);
+        let v = &self.problem.vehicles[i];
+        shortest_in(v.start, slot, rho, self.problem.options.words).map_or(f64::INFINITY, |p| p.length())
+    }
+
+    /// The smallest radius in `[lo, hi]` whose length reaches `target_m` (by a scan of
+    /// `samples` radii and bisection), or `hi` when none does.
+    fn fit(&self, i: usize, slot: Pose, target_m: f64, lo: f64, hi: f64) -> f64 {
+        let mut prev = lo;
+        for s in 1..=self.rho_samples {
+            let rho = lo + (hi - lo) * s as f64 / self.rho_samples as f64;
+            let l = self.length(i, slot, rho);
+            if l.is_nan() {
+                return hi;
+            }
+            if l >= target_m {
+                let (mut a, mut b) = (prev, rho);
+                for _ in 0..MAX_BISECTIONS {
+                    let m = 0.5 * (a + b);
+                    let l = self.length(i, slot, m);
+                    if l.is_nan() || (l - target_m).abs() < LENGTH_TOLERANCE_M {
+                        return m;
+                    }
+                    if l >= target_m {
+                        b = m;
+                    } else {
+                        a = m;
+                    }
+                }
+                return b;
+            }
+            prev = rho;
+        }
+        hi
+    }
+
+    /// Full decision vector and fitness for a placement (free variables), trying the window
+    /// targets in turn until the candidate is feasible.
+    fn solve_placement(&self, placement: &[f64]) -> Option<(Vec<f64>, Fitness)> {
+        if self.spent() >= self.budget {
+            return None;
+        }
+        let n = self.problem.vehicles.len();
+        let mut full = self.template.clone();
+        for (j, &idx) in self.free.iter().enumerate() {
+            full[idx] = placement[j];
+        }
+        let slots = self.problem.target.slots(&full, n).ok()?;
+        let shortest: Vec<f64> = (0..n)
+            .map(|i| self.length(i, slots[i], self.problem.vehicles[i].r_min_m))
+            .collect();
+        let t = (0..n)
+            .map(|i| shortest[i] / self.problem.vehicles[i].v_max_mps)
+            .fold(0.0, f64::max);
+        let mut best: Option<(Vec<f64>, Fitness)> = None;
+        for frac in WINDOW_TARGETS {
+            let mut x = placement.to_vec();
+            for i in 0..n {
+                let v = &self.problem.vehicles[i];
+                let (lo, hi) = (self.space.lower[self.k + i], self.space.upper[self.k + i]);
+                let rho = if shortest[i] >= t * v.v_min_mps {
+                    lo
+                } else {
+                    let target = t * (v.v_min_mps + frac * (v.v_max_mps - v.v_min_mps));
+                    self.fit(i, slots[i], target, lo, hi)
+                };
+                x.push(rho);
+            }
+            if self.spent() >= self.budget {
+                break;
+            }
+            let f = self.objective.evaluate(&x);
+            self.note(f);
+            if best.as_ref().is_none_or(|(_, b)| f.better_than(b)) {
+                best = Some((x, f));
+            }
+            if best.as_ref().is_some_and(|(_, b)| b.is_feasible()) {
+                break;
+            }
+        }
+        best
+    }
+}
+
+impl StructuredSearch {
+    /// Minimises the planner's `objective` of `problem` over `space` (free placement
+    /// variables first, then one radius per vehicle) within `budget` evaluations.
+    ///
+    /// # Errors
+    /// [`CoreError`] when the space does not match the objective or the problem's layout, or a
+    /// setting is invalid.
+    pub fn solve(
+        &self,
+        problem: &Problem,
+        objective: &dyn Objective,
+        space: &SearchSpace,
+        budget: usize,
+        seed: u64,
+    ) -> Result<OptimizationResult, CoreError> {
+        check_space(objective, space)?;
+        for (field, v) in [
+            ("optimizer.grid_points", self.grid_points),
+            ("optimizer.refine_starts", self.refine_starts),
+            ("optimizer.rho_samples", self.rho_samples),
+        ] {
+            crate::run::check_at_least(field, v, 1)?;
+        }
+        let n = problem.vehicles.len();
+        let vars = problem.target.variables();
+        let free: Vec<usize> = (0..vars.len()).filter(|&j| vars[j].is_free()).collect();
+        let template: Vec<f64> = vars.iter().map(|v| v.pinned.unwrap_or(v.lower)).collect();
+        let k = free.len();
+        if space.dimension() != k + n {
+            return Err(CoreError::Dimension {
+                field: "search_space".into(),
+                expected: k + n,
+                got: space.dimension(),
+            });
+        }
+        let started = Instant::now();
+        let counted: CountedObjective<'_, dyn Objective> = CountedObjective::new(objective, Some(budget));
+        let inner = Inner {
+            problem,
+            objective: &counted,
+            space,
+            template,
+            free,
+            k,
+            dubins_calls: AtomicUsize::new(0),
+            budget,
+            rho_samples: self.rho_samples,
+            history: RefCell::new(vec![]),
+        };
+        let mut rng = rng_of(seed);
+        // Outer grid: points^k, at most a third of the budget's worth of placements (each
+        // placement costs several evaluations).
+        let mut m = self.grid_points;
+        while m > 1 && m.checked_pow(k as u32).is_none_or(|p| p > budget / 3) {
+            m -= 1;
+        }
+        let offset: Vec<f64> = (0..k).map(|_| rng.random::<f64>()).collect();
+        let grid_value = |j: usize, idx: usize| {
+            let (lo, hi) = (space.lower[j], space.upper[j]);
+            if space.periodic[j] {
+                lo + (hi - lo) * (idx as f64 + offset[j]) / m as f64
+            } else {
+                lo + (hi - lo) * (idx as f64 + 0.5) / m as f64
+            }
+        };
+        let mut scored: Vec<(Vec<f64>, Fitness)> = vec![];
+        let total = m.pow(k as u32);
+        for g in 0..total {
+            let mut rest = g;
+            let p: Vec<f64> = (0..k)
+                .map(|j| {
+                    let idx = rest % m;
+                    rest /= m;
+                    grid_value(j, idx)
+                })
+                .collect();
+            match inner.solve_placement(&p) {
+                Some((_, f)) => scored.push((p, f)),
+                None => break,
+            }
+        }
+        scored.sort_by(|a, b| a.1.compare(&b.1));
+        let mut iterations = 1;
+        // Compass search from the best grid points.
+        for (p0, f0) in scored.into_iter().take(self.refine_starts) {
+            let (mut p, mut f) = (p0, f0);
+            let mut step: Vec<f64> = (0..k)
+                .map(|j| 0.5 * (space.upper[j] - space.lower[j]) / m as f64)
+                .collect();
+            'refine: while (0..k).any(|j| step[j] > STEP_TOLERANCE * (space.upper[j] - space.lower[j])) {
+                iterations += 1;
+                let mut improved = false;
+                for j in 0..k {
+                    for sign in [1.0, -1.0] {
+                        let mut q = p.clone();
+                        q[j] += sign * step[j];
+                        space.project(&mut q);
+                        let Some((_, fq)) = inner.solve_placement(&q) else {
+                            break 'refine;
+                        };
+                        if fq.better_than(&f) {
+                            (p, f) = (q, fq);
+                            improved = true;
+                        }
+                    }
+                }
+                if !improved {
+                    step.iter_mut().for_each(|s| *s *= 0.5);
+                }
+            }
+            if inner.spent() >= budget {
+                break;
+            }
+        }
+        let mut result = counted.finish(NAME, iterations, seed, started, space.lower.clone());
+        result.evaluations = inner.spent();
+        result.history = inner.history.into_inner();
+        if result.best_x.len() != space.dimension() {
+            result.best = EXHAUSTED;
+        }
+        Ok(result)
+    }
+}
