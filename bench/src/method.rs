@@ -7,6 +7,7 @@
 //! them is what it is credited with.
 
 use crate::error::BenchError;
+use reform_core::objective::ReconfigurationObjective;
 use reform_core::optimizer::{Budget, Objective, OptimizationResult, Optimizer, SearchSpace};
 use reform_core::problem::Problem;
 use reform_core::CoreError;
@@ -106,4 +107,14 @@ impl Method for StructuredMethod {
         result.wall_time_s = started.elapsed().as_secs_f64();
         Ok(result)
     }
+}
+
+/// The planner's formulation: [`ReconfigurationObjective`] (MODEL.md (13)) and its search box.
+pub fn reconfiguration() -> Arc<Formulation> {
+    Arc::new(|p: &Problem| {
+        let objective = ReconfigurationObjective::new(p)?;
+        let space = objective.search_space().clone();
+        let boxed: Box<dyn Objective + '_> = Box::new(objective);
+        Ok((boxed, space))
+    })
 }

@@ -1,5 +1,6 @@
 //! The subcommands of `reform`, one module each.
 
+pub mod bench;
 pub mod dubins;
 
 use clap::{Parser, Subcommand};
@@ -19,12 +20,15 @@ pub struct Cli {
 pub enum Command {
     /// Shortest Dubins path between two poses, or a batch of them from CSV.
     Dubins(dubins::DubinsArgs),
+    /// Compare optimisers on seeded random problems and the paper's cases.
+    Bench(bench::BenchArgs),
 }
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Some(Command::Dubins(a)) => dubins::run(a),
+        Some(Command::Bench(a)) => bench::run(a),
         None => dubins::run_default(),
     }
 }
