@@ -277,12 +277,27 @@ fn structured_fits_radii_so_t_is_the_shortest_length_bound() {
         }
         feasible += 1;
         let theta = r.best_x[0];
-        // T is the latest vehicle's shortest length at full speed, at the found placement.
+        // T is the latest vehicle's shortest length (over rho, brute force on 400 radii) at
+        // full speed, at the found placement.
         let bound = (0..p.vehicles.len())
-            .map(|i| length(p, theta, i, p.vehicles[i].r_min_m) / p.vehicles[i].v_max_mps)
+            .map(|i| {
+                let v = &p.vehicles[i];
+                (0..=400)
+                    .map(|k| {
+                        length(
+                            p,
+                            theta,
+                            i,
+                            v.r_min_m * (1.0 + (RHO_SPAN - 1.0) * k as f64 / 400.0),
+                        )
+                    })
+                    .fold(f64::INFINITY, f64::min)
+                    / v.v_max_mps
+            })
             .fold(0.0, f64::max);
+        // The golden-section refinement may go a little below the 400-radius grid, never above.
         assert!(
-            (r.best.value - bound).abs() < 1e-9,
+            r.best.value <= bound + 1e-9 && r.best.value >= bound * (1.0 - 1e-3),
             "{}: T {} vs bound {bound}",
             case.name,
             r.best.value

@@ -2,7 +2,7 @@
 //! Ingber's fast schedule `t_k = t_0 / k`) behind our [`Optimizer`] trait.
 //!
 //! The move (argmin's `Anneal`) perturbs every variable by a normal step whose width is a
-//! fraction of the variable's range times `t / t_0`, the temperature shrinking the
+//! fraction of the variable's range times `sqrt(t / t_0)`, the temperature shrinking the
 //! neighbourhood as the run cools; the moved point is projected into the box, periodic
 //! variables wrapping (see [`ArgminCost`]). One iteration costs one evaluation.
 
@@ -75,7 +75,11 @@ impl<O: Objective + ?Sized> Anneal for Annealed<'_, '_, O> {
     type Float = f64;
 
     fn anneal(&self, x: &Self::Param, temperature: f64) -> Result<Self::Output, Error> {
-        let factor = (temperature / self.initial_temperature).clamp(MIN_STEP_FACTOR, 1.0);
+        // sqrt: the fast schedule cools as 1/k; the step then shrinks as 1/sqrt(k), which keeps
+        // exploring through a few thousand iterations instead of freezing after a hundred.
+        let factor = (temperature / self.initial_temperature)
+            .sqrt()
+            .clamp(MIN_STEP_FACTOR, 1.0);
         let space = self.cost.space();
         let mut rng = self.rng.lock().unwrap_or_else(|e| e.into_inner());
         let mut y = x.clone();

@@ -3,10 +3,11 @@
 //! per-vehicle fitting of the turning radii.
 //!
 //! For a fixed placement the slots are fixed, and with them each vehicle's path length
-//! `l_i(rho_i)`. The forming time cannot be below `T = max_i l_i(R_min_i) / v_max_i` (the
-//! latest vehicle flying its shortest path at full speed), and every other vehicle only has to
-//! fit its length into `[T v_min_i, T v_max_i]` (MODEL.md (4)) by its radius: a
-//! one-dimensional search per vehicle (a scan of `rho` then bisection). Separation (5) is the
+//! `l_i(rho_i)`. The forming time cannot be below `T = max_i min_rho l_i(rho) / v_max_i` (the
+//! latest vehicle flying its shortest path at full speed; the minimum over `rho` is found by a
+//! scan and golden-section refinement, as a larger radius is sometimes shorter), and every
+//! other vehicle only has to fit its length into `[T v_min_i, T v_max_i]` (MODEL.md (4)) by
+//! its radius: a one-dimensional search per vehicle (the scan, then bisection). Separation (5) is the
 //! only coupling; it is checked by the full objective on the fitted candidate, and when it
 //! fails the fitting is retried with the stretched vehicles aimed at other points of their
 //! windows. The cost per placement grows linearly in `n`.
@@ -46,6 +47,10 @@ pub const DEFAULT_RHO_SAMPLES: usize = 16;
 /// Bisection stops when the fitted length is within this of its target, metres: a
 /// millimetre is a microsecond of arrival at formation speeds, far below the T resolution.
 pub const LENGTH_TOLERANCE_M: f64 = 1e-3;
+
+/// Golden-section steps refining a vehicle's shortest length: the bracket (two sample
+/// spacings) shrinks by 0.618^30 = 5e-7, a few hundredths of a millimetre of radius.
+pub const GOLDEN_STEPS: usize = 30;
 
 /// Most bisection steps of one fit: the radius interval shrinks by 2^40, below any metre.
 pub const MAX_BISECTIONS: usize = 40;
@@ -131,35 +136,88 @@ impl Inner<'_> {
         shortest_in(v.start, slot, rho, self.problem.options.words).map_or(f64::INFINITY, |p| p.length())
     }
 
-    /// The smallest radius in `[lo, hi]` whose length reaches `target_m` (by a scan of
-    /// `samples` radii and bisection), or `hi` when none does.
-    fn fit(&self, i: usize, slot: Pose, target_m: f64, lo: f64, hi: f64) -> f64 {
-        let mut prev = lo;
-        for s in 1..=self.rho_samples {
-            let rho = lo + (hi - lo) * s as f64 / self.rho_samples as f64;
-            let l = self.length(i, slot, rho);
+    /// Samples `l_i(rho)` at `rho_samples + 1` radii from `lo` to `hi`; then, if `refine`,
+    /// narrows the smallest sample by golden-section search between its neighbours.
+    fn scan(&self, i: usize, slot: Pose, lo: f64, hi: f64) -> Scan {
+        let m = self.rho_samples;
+        let rhos: Vec<f64> = (0..=m).map(|s| lo + (hi - lo) * s as f64 / m as f64).collect();
+        let lengths: Vec<f64> = rhos.iter().map(|&r| self.length(i, slot, r)).collect();
+        let j = (0..=m)
+            .filter(|&j| !lengths[j].is_nan())
+            .min_by(|&a, &b| lengths[a].total_cmp(&lengths[b]))
+            .unwrap_or(0);
+        Scan {
+            min_rho: rhos[j],
+            min_length: lengths[j],
+            rhos,
+            lengths,
+            min_index: j,
+        }
+    }
+
+    /// Golden-section search of the smallest length between the neighbours of the best
+    /// sample (the length is continuous in `rho` within one word).
+    fn refine_min(&self, i: usize, slot: Pose, scan: &mut Scan) {
+        let j = scan.min_index;
+        let m = scan.rhos.len() - 1;
+        let (mut a, mut b) = (scan.rhos[j.saturating_sub(1)], scan.rhos[(j + 1).min(m)]);
+        let g = (5f64.sqrt() - 1.0) / 2.0;
+        let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+        let (mut fc, mut fd) = (self.length(i, slot, c), self.length(i, slot, d));
+        for _ in 0..GOLDEN_STEPS {
+            if fc.is_nan() || fd.is_nan() {
+                return;
+            }
+            if fc < fd {
+                (b, d, fd) = (d, c, fc);
+                c = b - g * (b - a);
+                fc = self.length(i, slot, c);
+            } else {
+                (a, c, fc) = (c, d, fd);
+                d = a + g * (b - a);
+                fd = self.length(i, slot, d);
+            }
+        }
+        for (r, l) in [(c, fc), (d, fd)] {
+            if l < scan.min_length {
+                (scan.min_rho, scan.min_length) = (r, l);
+            }
+        }
+    }
+
+    /// A radius whose length reaches `target_m`: the first sample at or above the shortest
+    /// one's radius that is long enough, then bisection towards the target from the sample
+    /// before it; the largest radius when none is long enough.
+    fn fit(&self, i: usize, slot: Pose, target_m: f64, scan: &Scan) -> f64 {
+        let m = scan.rhos.len() - 1;
+        let mut prev = scan.min_rho;
+        for s in scan.min_index + 1..=m {
+            let (rho, l) = (scan.rhos[s], scan.lengths[s]);
             if l.is_nan() {
-                return hi;
+                break;
             }
             if l >= target_m {
                 let (mut a, mut b) = (prev, rho);
                 for _ in 0..MAX_BISECTIONS {
-                    let m = 0.5 * (a + b);
-                    let l = self.length(i, slot, m);
-                    if l.is_nan() || (l - target_m).abs() < LENGTH_TOLERANCE_M {
-                        return m;
+                    let mid = 0.5 * (a + b);
+                    let lm = self.length(i, slot, mid);
+                    if lm.is_nan() {
+                        break;
                     }
-                    if l >= target_m {
-                        b = m;
+                    if (lm - target_m).abs() < LENGTH_TOLERANCE_M {
+                        return mid;
+                    }
+                    if lm >= target_m {
+                        b = mid;
                     } else {
-                        a = m;
+                        a = mid;
                     }
                 }
                 return b;
             }
             prev = rho;
         }
-        hi
+        scan.rhos[m]
     }
 
     /// Full decision vector and fitness for a placement (free variables), trying the window
@@ -174,23 +232,41 @@ impl Inner<'_> {
             full[idx] = placement[j];
         }
         let slots = self.problem.target.slots(&full, n).ok()?;
-        let shortest: Vec<f64> = (0..n)
-            .map(|i| self.length(i, slots[i], self.problem.vehicles[i].r_min_m))
+        let bounds = |i: usize| (self.space.lower[self.k + i], self.space.upper[self.k + i]);
+        let mut scans: Vec<Scan> = (0..n)
+            .map(|i| {
+                let (lo, hi) = bounds(i);
+                self.scan(i, slots[i], lo, hi)
+            })
             .collect();
-        let t = (0..n)
-            .map(|i| shortest[i] / self.problem.vehicles[i].v_max_mps)
-            .fold(0.0, f64::max);
+        let time = |i: usize, scans: &[Scan]| scans[i].min_length / self.problem.vehicles[i].v_max_mps;
+        // Refine the shortest lengths of the vehicles that set T, latest first, until the
+        // next one's sampled bound is below the refined T.
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&a, &b| time(b, &scans).total_cmp(&time(a, &scans)));
+        let mut t: f64 = 0.0;
+        for &i in &order {
+            if time(i, &scans) <= t {
+                break;
+            }
+            let mut sc = std::mem::take(&mut scans[i]);
+            self.refine_min(i, slots[i], &mut sc);
+            scans[i] = sc;
+            t = t.max(time(i, &scans));
+        }
+        if self.spent() >= self.budget || !t.is_finite() {
+            return None;
+        }
         let mut best: Option<(Vec<f64>, Fitness)> = None;
         for frac in WINDOW_TARGETS {
             let mut x = placement.to_vec();
-            for i in 0..n {
+            for (i, sc) in scans.iter().enumerate() {
                 let v = &self.problem.vehicles[i];
-                let (lo, hi) = (self.space.lower[self.k + i], self.space.upper[self.k + i]);
-                let rho = if shortest[i] >= t * v.v_min_mps {
-                    lo
+                let rho = if sc.min_length >= t * v.v_min_mps {
+                    sc.min_rho
                 } else {
                     let target = t * (v.v_min_mps + frac * (v.v_max_mps - v.v_min_mps));
-                    self.fit(i, slots[i], target, lo, hi)
+                    self.fit(i, slots[i], target, sc)
                 };
                 x.push(rho);
             }
@@ -208,6 +284,16 @@ impl Inner<'_> {
         }
         best
     }
+}
+
+/// The sampled lengths of one vehicle's path against its radius.
+#[derive(Debug, Default)]
+struct Scan {
+    rhos: Vec<f64>,
+    lengths: Vec<f64>,
+    min_index: usize,
+    min_rho: f64,
+    min_length: f64,
 }
 
 impl StructuredSearch {
