@@ -1,6 +1,7 @@
 //! The subcommands of `reform`, one module each.
 
 pub mod check;
+pub mod bench;
 pub mod dubins;
 pub mod plan;
 
@@ -25,6 +26,8 @@ pub enum Command {
     Plan(plan::PlanArgs),
     /// Validate a scenario file and print what it holds.
     Check(check::CheckArgs),
+    /// Compare optimisers on seeded random problems and the paper's cases.
+    Bench(bench::BenchArgs),
 }
 
 /// Runs the parsed command line.
@@ -34,5 +37,6 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Plan(a)) => plan::run(a),
         None => plan::run_default(),
         Some(Command::Check(a)) => check::run(a),
+        Some(Command::Bench(a)) => bench::run(a),
     }
 }
