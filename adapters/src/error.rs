@@ -1,0 +1,65 @@
+//! The error type of reform-adapters: what can go wrong when a plan meets the world
+//! (simulation settings, plots).
+
+use reform_core::CoreError;
+use thiserror::Error;
+
+/// Everything that can go wrong in reform-adapters. Each variant names the field and the value.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum AdapterError {
+    /// An error of the core model (a bad pose, vehicle or path).
+    #[error(transparent)]
+    Core(#[from] CoreError),
+    /// A setting outside its allowed range or inconsistent with another.
+    #[error("{field}: {value} {reason}")]
+    InvalidParameter {
+        /// Path of the offending field, e.g. `sim.step_s`.
+        field: String,
+        /// The offending value, as text.
+        value: String,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// Something the adapter does not handle (for example a clothoid segment in the simulator).
+    #[error("unsupported: {0}")]
+    Unsupported(String),
+    /// Drawing a plot failed.
+    #[error("plot: {0}")]
+    Plot(String),
+}
+
+impl AdapterError {
+    /// Shorthand for [`AdapterError::InvalidParameter`].
+    pub fn invalid(field: impl Into<String>, value: impl ToString, reason: impl Into<String>) -> Self {
+        AdapterError::InvalidParameter {
+            field: field.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    /// `value` if it is finite and strictly positive.
+    ///
+    /// # Errors
+    /// [`AdapterError::InvalidParameter`] naming `field` and `value` otherwise.
+    pub fn check_positive(field: impl Into<String>, value: f64) -> Result<f64, Self> {
+        if value.is_finite() && value > 0.0 {
+            Ok(value)
+        } else {
+            Err(Self::invalid(field, value, "must be a finite number above 0"))
+        }
+    }
+
+    /// `value` if it is finite and `>= 0`.
+    ///
+    /// # Errors
+    /// [`AdapterError::InvalidParameter`] naming `field` and `value` otherwise.
+    pub fn check_non_negative(field: impl Into<String>, value: f64) -> Result<f64, Self> {
+        if value.is_finite() && value >= 0.0 {
+            Ok(value)
+        } else {
+            Err(Self::invalid(field, value, "must be a finite number >= 0"))
+        }
+    }
+}

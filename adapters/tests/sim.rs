@@ -1,0 +1,188 @@
+//! The simulator against independent truths: the paper's case in calm air meets the paper's
+//! path-following figures, a straight line is followed exactly, wind shows larger errors and
+//! runs are deterministic for a seed.
+
+mod paper_case;
+
+use reform_adapters::sim::guidance::L1Guidance;
+use reform_adapters::sim::hand_plan::constant_speed_plan;
+use reform_adapters::sim::{simulate, AircraftParams, HoldPattern, SimConfig, WindConfig};
+use reform_core::vehicle::Vehicle;
+use reform_core::Pose;
+
+fn paper_aircraft() -> Vec<AircraftParams> {
+    paper_case::vehicles()
+        .iter()
+        .map(AircraftParams::from_vehicle)
+        .collect()
+}
+
+#[test]
+fn paper_case_in_calm_air_meets_the_paper_figures() {
+    let plan = paper_case::plan();
+    assert!(plan.success, "{:?}", plan.reason);
+    let out = simulate(&plan, &paper_aircraft(), &SimConfig::default()).unwrap();
+    let r = &out.report;
+    assert!(r.max_cross_track_m < 2.0, "cross-track {}", r.max_cross_track_m);
+    assert!(
+        r.arrival_spread_s.unwrap() < 1.0,
+        "spread {:?}",
+        r.arrival_spread_s
+    );
+    let sep = r.min_separation.unwrap();
+    assert!(sep.distance_m >= 40.0, "{sep:?}");
+    // The flown separation is within a few metres of the planned one (the paths are followed
+    // to under 2 m, and the planned figure is sampled).
+    assert!(
+        (sep.distance_m - plan.min_separation_m).abs() < 5.0 || sep.time_s > plan.formation_time_s,
+        "flown {sep:?} planned {}",
+        plan.min_separation_m
+    );
+    assert!(r.success, "{:?}", r.failures);
+    for v in &r.vehicles {
+        assert_eq!(v.capture_time_s, Some(0.0));
+        assert!(v.arrival_error_s.unwrap().abs() < 0.5, "{v:?}");
+        assert!(v.slot_error_at_arrival_m < 5.0, "{v:?}");
+        // The formation holds: after a minute on the circle every vehicle is at its slot.
+        assert!(v.final_slot_error_m < 2.0, "{v:?}");
+        assert!(v.airspeed_range_mps[0] >= 15.0 - 1e-9 && v.airspeed_range_mps[1] <= 20.0 + 1e-9);
+    }
+    // The run covers the formation time plus the default hold, one sample per step.
+    let steps = ((plan.formation_time_s + 60.0) / 0.02).round() as usize;
+    assert_eq!(out.trace.len(), steps + 1);
+    assert_eq!(out.trace.min_separation_m.len(), steps + 1);
+}
+
+#[test]
+fn park_original_form_cuts_the_corners_by_more() {
+    // Without the curvature feed-forward the reference point on the path starts each turn
+    // L1 / 2 early: the cross-track error at the junctions grows, the run stays stable.
+    let plan = paper_case::plan();
+    let base = simulate(&plan, &paper_aircraft(), &SimConfig::default()).unwrap();
+    let cfg = SimConfig {
+        guidance: L1Guidance {
+            feed_forward: false,
+            ..L1Guidance::default()
+        },
+        ..SimConfig::default()
+    };
+    let park = simulate(&plan, &paper_aircraft(), &cfg).unwrap();
+    assert!(park.report.max_cross_track_m > base.report.max_cross_track_m);
+    assert!(park.report.max_cross_track_m < 10.0);
+}
+
+fn straight_plan() -> (reform_core::plan::Plan, Vec<AircraftParams>) {
+    let v = Vehicle::new("solo", Pose::new(0.0, 0.0, 0.0), 15.0, 20.0, 150.0);
+    let plan = constant_speed_plan(
+        std::slice::from_ref(&v),
+        &[Pose::new(1000.0, 0.0, 0.0)],
+        &[150.0],
+        40.0,
+        1,
+    )
+    .unwrap();
+    (plan, vec![AircraftParams::from_vehicle(&v)])
+}
+
+#[test]
+fn a_straight_line_is_followed_with_zero_error() {
+    let (plan, aircraft) = straight_plan();
+    assert_eq!(plan.formation_time_s, 50.0);
+    let out = simulate(&plan, &aircraft, &SimConfig::default()).unwrap();
+    let r = &out.report;
+    assert!(r.max_cross_track_m < 1e-9, "{}", r.max_cross_track_m);
+    let v = &r.vehicles[0];
+    // Flown at the planned 20 m/s from the start: arrival at 1000 / 20 = 50 s.
+    assert!(v.arrival_error_s.unwrap().abs() < 1e-6, "{v:?}");
+    assert!(v.slot_error_at_arrival_m < 1e-6, "{v:?}");
+    assert_eq!(r.min_separation, None);
+    assert_eq!(r.arrival_spread_s, Some(0.0));
+    assert!(r.success, "{:?}", r.failures);
+}
+
+#[test]
+fn a_steady_crosswind_on_a_straight_is_rejected_after_the_transient() {
+    // L1 steers the ground velocity: a 5 m/s crosswind blows the vehicle off at first, then the
+    // aircraft crabs and the error decays to zero.
+    let (plan, aircraft) = straight_plan();
+    let cfg = SimConfig {
+        wind: WindConfig::constant(5.0, std::f64::consts::FRAC_PI_2),
+        hold: Some(HoldPattern::Straight),
+        ..SimConfig::default()
+    };
+    let out = simulate(&plan, &aircraft, &cfg).unwrap();
+    let ct = &out.trace.vehicles[0].cross_track_m;
+    let peak = ct.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
+    assert!(peak > 0.1, "the wind must push the vehicle off: {peak}");
+    assert!(ct.last().unwrap().abs() < 1e-3, "{}", ct.last().unwrap());
+    // Wind from the north (pi/2) pushes south: the vehicle is right of the path (negative).
+    assert!(ct.iter().copied().fold(f64::INFINITY, f64::min) < -0.1);
+}
+
+#[test]
+fn in_a_5_mps_gusty_wind_the_run_completes_and_shows_larger_errors() {
+    let plan = paper_case::plan();
+    let calm = simulate(&plan, &paper_aircraft(), &SimConfig::default()).unwrap();
+    let cfg = SimConfig {
+        wind: WindConfig::gusty(5.0, 45f64.to_radians()),
+        seed: 3,
+        ..SimConfig::default()
+    };
+    let windy = simulate(&plan, &paper_aircraft(), &cfg).unwrap();
+    let (c, w) = (&calm.report, &windy.report);
+    assert!(
+        w.max_cross_track_m > c.max_cross_track_m,
+        "{} vs {}",
+        w.max_cross_track_m,
+        c.max_cross_track_m
+    );
+    assert!(w.max_cross_track_m.is_finite() && w.max_cross_track_m < 50.0);
+    assert!(w.arrival_spread_s.is_some());
+    let rms =
+        |r: &reform_adapters::sim::SimReport| r.vehicles.iter().map(|v| v.rms_cross_track_m).sum::<f64>();
+    assert!(rms(w) > rms(c));
+    // Honest report: success is exactly the thresholds' verdict.
+    let meets = w.max_cross_track_m <= 2.0
+        && w.arrival_spread_s.unwrap() <= 1.0
+        && w.min_separation_m.unwrap() >= 40.0;
+    assert_eq!(w.success, meets, "{:?}", w.failures);
+    assert_eq!(w.failures.is_empty(), meets);
+}
+
+#[test]
+fn same_seed_same_run_other_seed_other_gusts() {
+    let plan = paper_case::plan();
+    let cfg = |seed| SimConfig {
+        wind: WindConfig::gusty(4.0, 1.0),
+        seed,
+        duration_s: Some(30.0),
+        ..SimConfig::default()
+    };
+    let a = simulate(&plan, &paper_aircraft(), &cfg(11)).unwrap();
+    let b = simulate(&plan, &paper_aircraft(), &cfg(11)).unwrap();
+    let c = simulate(&plan, &paper_aircraft(), &cfg(12)).unwrap();
+    assert_eq!(a.trace, b.trace);
+    assert_eq!(a.report, b.report);
+    assert_ne!(a.trace.vehicles[0].x_m, c.trace.vehicles[0].x_m);
+}
+
+#[test]
+fn bad_settings_are_errors_naming_the_field() {
+    let (plan, aircraft) = straight_plan();
+    let cfg = SimConfig {
+        step_s: 0.0,
+        ..SimConfig::default()
+    };
+    let e = simulate(&plan, &aircraft, &cfg).unwrap_err().to_string();
+    assert!(e.contains("sim.step_s") && e.contains('0'), "{e}");
+    let e = simulate(&plan, &[], &SimConfig::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("sim.aircraft"), "{e}");
+    let cfg = SimConfig {
+        wind: WindConfig::constant(f64::NAN, 0.0),
+        ..SimConfig::default()
+    };
+    let e = simulate(&plan, &aircraft, &cfg).unwrap_err().to_string();
+    assert!(e.contains("sim.wind.speed_mps"), "{e}");
+}
