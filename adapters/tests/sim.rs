@@ -186,3 +186,29 @@ fn bad_settings_are_errors_naming_the_field() {
     let e = simulate(&plan, &aircraft, &cfg).unwrap_err().to_string();
     assert!(e.contains("sim.wind.speed_mps"), "{e}");
 }
+
+#[test]
+fn the_svg_draws_every_path_and_both_time_series() {
+    let plan = paper_case::plan();
+    let cfg = SimConfig {
+        duration_s: Some(40.0),
+        ..SimConfig::default()
+    };
+    let out = simulate(&plan, &paper_aircraft(), &cfg).unwrap();
+    let svg = reform_adapters::sim::plot::svg(&plan, &out.trace, &out.report).unwrap();
+    assert!(svg.starts_with("<svg"));
+    // 3 planned + 3 flown paths, 3 cross-track lines, 1 separation line, the d_min dashes.
+    assert!(
+        svg.matches("<polyline").count() >= 10,
+        "{}",
+        svg.matches("<polyline").count()
+    );
+    for text in [
+        "planned (grey) and flown paths",
+        "cross-track error",
+        "closest pair distance",
+        "uav3",
+    ] {
+        assert!(svg.contains(text), "missing {text}");
+    }
+}

@@ -1,6 +1,7 @@
 //! The subcommands of `reform`, one module each.
 
 pub mod dubins;
+pub mod simulate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -19,12 +20,15 @@ pub struct Cli {
 pub enum Command {
     /// Shortest Dubins path between two poses, or a batch of them from CSV.
     Dubins(dubins::DubinsArgs),
+    /// Fly a plan with the fixed-wing simulator and report cross-track, arrival and separation.
+    Simulate(simulate::SimulateArgs),
 }
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Some(Command::Dubins(a)) => dubins::run(a),
+        Some(Command::Simulate(a)) => simulate::run(a),
         None => dubins::run_default(),
     }
 }

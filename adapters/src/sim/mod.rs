@@ -17,6 +17,7 @@
 //! - [`runner`]: the [`Simulation`](runner::Simulation) that steps all vehicles together;
 //! - [`trace`]: the recorded time series;
 //! - [`report`]: the figures measured from a trace;
+//! - [`plot`]: the SVG of planned against flown paths, cross-track and separation;
 //! - [`hand_plan`]: a constant-speed plan from given slots and radii, without optimisation.
 
 pub mod aircraft;
@@ -24,6 +25,7 @@ pub mod config;
 pub mod guidance;
 pub mod hand_plan;
 pub mod hold;
+pub mod plot;
 pub mod reference;
 pub mod report;
 pub mod runner;

@@ -1,0 +1,97 @@
+//! `reform simulate`: the paper's case by default, JSON/CSV/SVG outputs, wind, bad input.
+
+use crate::run_reform;
+
+fn temp_path(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("reform-cli-simulate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn default_flies_the_paper_case_within_the_paper_figures() {
+    let (code, out, err) = run_reform(&["simulate", "--json"], None);
+    assert_eq!(code, 0, "stderr: {err}\nstdout: {out}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["success"], true);
+    assert!(v["max_cross_track_m"].as_f64().unwrap() < 2.0);
+    assert!(v["arrival_spread_s"].as_f64().unwrap() < 1.0);
+    assert!(v["min_separation_m"].as_f64().unwrap() >= 40.0);
+    assert_eq!(v["vehicles"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn csv_and_svg_are_written_and_wind_is_reported() {
+    let csv = temp_path("run.csv");
+    let svg = temp_path("run.svg");
+    let (code, out, err) = run_reform(
+        &[
+            "simulate",
+            "--wind",
+            "5,180",
+            "--csv",
+            csv.to_str().unwrap(),
+            "--svg",
+            svg.to_str().unwrap(),
+        ],
+        None,
+    );
+    // Wind may or may not break the thresholds; the run completes and says which.
+    assert!(code == 0 || code == 1, "stderr: {err}");
+    assert!(out.contains("wind 5.0 m/s from 180 deg"), "{out}");
+    assert!(out.contains("success") || out.contains("FAILED"), "{out}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time_s,id,x_m,y_m,heading_deg,bank_deg,airspeed_mps,ground_speed_mps,cross_track_m,lag_m"
+    );
+    let rows: Vec<&str> = lines.collect();
+    // Three vehicles per sample, 50 Hz.
+    assert_eq!(rows.len() % 3, 0);
+    assert!(rows.len() > 3 * 50 * 60);
+    assert!(rows[0].starts_with("0.000,uav1,0.0000,0.0000,"), "{}", rows[0]);
+    let svg_text = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg_text.starts_with("<svg") && svg_text.contains("cross-track error"));
+    // 3 planned and 3 flown paths, 3 cross-track lines, the separation line.
+    assert!(svg_text.matches("<polyline").count() >= 10);
+}
+
+#[test]
+fn a_plan_json_is_flown() {
+    // A one-vehicle straight plan written by hand in the Plan layout.
+    let plan = serde_json::json!({
+        "success": true,
+        "formation_time_s": 50.0,
+        "min_separation": {"distance_m": 1e9, "pair": [0, 0], "time_s": 0.0},
+        "min_separation_m": 1e9,
+        "vehicles": [{
+            "id": "solo", "slot": 0,
+            "slot_pose": {"x": 1000.0, "y": 0.0, "heading": 0.0},
+            "word": "LSL", "radius_m": 150.0, "segment_lengths_m": [0.0, 1000.0, 0.0],
+            "length_m": 1000.0, "speed_mps": 20.0, "arrival_window_s": [50.0, 66.7],
+            "path": {"start": {"x": 0.0, "y": 0.0, "heading": 0.0}, "radius_m": 150.0,
+                     "word": "LSL", "segment_lengths_m": [0.0, 1000.0, 0.0]}
+        }],
+        "optimizer": {"optimizer": "none", "best_x": [], "best": {"value": 50.0, "violation": 0.0, "tie_break": 0.0},
+                      "evaluations": 0, "iterations": 0, "history": [], "seed": 0, "wall_time_s": 0.0},
+        "seed": 0
+    });
+    let path = temp_path("plan.json");
+    std::fs::write(&path, plan.to_string()).unwrap();
+    let (code, out, err) = run_reform(&["simulate", path.to_str().unwrap(), "--json"], None);
+    assert_eq!(code, 0, "stderr: {err}\nstdout: {out}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["max_cross_track_m"].as_f64().unwrap() < 1e-9);
+    assert!((v["vehicles"][0]["arrival_time_s"].as_f64().unwrap() - 50.0).abs() < 1e-6);
+}
+
+#[test]
+fn bad_wind_is_an_error_naming_the_option() {
+    let (code, _, err) = run_reform(&["simulate", "--wind", "fast,0"], None);
+    assert_eq!(code, 2);
+    assert!(err.contains("--wind") && err.contains("fast"), "{err}");
+    let (code, _, err) = run_reform(&["simulate", "--wind", "-3,0"], None);
+    assert_eq!(code, 2);
+    assert!(err.contains("--wind") && err.contains("-3"), "{err}");
+}

@@ -1,0 +1,240 @@
+//! `reform simulate`: fly a plan with the fixed-wing simulator (reform-adapters `sim`) and
+//! report how well it is flown; with no input, the paper's triangle-to-circle case.
+
+use anyhow::{bail, Context};
+use clap::Args;
+use reform_adapters::sim::hand_plan::best_on_grid;
+use reform_adapters::sim::{plot, simulate, AircraftParams, SimConfig, SimOutcome, WindConfig};
+use reform_core::formation::Formation;
+use reform_core::plan::Plan;
+use reform_core::vehicle::Vehicle;
+use reform_core::Pose;
+use reform_formations::{Circle, CircleDirection};
+use std::process::ExitCode;
+
+/// Arguments of `reform simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// A plan (`PLAN.json`, as `reform plan --json` writes it) or a scenario file; none: the
+    /// paper's triangle-to-circle case.
+    pub input: Option<String>,
+    /// Wind `SPEED_MPS,FROM_DEG`: mean speed and the direction it comes from (degrees
+    /// counter-clockwise from east), plus seeded gusts of 20 % of the speed.
+    #[arg(long, allow_hyphen_values = true)]
+    pub wind: Option<String>,
+    /// Print the report as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the time series of every vehicle to this CSV file.
+    #[arg(long)]
+    pub csv: Option<String>,
+    /// Write planned against flown paths, cross-track and separation over time to this SVG.
+    #[arg(long)]
+    pub svg: Option<String>,
+}
+
+fn parse_wind(s: &str) -> anyhow::Result<WindConfig> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 2 {
+        bail!("--wind: expected SPEED_MPS,FROM_DEG, got {s:?}");
+    }
+    let speed: f64 = parts[0]
+        .parse()
+        .with_context(|| format!("--wind: speed {:?} is not a number", parts[0]))?;
+    let from: f64 = parts[1]
+        .parse()
+        .with_context(|| format!("--wind: direction {:?} is not a number", parts[1]))?;
+    if !(speed.is_finite() && speed >= 0.0) {
+        bail!("--wind: speed {speed} must be a finite number >= 0");
+    }
+    if !from.is_finite() {
+        bail!("--wind: direction {from} is not a finite number");
+    }
+    Ok(WindConfig::gusty(speed, from.to_radians()))
+}
+
+/// The paper's three vehicles (Chen et al. 2018, section 5): starts (0, 0), (-100, -100),
+/// (100, -100) heading along +x, v in [15, 20] m/s, R_min = 150 m.
+fn paper_vehicles() -> Vec<Vehicle> {
+    [(0.0, 0.0), (-100.0, -100.0), (100.0, -100.0)]
+        .iter()
+        .enumerate()
+        .map(|(k, &(x, y))| Vehicle::new(format!("uav{}", k + 1), Pose::new(x, y, 0.0), 15.0, 20.0, 150.0))
+        .collect()
+}
+
+/// The paper's triangle-to-circle case, planned by brute force over the slot angle (1 degree)
+/// and the radii (150-600 m, 5 m): the planner's PSO replaces this once it is on main.
+fn paper_plan(vehicles: &[Vehicle]) -> anyhow::Result<Plan> {
+    let circle = Circle {
+        centre_x_m: 300.0,
+        centre_y_m: 300.0,
+        radius_m: 200.0,
+        direction: CircleDirection::Anticlockwise,
+        theta_o1_rad: None,
+    };
+    let grid: Vec<f64> = (0..360).map(|k| f64::from(k).to_radians()).collect();
+    let radii: Vec<f64> = (0..=90).map(|k| 150.0 + 5.0 * f64::from(k)).collect();
+    let n = vehicles.len();
+    let plan = best_on_grid(
+        vehicles,
+        |theta| circle.slots(&[theta], n).unwrap_or_default(),
+        &grid,
+        &radii,
+        reform_core::problem::DEFAULT_D_MIN_M,
+        7,
+    )?;
+    Ok(plan)
+}
+
+/// Reads a plan from JSON: a `Plan` itself or an object holding one under `plan`.
+fn read_plan(path: &str) -> anyhow::Result<Plan> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {path}"))?;
+    let value: serde_json::Value =
+        serde_json::from_str(&text).with_context(|| format!("{path}: not JSON"))?;
+    let inner = value.get("plan").cloned().unwrap_or(value);
+    serde_json::from_value(inner).with_context(|| format!("{path}: not a plan"))
+}
+
+fn write_csv(path: &str, out: &SimOutcome) -> anyhow::Result<()> {
+    let mut w = csv::Writer::from_path(path).with_context(|| format!("cannot create {path}"))?;
+    w.write_record([
+        "time_s",
+        "id",
+        "x_m",
+        "y_m",
+        "heading_deg",
+        "bank_deg",
+        "airspeed_mps",
+        "ground_speed_mps",
+        "cross_track_m",
+        "lag_m",
+    ])?;
+    let t = &out.trace.time_s;
+    for (k, &time) in t.iter().enumerate() {
+        for v in &out.trace.vehicles {
+            w.write_record([
+                format!("{time:.3}"),
+                v.id.clone(),
+                format!("{:.4}", v.x_m[k]),
+                format!("{:.4}", v.y_m[k]),
+                format!("{:.4}", v.heading_rad[k].to_degrees()),
+                format!("{:.4}", v.bank_rad[k].to_degrees()),
+                format!("{:.4}", v.airspeed_mps[k]),
+                format!("{:.4}", v.ground_speed_mps[k]),
+                format!("{:.5}", v.cross_track_m[k]),
+                format!("{:.4}", v.lag_m[k]),
+            ])?;
+        }
+    }
+    w.flush().with_context(|| format!("writing {path}"))?;
+    Ok(())
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or_else(|| "-".to_string(), |x| format!("{x:.digits$}"))
+}
+
+fn print_text(out: &SimOutcome) {
+    let r = &out.report;
+    println!(
+        "simulated {:.1} s at {:.0} Hz, formation time {:.2} s, hold speed {:.2} m/s, wind {:.1} m/s from {:.0} deg",
+        r.duration_s,
+        1.0 / r.step_s,
+        r.formation_time_s,
+        r.hold_speed_mps,
+        r.wind.speed_mps,
+        r.wind.from_rad.to_degrees()
+    );
+    println!(
+        "id      max_xt_m  rms_xt_m  arrival_s  planned_s  error_s  slot_err_m  final_err_m  max_bank_deg"
+    );
+    for v in &r.vehicles {
+        println!(
+            "{:<7} {:>8.3}  {:>8.3}  {:>9}  {:>9.3}  {:>7}  {:>10.3}  {:>11.3}  {:>12.1}",
+            v.id,
+            v.max_cross_track_m,
+            v.rms_cross_track_m,
+            opt(v.arrival_time_s, 3),
+            v.planned_arrival_s,
+            opt(v.arrival_error_s, 3),
+            v.slot_error_at_arrival_m,
+            v.final_slot_error_m,
+            v.max_bank_deg
+        );
+    }
+    println!(
+        "max cross-track {:.3} m (threshold {} m), arrival spread {} s (threshold {} s)",
+        r.max_cross_track_m,
+        r.thresholds.cross_track_max_m,
+        opt(r.arrival_spread_s, 3),
+        r.thresholds.arrival_spread_max_s
+    );
+    match &r.min_separation {
+        Some(m) => println!(
+            "min separation flown {:.2} m between {} and {} at {:.2} s (planned {:.2} m, d_min {} m)",
+            m.distance_m,
+            r.vehicles[m.pair[0]].id,
+            r.vehicles[m.pair[1]].id,
+            m.time_s,
+            r.planned_min_separation_m,
+            r.thresholds.d_min_m
+        ),
+        None => println!("min separation: single vehicle"),
+    }
+    if r.success {
+        println!("success");
+    } else {
+        println!("FAILED: {}", r.failures.join("; "));
+    }
+}
+
+/// Runs `reform simulate`: exit code 0 when the run meets every threshold, 1 when not.
+pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
+    let mut config = SimConfig::default();
+    if let Some(w) = &a.wind {
+        config.wind = parse_wind(w)?;
+    }
+    let (plan, aircraft) = match &a.input {
+        None => {
+            let vehicles = paper_vehicles();
+            let plan = paper_plan(&vehicles)?;
+            let aircraft: Vec<AircraftParams> = vehicles.iter().map(AircraftParams::from_vehicle).collect();
+            (plan, aircraft)
+        }
+        Some(path) if path.ends_with(".json") => {
+            let plan = read_plan(path)?;
+            // A plan carries no envelope: the paper's aircraft fly it.
+            let aircraft = vec![AircraftParams::paper(); plan.vehicles.len()];
+            (plan, aircraft)
+        }
+        Some(path) => bail!(
+            "{path}: scenario files need the scenario parser (core/src/scenario.rs), not on this branch yet; give a PLAN.json"
+        ),
+    };
+    if !plan.success {
+        eprintln!(
+            "warning: the plan does not meet its constraints ({}); flying it anyway",
+            plan.reason.as_deref().unwrap_or("no reason given")
+        );
+    }
+    config.seed = plan.seed;
+    let out = simulate(&plan, &aircraft, &config)?;
+    if let Some(path) = &a.csv {
+        write_csv(path, &out)?;
+    }
+    if let Some(path) = &a.svg {
+        let svg = plot::svg(&plan, &out.trace, &out.report)?;
+        std::fs::write(path, svg).with_context(|| format!("cannot write {path}"))?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&out.report)?);
+    } else {
+        print_text(&out);
+    }
+    Ok(if out.report.success {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
