@@ -4,6 +4,7 @@ pub mod check;
 pub mod bench;
 pub mod dubins;
 pub mod plan;
+pub mod simulate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -28,6 +29,8 @@ pub enum Command {
     Check(check::CheckArgs),
     /// Compare optimisers on seeded random problems and the paper's cases.
     Bench(bench::BenchArgs),
+    /// Fly a plan with the fixed-wing simulator and report cross-track, arrival and separation.
+    Simulate(simulate::SimulateArgs),
 }
 
 /// Runs the parsed command line.
@@ -38,5 +41,6 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         None => plan::run_default(),
         Some(Command::Check(a)) => check::run(a),
         Some(Command::Bench(a)) => bench::run(a),
+        Some(Command::Simulate(a)) => simulate::run(a),
     }
 }
