@@ -1,6 +1,7 @@
 //! Tests of the `reform` binary, one module per subcommand; each runs the built binary.
 
 mod dubins;
+mod export;
 
 /// Runs the `reform` binary with `args` and optional standard input; returns (exit code,
 /// stdout, stderr).

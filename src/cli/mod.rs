@@ -1,6 +1,7 @@
 //! The subcommands of `reform`, one module each.
 
 pub mod dubins;
+pub mod export;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -19,12 +20,15 @@ pub struct Cli {
 pub enum Command {
     /// Shortest Dubins path between two poses, or a batch of them from CSV.
     Dubins(dubins::DubinsArgs),
+    /// A plan's missions as QGC WPL 110, QGroundControl .plan, GeoJSON or CSV files.
+    Export(export::ExportArgs),
 }
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Some(Command::Dubins(a)) => dubins::run(a),
+        Some(Command::Export(a)) => export::run(a),
         None => dubins::run_default(),
     }
 }

@@ -1,0 +1,1 @@
+//! Live MAVLink: codec, transports, mission upload client and simulated vehicle endpoints.

@@ -1,0 +1,59 @@
+//! GeoJSON (RFC 7946) of a whole plan: per vehicle its planned path as a `LineString` with the
+//! plan's figures as properties, and its mission's positioned items as `Point`s. Coordinates
+//! are `[longitude, latitude]`, as the RFC orders them.
+
+use super::Mission;
+use crate::geodesy::LocalFrame;
+use reform_core::plan::Plan;
+use serde_json::{json, Value};
+
+/// One `FeatureCollection` for all vehicles. `sample_step_m` is the spacing of the path's
+/// vertices along its arc length; `missions` are those of `plan`'s vehicles in order.
+pub fn plan_geojson(plan: &Plan, missions: &[Mission], frame: &LocalFrame, sample_step_m: f64) -> Value {
+    let mut features = Vec::new();
+    for (v, m) in plan.vehicles.iter().zip(missions) {
+        let len = v.path.length();
+        let n = if sample_step_m > 0.0 {
+            ((len / sample_step_m).ceil() as usize).max(1)
+        } else {
+            1
+        };
+        let coords: Vec<Value> = (0..=n)
+            .map(|k| {
+                let p = v.path.pose_at(len * k as f64 / n as f64);
+                let (lat, lon) = frame.to_geodetic(p.x, p.y);
+                json!([lon, lat])
+            })
+            .collect();
+        features.push(json!({
+            "type": "Feature",
+            "geometry": {"type": "LineString", "coordinates": coords},
+            "properties": {
+                "kind": "path",
+                "vehicle_id": v.id,
+                "slot": v.slot,
+                "word": v.word.as_str(),
+                "radius_m": v.radius_m,
+                "length_m": v.length_m,
+                "speed_mps": v.speed_mps,
+                "formation_time_s": plan.formation_time_s,
+            },
+        }));
+        for (seq, it) in m.items.iter().enumerate().filter(|(_, it)| it.has_position()) {
+            features.push(json!({
+                "type": "Feature",
+                "geometry": {"type": "Point", "coordinates": [it.lon_deg, it.lat_deg]},
+                "properties": {
+                    "kind": "mission_item",
+                    "vehicle_id": v.id,
+                    "seq": seq,
+                    "command": it.command_id(),
+                    "command_name": format!("{:?}", it.command),
+                    "alt_m": it.alt_m,
+                    "params": it.params,
+                },
+            }));
+        }
+    }
+    json!({"type": "FeatureCollection", "features": features})
+}

@@ -1,0 +1,170 @@
+//! `reform export`: a plan's missions as QGC WPL 110, QGroundControl `.plan`, GeoJSON or CSV
+//! files, in WGS84 about a home point.
+
+use anyhow::{bail, Context};
+use clap::{Args, ValueEnum};
+use reform_adapters::geodesy::{GeoPoint, LocalFrame};
+use reform_adapters::mission::{
+    csv_table, file_stem, geojson, plan_missions, qgc_plan, wpl, LoiterCircle, MissionOptions,
+};
+use reform_core::plan::Plan;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// File format of `reform export`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ExportFormat {
+    /// QGC WPL 110 text, one `.waypoints` file per vehicle.
+    Wpl,
+    /// QGroundControl `.plan` JSON, one file per vehicle.
+    Plan,
+    /// GeoJSON, one `plan.geojson` for all vehicles.
+    Geojson,
+    /// CSV, one file per vehicle.
+    Csv,
+}
+
+/// How a plan becomes missions: the options shared by `export` and `mavlink upload`.
+#[derive(Debug, Args)]
+pub struct MissionArgs {
+    /// Home point `LAT,LON,ALT` (degrees, degrees, metres above mean sea level): the origin of
+    /// the plan's local frame.
+    #[arg(long, allow_hyphen_values = true)]
+    pub home: String,
+    /// Flight altitude above home, metres.
+    #[arg(long, default_value_t = 100.0)]
+    pub alt_m: f64,
+    /// Largest spacing of waypoints along an arc, metres.
+    #[arg(long, default_value_t = 50.0)]
+    pub arc_spacing_m: f64,
+    /// Waypoint acceptance radius, metres.
+    #[arg(long, default_value_t = 10.0)]
+    pub acceptance_radius_m: f64,
+    /// Loiter circle at the end, `EAST_M,NORTH_M,RADIUS_M,cw|ccw` in the local frame; by
+    /// default the target circle recovered from the plan's slots, when they lie on one.
+    #[arg(long, allow_hyphen_values = true)]
+    pub loiter: Option<String>,
+    /// End with the last waypoint, without a loiter item.
+    #[arg(long, conflicts_with = "loiter")]
+    pub no_loiter: bool,
+}
+
+/// Arguments of `reform export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// A plan (`reform plan` output, JSON).
+    pub input: PathBuf,
+    /// Mission options.
+    #[command(flatten)]
+    pub mission: MissionArgs,
+    /// Output format.
+    #[arg(long, value_enum)]
+    pub format: ExportFormat,
+    /// Output directory (created when missing).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Reads a plan from `path`: a JSON [`Plan`]. A scenario file needs the planner first.
+///
+/// # Errors
+/// When the file cannot be read or is not a plan.
+pub fn load_plan(path: &Path) -> anyhow::Result<Plan> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    if path.extension().and_then(|e| e.to_str()) == Some("toml") {
+        bail!(
+            "{}: a scenario; plan it first with `reform plan` and pass the plan JSON",
+            path.display()
+        );
+    }
+    serde_json::from_str(&text).with_context(|| format!("{}: not a plan (JSON)", path.display()))
+}
+
+fn parse_loiter(s: &str) -> anyhow::Result<LoiterCircle> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 4 {
+        bail!("--loiter: expected EAST_M,NORTH_M,RADIUS_M,cw|ccw, got {s:?}");
+    }
+    let num = |p: &str| -> anyhow::Result<f64> {
+        p.parse()
+            .with_context(|| format!("--loiter: {p:?} is not a number"))
+    };
+    let clockwise = match parts[3].to_ascii_lowercase().as_str() {
+        "cw" | "clockwise" => true,
+        "ccw" | "anticlockwise" | "counterclockwise" => false,
+        other => bail!("--loiter: direction {other:?}, expected cw or ccw"),
+    };
+    let c = LoiterCircle {
+        centre_east_m: num(parts[0])?,
+        centre_north_m: num(parts[1])?,
+        radius_m: num(parts[2])?,
+        clockwise,
+    };
+    c.validate()?;
+    Ok(c)
+}
+
+/// The mission options the arguments describe, for `plan`.
+///
+/// # Errors
+/// When `--home` or `--loiter` does not parse.
+pub fn mission_options(a: &MissionArgs, plan: &Plan) -> anyhow::Result<MissionOptions> {
+    let home = GeoPoint::parse(&a.home, "--home")?;
+    let loiter = match (&a.loiter, a.no_loiter) {
+        (_, true) => None,
+        (Some(s), false) => Some(parse_loiter(s)?),
+        (None, false) => LoiterCircle::from_plan(plan),
+    };
+    let o = MissionOptions {
+        home,
+        altitude_m: a.alt_m,
+        arc_spacing_m: a.arc_spacing_m,
+        acceptance_radius_m: a.acceptance_radius_m,
+        loiter,
+    };
+    o.validate()?;
+    Ok(o)
+}
+
+fn write(path: &Path, text: &str) -> anyhow::Result<()> {
+    std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+/// Runs `reform export`.
+pub fn run(a: ExportArgs) -> anyhow::Result<ExitCode> {
+    let plan = load_plan(&a.input)?;
+    let options = mission_options(&a.mission, &plan)?;
+    let missions = plan_missions(&plan, &options)?;
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    match a.format {
+        ExportFormat::Geojson => {
+            let g = geojson::plan_geojson(
+                &plan,
+                &missions,
+                &LocalFrame::new(options.home),
+                options.arc_spacing_m / 5.0,
+            );
+            write(&a.out.join("plan.geojson"), &serde_json::to_string_pretty(&g)?)?;
+        }
+        f => {
+            for (m, v) in missions.iter().zip(&plan.vehicles) {
+                let stem = file_stem(&m.vehicle_id);
+                let (name, text) = match f {
+                    ExportFormat::Wpl => (format!("{stem}.waypoints"), wpl::to_wpl(m)),
+                    ExportFormat::Plan => (
+                        format!("{stem}.plan"),
+                        serde_json::to_string_pretty(&qgc_plan::to_qgc_plan(m, v.speed_mps))?,
+                    ),
+                    _ => (format!("{stem}.csv"), csv_table::to_csv(m)?),
+                };
+                write(&a.out.join(name), &text)?;
+            }
+        }
+    }
+    if options.loiter.is_none() && !a.mission.no_loiter {
+        eprintln!("note: the slots are not on one circle; the missions end without a loiter");
+    }
+    Ok(ExitCode::SUCCESS)
+}
