@@ -2,6 +2,7 @@
 
 mod check;
 mod dubins;
+mod export;
 mod plan;
 mod simulate;
 

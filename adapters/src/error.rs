@@ -1,11 +1,11 @@
 //! The error type of reform-adapters: what can go wrong when a plan meets the world
-//! (simulation settings, plots).
+//! (simulation settings, plots, mission files, MAVLink transport).
 
 use reform_core::CoreError;
 use thiserror::Error;
 
 /// Everything that can go wrong in reform-adapters. Each variant names the field and the value.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum AdapterError {
     /// An error of the core model (a bad pose, vehicle or path).
@@ -27,6 +27,33 @@ pub enum AdapterError {
     /// Drawing a plot failed.
     #[error("plot: {0}")]
     Plot(String),
+    /// A mission file could not be parsed.
+    #[error("{format} line {line}: {reason}")]
+    Parse {
+        /// The file format (e.g. "QGC WPL 110").
+        format: &'static str,
+        /// 1-based line (0 when the format has no lines, e.g. JSON).
+        line: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A socket or file operation failed.
+    #[error("{context}: {source}")]
+    Io {
+        /// What was being done.
+        context: String,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A MAVLink message could not be encoded.
+    #[error("MAVLink encoding of {message}: {reason}")]
+    Encode {
+        /// Message name.
+        message: &'static str,
+        /// The crate's error, as text.
+        reason: String,
+    },
 }
 
 impl AdapterError {
@@ -60,6 +87,13 @@ impl AdapterError {
             Ok(value)
         } else {
             Err(Self::invalid(field, value, "must be a finite number >= 0"))
+        }
+    }
+    /// Shorthand for [`AdapterError::Io`].
+    pub fn io(context: impl Into<String>, source: std::io::Error) -> Self {
+        AdapterError::Io {
+            context: context.into(),
+            source,
         }
     }
 }

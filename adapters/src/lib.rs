@@ -5,7 +5,11 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod geodesy;
+pub mod mavlink;
+pub mod mission;
 pub mod plot_plan;
+pub mod sample_plan;
 pub mod sim;
 
 pub use error::AdapterError;

@@ -1,8 +1,9 @@
 //! The subcommands of `reform`, one module each.
 
-pub mod check;
 pub mod bench;
+pub mod check;
 pub mod dubins;
+pub mod export;
 pub mod plan;
 pub mod simulate;
 
@@ -31,6 +32,8 @@ pub enum Command {
     Bench(bench::BenchArgs),
     /// Fly a plan with the fixed-wing simulator and report cross-track, arrival and separation.
     Simulate(simulate::SimulateArgs),
+    /// A plan's missions as QGC WPL 110, QGroundControl .plan, GeoJSON or CSV files.
+    Export(export::ExportArgs),
 }
 
 /// Runs the parsed command line.
@@ -42,5 +45,6 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Check(a)) => check::run(a),
         Some(Command::Bench(a)) => bench::run(a),
         Some(Command::Simulate(a)) => simulate::run(a),
+        Some(Command::Export(a)) => export::run(a),
     }
 }
