@@ -95,3 +95,63 @@ fn bad_wind_is_an_error_naming_the_option() {
     assert_eq!(code, 2);
     assert!(err.contains("--wind") && err.contains("-3"), "{err}");
 }
+
+#[test]
+fn a_scenario_file_is_planned_and_flown_with_its_d_min() {
+    let toml = r#"
+seed = 3
+[planner]
+d_min_m = 30.0
+[[vehicles]]
+id = "a"
+x_m = 0.0
+y_m = 0.0
+heading_deg = 0.0
+v_min_mps = 15.0
+v_max_mps = 20.0
+r_min_m = 150.0
+[[vehicles]]
+id = "b"
+x_m = -100.0
+y_m = -100.0
+heading_deg = 0.0
+v_min_mps = 15.0
+v_max_mps = 20.0
+r_min_m = 150.0
+[[vehicles]]
+id = "c"
+x_m = 100.0
+y_m = -100.0
+heading_deg = 0.0
+v_min_mps = 15.0
+v_max_mps = 20.0
+r_min_m = 150.0
+[formation]
+type = "circle"
+centre_x_m = 300.0
+centre_y_m = 300.0
+radius_m = 200.0
+direction = "anticlockwise"
+"#;
+    let path = temp_path("paper.toml");
+    std::fs::write(&path, toml).unwrap();
+    let (code, out, err) = run_reform(&["simulate", path.to_str().unwrap(), "--json"], None);
+    assert_eq!(code, 0, "stderr: {err}\nstdout: {out}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["thresholds"]["d_min_m"], 30.0);
+    assert_eq!(v["seed"], 3);
+    assert_eq!(v["vehicles"][2]["id"], "c");
+    assert!(v["max_cross_track_m"].as_f64().unwrap() < 2.0);
+    // A bad field is reported by its path.
+    std::fs::write(
+        &path,
+        toml.replace(
+            "v_min_mps = 15.0\nv_max_mps = 20.0\nr_min_m = 150.0\n[formation]",
+            "v_min_mps = 25.0\nv_max_mps = 20.0\nr_min_m = 150.0\n[formation]",
+        ),
+    )
+    .unwrap();
+    let (code, _, err) = run_reform(&["simulate", path.to_str().unwrap()], None);
+    assert_eq!(code, 2);
+    assert!(err.contains("vehicles[2].v_min") && err.contains("25"), "{err}");
+}

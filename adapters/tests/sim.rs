@@ -212,3 +212,29 @@ fn the_svg_draws_every_path_and_both_time_series() {
         assert!(svg.contains(text), "missing {text}");
     }
 }
+
+#[test]
+fn a_plan_with_speed_profiles_is_flown_on_time() {
+    // Every vehicle starts at 17 m/s and ends at the common 18 m/s (Clarabel profiles of the
+    // speed model, core::speed_qp); the simulator follows the profile, not the constant speed.
+    use reform_core::speed_envelope::SpeedLimits;
+    use reform_core::speed_qp::{smooth_profile, DEFAULT_INTERVALS};
+    let mut plan = paper_case::plan();
+    // Starting below v_max, the longest path needs a little longer than the constant plan.
+    let t = plan.formation_time_s + 5.0;
+    plan.formation_time_s = t;
+    for (vp, v) in plan.vehicles.iter_mut().zip(paper_case::vehicles()) {
+        let limits = SpeedLimits::of_vehicle(&v);
+        vp.profile = Some(smooth_profile(&vp.path, &limits, 17.0, 18.0, t, DEFAULT_INTERVALS).unwrap());
+    }
+    let out = simulate(&plan, &paper_aircraft(), &SimConfig::default()).unwrap();
+    let r = &out.report;
+    assert!((r.hold_speed_mps - 18.0).abs() < 1e-6, "{}", r.hold_speed_mps);
+    assert!((out.trace.vehicles[0].airspeed_mps[0] - 17.0).abs() < 1e-9);
+    assert!(r.max_cross_track_m < 2.0, "{}", r.max_cross_track_m);
+    assert!(r.arrival_spread_s.unwrap() < 1.0, "{:?}", r.arrival_spread_s);
+    for v in &r.vehicles {
+        assert!((v.planned_arrival_s - t).abs() < 1e-3, "{v:?}");
+        assert!(v.arrival_error_s.unwrap().abs() < 0.5, "{v:?}");
+    }
+}

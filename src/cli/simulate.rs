@@ -7,6 +7,7 @@ use reform_adapters::sim::hand_plan::best_on_grid;
 use reform_adapters::sim::{plot, simulate, AircraftParams, SimConfig, SimOutcome, WindConfig};
 use reform_core::formation::Formation;
 use reform_core::plan::Plan;
+use reform_core::scenario::Scenario;
 use reform_core::vehicle::Vehicle;
 use reform_core::Pose;
 use reform_formations::{Circle, CircleDirection};
@@ -15,8 +16,8 @@ use std::process::ExitCode;
 /// Arguments of `reform simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// A plan (`PLAN.json`, as `reform plan --json` writes it) or a scenario file; none: the
-    /// paper's triangle-to-circle case.
+    /// A plan (`PLAN.json`: a Plan, or an object with the plan under `plan`) or a scenario file
+    /// (TOML, or JSON with a `formation`); none: the paper's triangle-to-circle case.
     pub input: Option<String>,
     /// Wind `SPEED_MPS,FROM_DEG`: mean speed and the direction it comes from (degrees
     /// counter-clockwise from east), plus seeded gusts of 20 % of the speed.
@@ -88,12 +89,71 @@ fn paper_plan(vehicles: &[Vehicle]) -> anyhow::Result<Plan> {
 }
 
 /// Reads a plan from JSON: a `Plan` itself or an object holding one under `plan`.
-fn read_plan(path: &str) -> anyhow::Result<Plan> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {path}"))?;
-    let value: serde_json::Value =
-        serde_json::from_str(&text).with_context(|| format!("{path}: not JSON"))?;
+fn read_plan(path: &str, value: serde_json::Value) -> anyhow::Result<Plan> {
     let inner = value.get("plan").cloned().unwrap_or(value);
     serde_json::from_value(inner).with_context(|| format!("{path}: not a plan"))
+}
+
+/// Plans a scenario by brute force (until the planner is on main): a grid of 360 values over
+/// its one free placement variable and 91 radii from the smallest `r_min` to `rho_max_m`
+/// (default four times the largest `r_min`), vehicle i to slot i.
+fn plan_scenario(path: &str, scenario: &Scenario) -> anyhow::Result<Plan> {
+    /// Grid points over the free placement variable: 1 degree for a slot angle.
+    const GRID_POINTS: usize = 360;
+    let problem = &scenario.problem;
+    let n = problem.vehicles.len();
+    let vars = problem.target.variables();
+    let free: Vec<usize> = (0..vars.len()).filter(|&k| vars[k].pinned.is_none()).collect();
+    if free.len() > 1 {
+        bail!(
+            "{path}: {} free placement variables need the planner (reform plan), not on this branch yet; \
+             give a PLAN.json or pin all but one",
+            free.len()
+        );
+    }
+    let base: Vec<f64> = vars.iter().map(|v| v.pinned.unwrap_or(v.lower)).collect();
+    let grid: Vec<f64> = match free.first() {
+        Some(&k) => {
+            let (lo, hi) = (vars[k].lower, vars[k].upper);
+            // A periodic variable's upper bound is its lower bound again.
+            let divisions = if vars[k].periodic {
+                GRID_POINTS
+            } else {
+                GRID_POINTS - 1
+            };
+            (0..GRID_POINTS)
+                .map(|i| lo + (hi - lo) * i as f64 / divisions as f64)
+                .collect()
+        }
+        None => vec![0.0],
+    };
+    let r_lo = problem
+        .vehicles
+        .iter()
+        .map(|v| v.r_min_m)
+        .fold(f64::INFINITY, f64::min);
+    let r_hi_default = 4.0 * problem.vehicles.iter().map(|v| v.r_min_m).fold(0.0, f64::max);
+    let r_hi = problem.options.rho_max_m.unwrap_or(r_hi_default).max(r_lo);
+    let radii: Vec<f64> = (0..=90)
+        .map(|i| r_lo + (r_hi - r_lo) * f64::from(i) / 90.0)
+        .collect();
+    eprintln!("note: {path} planned by the simulator's brute-force stand-in (grid over the placement, vehicle i to slot i)");
+    let target = &problem.target;
+    let slots_of = |x: f64| {
+        let mut placement = base.clone();
+        if let Some(&k) = free.first() {
+            placement[k] = x;
+        }
+        target.slots(&placement, n).unwrap_or_default()
+    };
+    Ok(best_on_grid(
+        &problem.vehicles,
+        slots_of,
+        &grid,
+        &radii,
+        problem.options.d_min_m,
+        scenario.seed,
+    )?)
 }
 
 fn write_csv(path: &str, out: &SimOutcome) -> anyhow::Result<()> {
@@ -202,15 +262,39 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
             let aircraft: Vec<AircraftParams> = vehicles.iter().map(AircraftParams::from_vehicle).collect();
             (plan, aircraft)
         }
-        Some(path) if path.ends_with(".json") => {
-            let plan = read_plan(path)?;
-            // A plan carries no envelope: the paper's aircraft fly it.
-            let aircraft = vec![AircraftParams::paper(); plan.vehicles.len()];
-            (plan, aircraft)
+        Some(path) => {
+            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {path}"))?;
+            let json: Option<serde_json::Value> = if path.ends_with(".json") {
+                Some(serde_json::from_str(&text).with_context(|| format!("{path}: not JSON"))?)
+            } else {
+                None
+            };
+            match json {
+                Some(v) if v.get("formation").is_none() => {
+                    let plan = read_plan(path, v)?;
+                    // A plan carries no envelope: the paper's aircraft fly it.
+                    let aircraft = vec![AircraftParams::paper(); plan.vehicles.len()];
+                    (plan, aircraft)
+                }
+                _ => {
+                    let scenario = if json.is_some() {
+                        Scenario::from_json_str(&text)
+                    } else {
+                        Scenario::from_toml_str(&text)
+                    }
+                    .map_err(|e| anyhow::anyhow!("{path}: {e}"))?;
+                    config.thresholds.d_min_m = scenario.problem.options.d_min_m;
+                    let plan = plan_scenario(path, &scenario)?;
+                    let aircraft = scenario
+                        .problem
+                        .vehicles
+                        .iter()
+                        .map(AircraftParams::from_vehicle)
+                        .collect();
+                    (plan, aircraft)
+                }
+            }
         }
-        Some(path) => bail!(
-            "{path}: scenario files need the scenario parser (core/src/scenario.rs), not on this branch yet; give a PLAN.json"
-        ),
     };
     if !plan.success {
         eprintln!(
