@@ -4,7 +4,7 @@
 //!
 //! Run: `cargo bench -p reform-adapters --bench sim -- --warm-up-time 1 --measurement-time 3`.
 
-#[path = "../tests/paper_case.rs"]
+#[path = "../tests/support/paper_case.rs"]
 mod paper_case;
 
 use criterion::{criterion_main, BenchmarkId, Criterion};

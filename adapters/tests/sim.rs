@@ -2,6 +2,7 @@
 //! path-following figures, a straight line is followed exactly, wind shows larger errors and
 //! runs are deterministic for a seed.
 
+#[path = "support/paper_case.rs"]
 mod paper_case;
 
 use reform_adapters::sim::guidance::L1Guidance;
@@ -101,9 +102,9 @@ fn a_straight_line_is_followed_with_zero_error() {
 }
 
 #[test]
-fn a_steady_crosswind_on_a_straight_is_rejected_after_the_transient() {
-    // L1 steers the ground velocity: a 5 m/s crosswind blows the vehicle off at first, then the
-    // aircraft crabs and the error decays to zero.
+fn a_steady_crosswind_on_a_straight_is_flown_crabbed_without_error() {
+    // Established on course, the aircraft crabs into a 5 m/s crosswind at 20 m/s airspeed by
+    // asin(5 / 20) and flies the line exactly (L1 steers the ground velocity).
     let (plan, aircraft) = straight_plan();
     let cfg = SimConfig {
         wind: WindConfig::constant(5.0, std::f64::consts::FRAC_PI_2),
@@ -111,12 +112,33 @@ fn a_steady_crosswind_on_a_straight_is_rejected_after_the_transient() {
         ..SimConfig::default()
     };
     let out = simulate(&plan, &aircraft, &cfg).unwrap();
+    let v = &out.trace.vehicles[0];
+    let peak = v.cross_track_m.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
+    assert!(peak < 1e-6, "{peak}");
+    // Wind from the north (pi/2) blows south: the nose points north of east.
+    let crab = (5.0_f64 / 20.0).asin();
+    let last = *v.heading_rad.last().unwrap();
+    assert!((last - crab).abs() < 1e-6, "{last} vs {crab}");
+    // Ground speed along the line is sqrt(20^2 - 5^2) at the start; time keeping then asks
+    // for more airspeed, within v_max = 20: the vehicle arrives late, and says so.
+    assert!((v.ground_speed_mps[0] - (400.0_f64 - 25.0).sqrt()).abs() < 1e-9);
+    assert!(out.report.vehicles[0].arrival_error_s.unwrap() > 0.0);
+}
+
+#[test]
+fn a_gust_blows_the_vehicle_off_and_guidance_brings_it_back() {
+    let (plan, aircraft) = straight_plan();
+    let cfg = SimConfig {
+        wind: WindConfig::gusty(5.0, std::f64::consts::FRAC_PI_2),
+        seed: 5,
+        hold: Some(HoldPattern::Straight),
+        ..SimConfig::default()
+    };
+    let out = simulate(&plan, &aircraft, &cfg).unwrap();
     let ct = &out.trace.vehicles[0].cross_track_m;
     let peak = ct.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
-    assert!(peak > 0.1, "the wind must push the vehicle off: {peak}");
-    assert!(ct.last().unwrap().abs() < 1e-3, "{}", ct.last().unwrap());
-    // Wind from the north (pi/2) pushes south: the vehicle is right of the path (negative).
-    assert!(ct.iter().copied().fold(f64::INFINITY, f64::min) < -0.1);
+    assert!(peak > 0.05 && peak < 10.0, "{peak}");
+    assert!(out.report.vehicles[0].rms_cross_track_m < peak);
 }
 
 #[test]

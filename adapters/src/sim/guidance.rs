@@ -23,6 +23,7 @@
 //! point on it gets `sin(eta) = L1 / (2 R)`, hence `a_cmd = V^2 / R`), and the law uses the
 //! ground velocity, so it rejects a steady wind.
 
+use super::aircraft::AircraftState;
 use super::reference::{Projection, ReferencePath};
 use reform_core::angle::signed_difference;
 use reform_core::math::{Vector2, GRAVITY_MPS2};
@@ -46,6 +47,11 @@ const REFERENCE_POINT_TOLERANCE_M: f64 = 1e-3;
 /// Ground speeds below this (m/s) give no direction of flight; guidance then commands
 /// wings level. Far below any fixed-wing airspeed.
 const MIN_GROUND_SPEED_MPS: f64 = 0.5;
+
+/// Smallest `cos(psi - chi)` used in the bank command: a crab angle up to about 60 degrees
+/// (wind half the airspeed at right angles gives 30); beyond it the correction would ask for
+/// far more bank than any limit allows.
+const MIN_CRAB_COS: f64 = 0.5;
 
 /// The L1 guidance law.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -136,19 +142,29 @@ impl L1Guidance {
         feed_forward + 2.0 * v * v * eta.sin() / dist
     }
 
-    /// Commanded bank angle, radians, `atan(a_cmd / g)` (coordinated turn), clamped to
-    /// `±bank_max_rad`.
+    /// Commanded bank angle, radians, clamped to `±bank_max_rad`, for the aircraft `state` in
+    /// wind `wind_mps`: the bank whose coordinated turn gives the ground track the lateral
+    /// acceleration `a_cmd`. With air heading `psi` and course `chi`, the course rate is
+    /// `chi' = v_a psi' cos(psi - chi) / V` and `psi' = g tan(phi) / v_a` (MODEL.md (1)), so
+    /// `tan(phi) = a_cmd / (g cos(psi - chi))`; in calm air `psi = chi` and this is
+    /// `atan(a_cmd / g)`.
     pub fn bank_command(
         &self,
         path: &ReferencePath,
         proj: &Projection,
-        x: f64,
-        y: f64,
-        ground_velocity: Vector2,
+        state: &AircraftState,
+        wind_mps: Vector2,
         bank_max_rad: f64,
     ) -> f64 {
-        let a = self.lateral_acceleration(path, proj, x, y, ground_velocity);
-        (a / GRAVITY_MPS2).atan().clamp(-bank_max_rad, bank_max_rad)
+        let ground_velocity = state.ground_velocity(wind_mps);
+        let a = self.lateral_acceleration(path, proj, state.x_m, state.y_m, ground_velocity);
+        let course = ground_velocity.y.atan2(ground_velocity.x);
+        let crab_cos = signed_difference(course, state.heading_rad)
+            .cos()
+            .max(MIN_CRAB_COS);
+        (a / (GRAVITY_MPS2 * crab_cos))
+            .atan()
+            .clamp(-bank_max_rad, bank_max_rad)
     }
 }
 

@@ -90,7 +90,8 @@ fn planned_arrival_s(v: &VehiclePlan, formation_time_s: f64) -> f64 {
 impl Simulation {
     /// Sets up the run of `plan` with one [`AircraftParams`] per vehicle (in the plan's
     /// order): each vehicle starts at its path's start pose, wings level, at its planned
-    /// initial speed (clamped to its envelope).
+    /// initial speed (clamped to its envelope), crabbed into the mean wind so that its ground
+    /// track starts along the path (as an aircraft already established on course).
     ///
     /// # Errors
     /// [`AdapterError`] for a bad setting, a plan without vehicles, a count of aircraft that
@@ -148,12 +149,19 @@ impl Simulation {
                 + 2.0 * config.guidance.l1_m;
             let reference = ReferencePath::new(&vp.path, &hold, hold_length)?;
             let start = vp.path.start;
+            let airspeed_mps = vp.speed_at_time(0.0).clamp(params.v_min_mps, params.v_max_mps);
+            // Established on course before t = 0: crabbed into the mean wind so that the
+            // ground track starts along the path, `v sin(psi - chi) = -w . n` (n the left
+            // normal of the course chi).
+            let w = config.wind.mean_mps();
+            let w_left = -w.x * start.heading.sin() + w.y * start.heading.cos();
+            let crab = (-w_left / airspeed_mps).clamp(-1.0, 1.0).asin();
             let state = AircraftState {
                 x_m: start.x,
                 y_m: start.y,
-                heading_rad: start.heading,
+                heading_rad: reform_core::angle::normalize(start.heading + crab),
                 bank_rad: 0.0,
-                airspeed_mps: vp.speed_at_time(0.0).clamp(params.v_min_mps, params.v_max_mps),
+                airspeed_mps,
             };
             let proj = reference.project(start.x, start.y, 0.0);
             flyers.push(Flyer {
@@ -229,15 +237,8 @@ impl Simulation {
         let keeping = self.config.time_keeping;
         let hold_speed = self.hold_speed_mps;
         let update = |f: &mut Flyer| {
-            let velocity = f.state.ground_velocity(wind);
-            let bank_rad = guidance.bank_command(
-                &f.reference,
-                &f.proj,
-                f.state.x_m,
-                f.state.y_m,
-                velocity,
-                f.params.bank_max_rad,
-            );
+            let bank_rad =
+                guidance.bank_command(&f.reference, &f.proj, &f.state, wind, f.params.bank_max_rad);
             let (s_ref, v_ref) = f.reference_at(t, hold_speed);
             let airspeed_mps = keeping.airspeed_command(
                 v_ref,
