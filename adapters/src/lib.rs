@@ -5,6 +5,7 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod plot_plan;
 pub mod sim;
 
 pub use error::AdapterError;
