@@ -155,3 +155,18 @@ direction = "anticlockwise"
     assert_eq!(code, 2);
     assert!(err.contains("vehicles[2].v_min") && err.contains("25"), "{err}");
 }
+
+#[test]
+fn the_json_of_reform_plan_is_flown() {
+    let (code, plan_json, err) = run_reform(&["plan", "--json"], None);
+    assert_eq!(code, 0, "{err}");
+    let path = temp_path("planned.json");
+    std::fs::write(&path, &plan_json).unwrap();
+    let (code, out, err) = run_reform(&["simulate", path.to_str().unwrap(), "--json"], None);
+    assert_eq!(code, 0, "stderr: {err}\nstdout: {out}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let plan: serde_json::Value = serde_json::from_str(&plan_json).unwrap();
+    assert_eq!(v["formation_time_s"], plan["formation_time_s"]);
+    assert!(v["max_cross_track_m"].as_f64().unwrap() < 2.0);
+    assert!(v["arrival_spread_s"].as_f64().unwrap() < 1.0);
+}

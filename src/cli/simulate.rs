@@ -1,23 +1,25 @@
 //! `reform simulate`: fly a plan with the fixed-wing simulator (reform-adapters `sim`) and
-//! report how well it is flown; with no input, the paper's triangle-to-circle case.
+//! report how well it is flown; a scenario (or, with no input, the paper's triangle-to-circle
+//! case) is planned first with the planner (`reform plan`).
 
 use anyhow::{bail, Context};
 use clap::Args;
-use reform_adapters::sim::hand_plan::best_on_grid;
 use reform_adapters::sim::{plot, simulate, AircraftParams, SimConfig, SimOutcome, WindConfig};
-use reform_core::formation::Formation;
+use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::plan::Plan;
+use reform_core::planner::{Planner, DEFAULT_BUDGET, DEFAULT_SEED};
+use reform_core::problem::Problem;
 use reform_core::scenario::Scenario;
-use reform_core::vehicle::Vehicle;
-use reform_core::Pose;
-use reform_formations::{Circle, CircleDirection};
+use reform_formations::paper_cases;
+use reform_optimizers::Pso;
 use std::process::ExitCode;
 
 /// Arguments of `reform simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// A plan (`PLAN.json`: a Plan, or an object with the plan under `plan`) or a scenario file
-    /// (TOML, or JSON with a `formation`); none: the paper's triangle-to-circle case.
+    /// A plan (`PLAN.json`, as `reform plan --json` writes it, or an object with the plan under
+    /// `plan`) or a scenario file (TOML, or JSON with a `formation`), planned first; none: the
+    /// paper's triangle-to-circle case, planned first.
     pub input: Option<String>,
     /// Wind `SPEED_MPS,FROM_DEG`: mean speed and the direction it comes from (degrees
     /// counter-clockwise from east), plus seeded gusts of 20 % of the speed.
@@ -32,6 +34,14 @@ pub struct SimulateArgs {
     /// Write planned against flown paths, cross-track and separation over time to this SVG.
     #[arg(long)]
     pub svg: Option<String>,
+}
+
+/// What the input file holds.
+enum Input {
+    /// A plan, flown as it is.
+    Plan(Plan),
+    /// A scenario, planned first.
+    Scenario(Scenario),
 }
 
 fn parse_wind(s: &str) -> anyhow::Result<WindConfig> {
@@ -54,106 +64,30 @@ fn parse_wind(s: &str) -> anyhow::Result<WindConfig> {
     Ok(WindConfig::gusty(speed, from.to_radians()))
 }
 
-/// The paper's three vehicles (Chen et al. 2018, section 5): starts (0, 0), (-100, -100),
-/// (100, -100) heading along +x, v in [15, 20] m/s, R_min = 150 m.
-fn paper_vehicles() -> Vec<Vehicle> {
-    [(0.0, 0.0), (-100.0, -100.0), (100.0, -100.0)]
+/// Plans `problem` with the scenario's optimiser and budget (PSO and the planner's default
+/// budget when it names none); returns the plan, the aircraft of its vehicles and `d_min_m`.
+fn plan_problem(
+    problem: Problem,
+    optimizer: Option<Box<dyn Optimizer>>,
+    budget: Option<Budget>,
+    seed: u64,
+) -> anyhow::Result<(Plan, Vec<AircraftParams>, f64)> {
+    let planner = Planner::new(problem)?;
+    let optimizer = optimizer.unwrap_or_else(|| Box::new(Pso::default()));
+    let plan = planner.plan(optimizer.as_ref(), budget.unwrap_or(DEFAULT_BUDGET), seed)?;
+    let problem = planner.problem();
+    let aircraft = problem
+        .vehicles
         .iter()
-        .enumerate()
-        .map(|(k, &(x, y))| Vehicle::new(format!("uav{}", k + 1), Pose::new(x, y, 0.0), 15.0, 20.0, 150.0))
-        .collect()
-}
-
-/// The paper's triangle-to-circle case, planned by brute force over the slot angle (1 degree)
-/// and the radii (150-600 m, 5 m): the planner's PSO replaces this once it is on main.
-fn paper_plan(vehicles: &[Vehicle]) -> anyhow::Result<Plan> {
-    let circle = Circle {
-        centre_x_m: 300.0,
-        centre_y_m: 300.0,
-        radius_m: 200.0,
-        direction: CircleDirection::Anticlockwise,
-        theta_o1_rad: None,
-    };
-    let grid: Vec<f64> = (0..360).map(|k| f64::from(k).to_radians()).collect();
-    let radii: Vec<f64> = (0..=90).map(|k| 150.0 + 5.0 * f64::from(k)).collect();
-    let n = vehicles.len();
-    let plan = best_on_grid(
-        vehicles,
-        |theta| circle.slots(&[theta], n).unwrap_or_default(),
-        &grid,
-        &radii,
-        reform_core::problem::DEFAULT_D_MIN_M,
-        7,
-    )?;
-    Ok(plan)
+        .map(AircraftParams::from_vehicle)
+        .collect();
+    Ok((plan, aircraft, problem.options.d_min_m))
 }
 
 /// Reads a plan from JSON: a `Plan` itself or an object holding one under `plan`.
 fn read_plan(path: &str, value: serde_json::Value) -> anyhow::Result<Plan> {
     let inner = value.get("plan").cloned().unwrap_or(value);
     serde_json::from_value(inner).with_context(|| format!("{path}: not a plan"))
-}
-
-/// Plans a scenario by brute force (until the planner is on main): a grid of 360 values over
-/// its one free placement variable and 91 radii from the smallest `r_min` to `rho_max_m`
-/// (default four times the largest `r_min`), vehicle i to slot i.
-fn plan_scenario(path: &str, scenario: &Scenario) -> anyhow::Result<Plan> {
-    /// Grid points over the free placement variable: 1 degree for a slot angle.
-    const GRID_POINTS: usize = 360;
-    let problem = &scenario.problem;
-    let n = problem.vehicles.len();
-    let vars = problem.target.variables();
-    let free: Vec<usize> = (0..vars.len()).filter(|&k| vars[k].pinned.is_none()).collect();
-    if free.len() > 1 {
-        bail!(
-            "{path}: {} free placement variables need the planner (reform plan), not on this branch yet; \
-             give a PLAN.json or pin all but one",
-            free.len()
-        );
-    }
-    let base: Vec<f64> = vars.iter().map(|v| v.pinned.unwrap_or(v.lower)).collect();
-    let grid: Vec<f64> = match free.first() {
-        Some(&k) => {
-            let (lo, hi) = (vars[k].lower, vars[k].upper);
-            // A periodic variable's upper bound is its lower bound again.
-            let divisions = if vars[k].periodic {
-                GRID_POINTS
-            } else {
-                GRID_POINTS - 1
-            };
-            (0..GRID_POINTS)
-                .map(|i| lo + (hi - lo) * i as f64 / divisions as f64)
-                .collect()
-        }
-        None => vec![0.0],
-    };
-    let r_lo = problem
-        .vehicles
-        .iter()
-        .map(|v| v.r_min_m)
-        .fold(f64::INFINITY, f64::min);
-    let r_hi_default = 4.0 * problem.vehicles.iter().map(|v| v.r_min_m).fold(0.0, f64::max);
-    let r_hi = problem.options.rho_max_m.unwrap_or(r_hi_default).max(r_lo);
-    let radii: Vec<f64> = (0..=90)
-        .map(|i| r_lo + (r_hi - r_lo) * f64::from(i) / 90.0)
-        .collect();
-    eprintln!("note: {path} planned by the simulator's brute-force stand-in (grid over the placement, vehicle i to slot i)");
-    let target = &problem.target;
-    let slots_of = |x: f64| {
-        let mut placement = base.clone();
-        if let Some(&k) = free.first() {
-            placement[k] = x;
-        }
-        target.slots(&placement, n).unwrap_or_default()
-    };
-    Ok(best_on_grid(
-        &problem.vehicles,
-        slots_of,
-        &grid,
-        &radii,
-        problem.options.d_min_m,
-        scenario.seed,
-    )?)
 }
 
 fn write_csv(path: &str, out: &SimOutcome) -> anyhow::Result<()> {
@@ -255,13 +189,8 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     if let Some(w) = &a.wind {
         config.wind = parse_wind(w)?;
     }
-    let (plan, aircraft) = match &a.input {
-        None => {
-            let vehicles = paper_vehicles();
-            let plan = paper_plan(&vehicles)?;
-            let aircraft: Vec<AircraftParams> = vehicles.iter().map(AircraftParams::from_vehicle).collect();
-            (plan, aircraft)
-        }
+    let scenario = match &a.input {
+        None => None,
         Some(path) => {
             let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {path}"))?;
             let json: Option<serde_json::Value> = if path.ends_with(".json") {
@@ -270,30 +199,34 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
                 None
             };
             match json {
-                Some(v) if v.get("formation").is_none() => {
-                    let plan = read_plan(path, v)?;
-                    // A plan carries no envelope: the paper's aircraft fly it.
-                    let aircraft = vec![AircraftParams::paper(); plan.vehicles.len()];
-                    (plan, aircraft)
-                }
-                _ => {
-                    let scenario = if json.is_some() {
+                Some(v) if v.get("formation").is_none() => Some(Input::Plan(read_plan(path, v)?)),
+                _ => Some(Input::Scenario(
+                    if json.is_some() {
                         Scenario::from_json_str(&text)
                     } else {
                         Scenario::from_toml_str(&text)
                     }
-                    .map_err(|e| anyhow::anyhow!("{path}: {e}"))?;
-                    config.thresholds.d_min_m = scenario.problem.options.d_min_m;
-                    let plan = plan_scenario(path, &scenario)?;
-                    let aircraft = scenario
-                        .problem
-                        .vehicles
-                        .iter()
-                        .map(AircraftParams::from_vehicle)
-                        .collect();
-                    (plan, aircraft)
-                }
+                    .map_err(|e| anyhow::anyhow!("{path}: {e}"))?,
+                )),
             }
+        }
+    };
+    let (plan, aircraft) = match scenario {
+        None => {
+            let (plan, aircraft, d_min_m) =
+                plan_problem(paper_cases::triangle_to_circle(), None, None, DEFAULT_SEED)?;
+            config.thresholds.d_min_m = d_min_m;
+            (plan, aircraft)
+        }
+        Some(Input::Plan(plan)) => {
+            // A plan carries no envelope: the paper's aircraft fly it.
+            let aircraft = vec![AircraftParams::paper(); plan.vehicles.len()];
+            (plan, aircraft)
+        }
+        Some(Input::Scenario(s)) => {
+            let (plan, aircraft, d_min_m) = plan_problem(s.problem, s.optimizer, s.budget, s.seed)?;
+            config.thresholds.d_min_m = d_min_m;
+            (plan, aircraft)
         }
     };
     if !plan.success {
