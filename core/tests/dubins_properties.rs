@@ -343,6 +343,15 @@ fn robustness_cases_never_add_a_loop() {
             "circle {phi}: {p:?}"
         );
         assert_reaches(&p, &goal);
+        // The pruning must not skip the arc (its bounds are tight exactly here).
+        for words in [WordSet::ALL, WordSet::CSC] {
+            for g in [goal, ahead, from] {
+                assert_eq!(
+                    shortest_in(from, g, rho, words),
+                    shortest_in_exhaustive(from, g, rho, words)
+                );
+            }
+        }
     }
 }
 
