@@ -642,30 +642,35 @@ fn select_pruned(q: &Query, words: WordSet) -> Best {
             }
         }
     }
+    let mut k0 = 0;
+    for k in 1..6 {
+        if bounds[k] < bounds[k0] {
+            k0 = k;
+        }
+    }
+    if bounds[k0] == f64::INFINITY {
+        return None;
+    }
+    // The word of least bound first (usually the winner), then only the words whose bound
+    // does not exceed the best length found.
     let mut best: Best = None;
-    loop {
-        let mut k = 0;
-        for i in 1..6 {
-            if bounds[i] < bounds[k] {
-                k = i;
-            }
-        }
-        let lb = bounds[k];
-        if lb == f64::INFINITY {
-            break;
-        }
-        if let Some((_, _, c)) = best {
-            if lb - LOWER_BOUND_SLACK * (1.0 + lb) > c {
-                break;
-            }
-        }
-        bounds[k] = f64::INFINITY;
+    let consider = |k: usize, best: &mut Best| {
         let w = DubinsWord::ALL[k];
         if let Some(seg) = q.angles(w) {
             let cost = seg[0] + seg[1] + seg[2];
-            if beats(cost, w, &best) {
-                best = Some((w, seg, cost));
+            if beats(cost, w, best) {
+                *best = Some((w, seg, cost));
             }
+        }
+    };
+    consider(k0, &mut best);
+    for (k, &lb) in bounds.iter().enumerate() {
+        if k == k0 || lb == f64::INFINITY {
+            continue;
+        }
+        let cutoff = best.map_or(f64::INFINITY, |(_, _, c)| c);
+        if lb - LOWER_BOUND_SLACK * (1.0 + lb) <= cutoff {
+            consider(k, &mut best);
         }
     }
     best
