@@ -13,18 +13,27 @@
 #![warn(missing_docs)]
 
 pub mod angle;
+pub mod arrival;
+pub mod assignment;
 pub mod dubins;
 pub mod error;
 pub mod formation;
 pub mod math;
+pub mod objective;
 pub mod optimizer;
 pub mod path;
 pub mod plan;
+pub mod planner;
 pub mod pose;
 pub mod problem;
+pub mod scenario;
+pub mod separation;
+pub mod speed_envelope;
 pub mod speed_profile;
+pub mod speed_qp;
 pub mod steering;
 pub mod vehicle;
 
 pub use error::CoreError;
+pub use planner::Planner;
 pub use pose::Pose;
