@@ -579,40 +579,33 @@ fn surely_beyond(w: [f64; 2], cos_turn: f64, sin_turn: f64, turn: f64) -> bool {
 #[inline]
 fn mixed_turn_bound(z: [f64; 2], turn: f64) -> f64 {
     use std::f64::consts::FRAC_PI_4;
+    // Octant of z from its signs and which component is larger, without branches (the data
+    // pick the octant at random, so branches would be mispredicted half of the time).
     let [x, y] = z;
     let (ax, ay) = (x.abs(), y.abs());
-    let lo = if y >= 0.0 {
-        if x >= 0.0 {
-            if ay > ax {
-                FRAC_PI_4
-            } else {
-                0.0
-            }
-        } else if ay > ax {
-            2.0 * FRAC_PI_4
-        } else {
-            3.0 * FRAC_PI_4
-        }
-    } else if x < 0.0 {
-        if ax > ay {
-            4.0 * FRAC_PI_4
-        } else {
-            5.0 * FRAC_PI_4
-        }
-    } else if -y < SECTOR_MARGIN * (ax + ay) {
-        return turn.min(TAU - turn);
-    } else if ay > ax {
-        6.0 * FRAC_PI_4
-    } else {
-        7.0 * FRAC_PI_4
-    };
+    let below = usize::from(y < 0.0);
+    let left = usize::from(x < 0.0);
+    let steep = usize::from(ay > ax);
+    // Quadrant 0..4 counter-clockwise, then the half within it.
+    let quadrant = (below << 1) | (below ^ left);
+    let second_half = steep ^ (quadrant & 1);
+    let octant = 2 * quadrant + second_half;
+    let lo = octant as f64 * FRAC_PI_4;
+    // Directions just below 2 pi may be snapped to 0 by the exact evaluation.
+    let near_full_turn = y < 0.0 && x >= 0.0 && -y < SECTOR_MARGIN * (ax + ay);
     let hi = lo + FRAC_PI_4;
-    if turn <= lo {
+    let below_turn = 2.0 * lo - turn + TAU;
+    let bound = if turn <= lo {
         2.0 * lo - turn
     } else if turn > hi + SECTOR_MARGIN {
-        2.0 * lo - turn + TAU
+        below_turn
     } else {
-        turn.min(2.0 * lo - turn + TAU)
+        turn.min(below_turn)
+    };
+    if near_full_turn {
+        turn.min(TAU - turn)
+    } else {
+        bound
     }
 }
 
