@@ -1,0 +1,168 @@
+//! A formation written outside the formations crate, registered through typetag, read from a
+//! scenario file and turned into slots like the built-in ones: the proof that reform's
+//! formations are plug-ins.
+//!
+//! The formation is a V whose opening angle is itself a placement variable, so the planner
+//! searches the angle together with the position and the heading. It reuses the public slot
+//! machinery of `reform-formations` (the wedge pattern, the `Placement` table and the rigid
+//! transform of `SlotOffset`), and adds one variable of its own.
+//!
+//! Run: `cargo run --example custom_formation [SCENARIO.toml]` (without an argument it reads
+//! the scenario embedded below).
+
+use reform_core::formation::{Formation, PlacementVariable};
+use reform_core::scenario::Scenario;
+use reform_core::CoreError;
+use reform_formations::placement::{Placement, PLACEMENT_DIMENSION};
+use reform_formations::slot_patterns;
+use serde::{Deserialize, Serialize};
+
+/// A V of `spacing_m` between neighbours on an arm whose included angle (degrees) the planner
+/// chooses within `angle_range_deg`; the leader sits at the placement's reference point.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct VariableV {
+    /// Distance between consecutive slots on an arm, metres.
+    spacing_m: f64,
+    /// Bounds of the included angle, degrees, within (0, 180].
+    angle_range_deg: [f64; 2],
+    /// Where the leader may be put (the built-in placement table).
+    placement: Placement,
+}
+
+#[typetag::serde(name = "variable_v")]
+impl Formation for VariableV {
+    fn validate(&self, n: usize) -> Result<(), CoreError> {
+        CoreError::check_positive("formation.spacing_m", self.spacing_m)?;
+        let [lo, hi] = self.angle_range_deg;
+        CoreError::check_positive("formation.angle_range_deg[0]", lo)?;
+        CoreError::check_finite("formation.angle_range_deg[1]", hi)?;
+        if lo > hi || hi > 180.0 {
+            return Err(CoreError::invalid(
+                "formation.angle_range_deg",
+                format!("[{lo}, {hi}]"),
+                "must satisfy 0 < lo <= hi <= 180",
+            ));
+        }
+        self.placement.validate("formation.placement")?;
+        if n == 0 {
+            return Err(CoreError::invalid("vehicles", 0, "needs at least one vehicle"));
+        }
+        Ok(())
+    }
+
+    fn variables(&self) -> Vec<PlacementVariable> {
+        let mut v = self.placement.variables();
+        v.push(PlacementVariable {
+            name: "angle".into(),
+            unit: "rad".into(),
+            lower: self.angle_range_deg[0].to_radians(),
+            upper: self.angle_range_deg[1].to_radians(),
+            periodic: false,
+            pinned: None,
+        });
+        v
+    }
+
+    fn slots(&self, placement: &[f64], n: usize) -> Result<Vec<reform_core::Pose>, CoreError> {
+        if placement.len() != PLACEMENT_DIMENSION + 1 {
+            return Err(CoreError::Dimension {
+                field: "placement".into(),
+                expected: PLACEMENT_DIMENSION + 1,
+                got: placement.len(),
+            });
+        }
+        let half = placement[PLACEMENT_DIMENSION] / 2.0;
+        let offsets = slot_patterns::wedge(n, self.spacing_m * half.cos(), self.spacing_m * half.sin());
+        Placement::place(&offsets, &placement[..PLACEMENT_DIMENSION])
+    }
+}
+
+/// The paper's three UAVs (heading east) re-forming into the variable V ahead of them.
+const SCENARIO: &str = r#"
+seed = 11
+
+[planner]
+d_min_m = 40.0
+
+[[vehicles]]
+id = "uav1"
+x_m = 0.0
+y_m = 0.0
+heading_deg = 0.0
+v_min_mps = 15.0
+v_max_mps = 20.0
+r_min_m = 150.0
+
+[[vehicles]]
+id = "uav2"
+x_m = -100.0
+y_m = -100.0
+heading_deg = 0.0
+v_min_mps = 15.0
+v_max_mps = 20.0
+r_min_m = 150.0
+
+[[vehicles]]
+id = "uav3"
+x_m = 100.0
+y_m = -100.0
+heading_deg = 0.0
+v_min_mps = 15.0
+v_max_mps = 20.0
+r_min_m = 150.0
+
+[formation]
+type = "variable_v"
+spacing_m = 120.0
+angle_range_deg = [40.0, 140.0]
+
+[formation.placement]
+x_range_m = [600.0, 1200.0]
+y_range_m = [-300.0, 300.0]
+heading_deg = 0.0
+"#;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let scenario = match std::env::args().nth(1) {
+        Some(path) => Scenario::from_path(&path)?,
+        None => Scenario::from_toml_str(SCENARIO)?,
+    };
+    let target = &scenario.problem.target;
+    println!(
+        "formation {} ({} vehicles)",
+        target.typetag_name(),
+        scenario.problem.vehicles.len()
+    );
+    let vars = target.variables();
+    for v in &vars {
+        match v.pinned {
+            Some(x) => println!("  {:<8} pinned at {x:.4} {}", v.name, v.unit),
+            None => println!(
+                "  {:<8} free in [{:.4}, {:.4}] {}",
+                v.name, v.lower, v.upper, v.unit
+            ),
+        }
+    }
+    // The centre of every free range (the planner's PSO searches them; see `reform plan`).
+    let x: Vec<f64> = vars
+        .iter()
+        .map(|v| v.pinned.unwrap_or(0.5 * (v.lower + v.upper)))
+        .collect();
+    println!("slots at placement {x:.4?}:");
+    for (vehicle, slot) in scenario
+        .problem
+        .vehicles
+        .iter()
+        .zip(target.slots(&x, scenario.problem.vehicles.len())?)
+    {
+        println!(
+            "  {:<6} x {:>9.2} m  y {:>9.2} m  heading {:>7.2} deg",
+            vehicle.id,
+            slot.x,
+            slot.y,
+            slot.heading.to_degrees()
+        );
+    }
+    Ok(())
+}

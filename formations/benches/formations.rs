@@ -1,0 +1,70 @@
+//! Cost of the formation layer inside the planner's loop: `slots()` is called once per
+//! objective evaluation, so it must be negligible next to the Dubins paths it feeds (a Dubins
+//! query costs on the order of a microsecond). Also the cost of reading a scenario file.
+//!
+//! Run: `cargo bench -p reform-formations --bench formations -- --warm-up-time 1 --measurement-time 3`
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use reform_core::formation::Formation;
+use reform_core::scenario::Scenario;
+use reform_formations::*;
+
+fn placement() -> Placement {
+    Placement::in_box([0.0, 1000.0], [0.0, 1000.0], None)
+}
+
+fn formations() -> Vec<(&'static str, Box<dyn Formation>)> {
+    vec![
+        (
+            "circle",
+            Box::new(Circle {
+                centre_x_m: 300.0,
+                centre_y_m: 300.0,
+                radius_m: 200.0,
+                direction: CircleDirection::Anticlockwise,
+                theta_o1_rad: None,
+            }),
+        ),
+        (
+            "triangle",
+            Box::new(Triangle {
+                spacing_along_m: 100.0,
+                spacing_lateral_m: 100.0,
+                placement: placement(),
+            }),
+        ),
+        (
+            "grid",
+            Box::new(Grid {
+                columns: 4,
+                rows: None,
+                spacing_along_m: 50.0,
+                spacing_lateral_m: 50.0,
+                placement: placement(),
+            }),
+        ),
+    ]
+}
+
+fn bench_slots(c: &mut Criterion) {
+    for (name, f) in formations() {
+        let x: Vec<f64> = f.variables().iter().map(|v| 0.5 * (v.lower + v.upper)).collect();
+        c.bench_function(&format!("slots/{name}/n=10"), |b| {
+            b.iter(|| f.slots(black_box(&x), black_box(10)).unwrap())
+        });
+    }
+}
+
+fn bench_parse(c: &mut Criterion) {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenarios/ten_circle_to_circle.toml"
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    c.bench_function("scenario/parse+validate/ten_circle_to_circle", |b| {
+        b.iter(|| Scenario::from_toml_str(black_box(&text)).unwrap())
+    });
+}
+
+criterion_group!(benches, bench_slots, bench_parse);
+criterion_main!(benches);
