@@ -4,7 +4,7 @@
 //!
 //! Run: `cargo bench -p reform-formations --bench formations -- --warm-up-time 1 --measurement-time 3`
 
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use criterion::{black_box, criterion_main, Criterion};
 use reform_core::formation::Formation;
 use reform_core::scenario::Scenario;
 use reform_formations::*;
@@ -66,5 +66,14 @@ fn bench_parse(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_slots, bench_parse);
-criterion_main!(benches);
+/// The group (in a private module: `criterion_group!` makes an undocumented `pub fn`).
+mod group {
+    use super::{bench_parse, bench_slots};
+    use criterion::{criterion_group, Criterion};
+    criterion_group! {
+        name = benches;
+        config = Criterion::default();
+        targets = bench_slots, bench_parse
+    }
+}
+criterion_main!(group::benches);
