@@ -102,3 +102,27 @@ fn json_scenarios_check_too() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("seed 5") && out.contains("vehicles 1"), "{out}");
 }
+
+#[test]
+fn optimizer_and_its_settings_are_read_through_typetag() {
+    let text = std::fs::read_to_string(scenario("triangle_to_circle.toml"))
+        .unwrap()
+        .replace(
+            "[budget]",
+            "[optimizer]\ntype = \"simulated_annealing\"\ninitial_temperature = 2.5\n\n[budget]",
+        );
+    let path = temp_file("optimizer", "toml", &text);
+    let (code, out, err) = run_reform(&["check", &path.display().to_string()], None);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("optimizer simulated_annealing"), "{out}");
+    assert!(out.contains("\"initial_temperature\":2.5"), "{out}");
+    let bad = text.replace("initial_temperature = 2.5", "initial_temprature = 2.5");
+    std::fs::write(&path, bad).unwrap();
+    let (code, _, err) = run_reform(&["check", &path.display().to_string()], None);
+    std::fs::remove_file(&path).ok();
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("optimizer") && err.contains("initial_temprature"),
+        "{err}"
+    );
+}
