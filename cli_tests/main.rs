@@ -2,6 +2,8 @@
 
 mod check;
 mod dubins;
+mod plan;
+mod simulate;
 
 /// Runs the `reform` binary with `args` and optional standard input; returns (exit code,
 /// stdout, stderr).

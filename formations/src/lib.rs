@@ -11,6 +11,7 @@
 pub mod arbitrary;
 pub mod chevron;
 pub mod circle;
+pub mod paper_cases;
 pub mod column;
 pub mod diamond;
 pub mod echelon;

@@ -1,7 +1,10 @@
 //! The subcommands of `reform`, one module each.
 
 pub mod check;
+pub mod bench;
 pub mod dubins;
+pub mod plan;
+pub mod simulate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -20,15 +23,24 @@ pub struct Cli {
 pub enum Command {
     /// Shortest Dubins path between two poses, or a batch of them from CSV.
     Dubins(dubins::DubinsArgs),
+    /// Plan a reconfiguration (the paper's triangle-to-circle case without a scenario file).
+    Plan(plan::PlanArgs),
     /// Validate a scenario file and print what it holds.
     Check(check::CheckArgs),
+    /// Compare optimisers on seeded random problems and the paper's cases.
+    Bench(bench::BenchArgs),
+    /// Fly a plan with the fixed-wing simulator and report cross-track, arrival and separation.
+    Simulate(simulate::SimulateArgs),
 }
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Some(Command::Dubins(a)) => dubins::run(a),
+        Some(Command::Plan(a)) => plan::run(a),
+        None => plan::run_default(),
         Some(Command::Check(a)) => check::run(a),
-        None => dubins::run_default(),
+        Some(Command::Bench(a)) => bench::run(a),
+        Some(Command::Simulate(a)) => simulate::run(a),
     }
 }
