@@ -3,14 +3,20 @@
 //! formations are plug-ins.
 //!
 //! The formation is a V whose opening angle is itself a placement variable, so the planner
-//! searches the angle together with the position and the heading. It reuses the public slot
+//! searches the angle together with the position (the heading is pinned in the scenario). It reuses the public slot
 //! machinery of `reform-formations` (the wedge pattern, the `Placement` table and the rigid
 //! transform of `SlotOffset`), and adds one variable of its own.
 //!
-//! Run: `cargo run --example custom_formation [SCENARIO.toml]` (without an argument it reads
-//! the scenario embedded below).
+//! It prints the formation's variables, then plans the reconfiguration with the planner of
+//! `reform_core::planner` and the scenario's optimiser (the PSO when the file names none),
+//! exactly as `reform plan` does for the built-in formations, and prints each vehicle's slot,
+//! path and speed.
+//!
+//! Run: `cargo run --release --example custom_formation [SCENARIO.toml]` (without an argument
+//! it reads the scenario embedded below).
 
 use reform_core::formation::{Formation, PlacementVariable};
+use reform_core::planner::{Planner, DEFAULT_BUDGET};
 use reform_core::scenario::Scenario;
 use reform_core::CoreError;
 use reform_formations::placement::{Placement, PLACEMENT_DIMENSION};
@@ -85,6 +91,9 @@ seed = 11
 [planner]
 d_min_m = 40.0
 
+[budget]
+iterations = 100
+
 [[vehicles]]
 id = "uav1"
 x_m = 0.0
@@ -144,25 +153,36 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ),
         }
     }
-    // The centre of every free range (the planner's PSO searches them; see `reform plan`).
-    let x: Vec<f64> = vars
-        .iter()
-        .map(|v| v.pinned.unwrap_or(0.5 * (v.lower + v.upper)))
-        .collect();
-    println!("slots at placement {x:.4?}:");
-    for (vehicle, slot) in scenario
-        .problem
-        .vehicles
-        .iter()
-        .zip(target.slots(&x, scenario.problem.vehicles.len())?)
-    {
+    let optimizer = scenario
+        .optimizer
+        .unwrap_or_else(|| Box::new(reform_optimizers::Pso::default()));
+    let budget = scenario.budget.unwrap_or(DEFAULT_BUDGET);
+    let planner = Planner::new(scenario.problem)?;
+    let plan = planner.plan(optimizer.as_ref(), budget, scenario.seed)?;
+    println!(
+        "planned with {} ({} evaluations, seed {}): placement {:.4?}",
+        plan.optimizer.optimizer, plan.optimizer.evaluations, plan.seed, plan.optimizer.best_x
+    );
+    for v in &plan.vehicles {
         println!(
-            "  {:<6} x {:>9.2} m  y {:>9.2} m  heading {:>7.2} deg",
-            vehicle.id,
-            slot.x,
-            slot.y,
-            slot.heading.to_degrees()
+            "  {:<6} slot {} at ({:>8.2}, {:>8.2}) {:>7.2} deg  {} rho {:>6.1} m  length {:>7.1} m  speed {:>5.2} m/s",
+            v.id,
+            v.slot + 1,
+            v.slot_pose.x,
+            v.slot_pose.y,
+            v.slot_pose.heading.to_degrees(),
+            v.word,
+            v.radius_m,
+            v.length_m,
+            v.speed_mps
         );
     }
+    println!(
+        "formation time {:.2} s, min separation {:.1} m, success {}{}",
+        plan.formation_time_s,
+        plan.min_separation_m,
+        plan.success,
+        plan.reason.map(|r| format!(" ({r})")).unwrap_or_default()
+    );
     Ok(())
 }

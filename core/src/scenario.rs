@@ -9,7 +9,7 @@
 //! # Layout and defaults (the one place where they are written down)
 //!
 //! ```toml
-//! seed = 7                   # optional; default DEFAULT_SEED = 0
+//! seed = 7                   # optional; default DEFAULT_SEED (= planner::DEFAULT_SEED, 7)
 //! [planner]                  # optional table, every key optional
 //! d_min_m = 40.0             # default 40 m (problem::DEFAULT_D_MIN_M, the paper's simulation)
 //! words = "all"              # "all" (default), "csc" or a list such as ["LSL", "RSR"]
@@ -55,8 +55,9 @@ use crate::problem::{PlannerOptions, Problem, SlotAssignment, SpeedModel};
 use crate::vehicle::{Vehicle, DEFAULT_ACCEL_MAX_MPS2};
 use serde::{Deserialize, Serialize};
 
-/// Seed used when a scenario gives none.
-pub const DEFAULT_SEED: u64 = 0;
+/// Seed used when a scenario gives none: the planner's own default, so that a file without a
+/// seed plans like `reform plan` without one.
+pub const DEFAULT_SEED: u64 = crate::planner::DEFAULT_SEED;
 
 /// The `[planner]` table: every key optional, defaults as in [`PlannerOptions::default`].
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
