@@ -9,6 +9,14 @@
 //! (6), (13)); each vehicle then flies at `v_i = l_i / T`, and the separation (5) is checked on
 //! those constant-speed tracks ([`crate::separation`]).
 //!
+//! Radius repair: a vehicle whose path is too short to arrive as late as T (its window ends
+//! before T) gets the radius nearest to its `rho_i` whose window contains T, from a grid over
+//! `[R_min, rho_max]` ([`STRETCH_GRID_STEPS`]). The repair is Baldwinian: the optimiser's
+//! point is not changed, its fitness is that of the repaired candidate, and the plan reports
+//! the repaired radius. Without it, a placement is feasible only where random radii happen to
+//! stretch every short path into its narrow band at once, and the swarm settles on a worse
+//! basin (in the paper's case 66.0 s instead of 59.4 s, whatever the swarm size).
+//!
 //! Constraints follow Deb's feasibility rules through [`Fitness`] (a feasible candidate always
 //! beats an infeasible one, no penalty weight). The violation is measurable: the sum over
 //! vehicles of how late T is for the vehicle's window (`max(0, T - l_i / v_min)`, seconds),
@@ -62,6 +70,13 @@ pub const DEFAULT_RHO_MAX_FACTOR: f64 = 4.0;
 /// (seconds) or separation shortfall (metres) of a real case, so such candidates rank last
 /// among the infeasible ones.
 pub const NO_PATH_VIOLATION: f64 = 1e6;
+
+/// Number of grid steps of the radius repair over `[R_min, rho_max]`. The repair must hit the
+/// set of radii whose path length lies in `[T v_min, T v_max]`, a band `T (v_max - v_min)`
+/// wide (about 300 m in the paper's case); a path grows by at most about `2 pi` metres per
+/// metre of radius, so that set is some 50 m of radius wide, and 48 steps over the default
+/// 450 m range (under 10 m apart) cannot step over it.
+pub const STRETCH_GRID_STEPS: usize = 48;
 
 /// Everything the objective computes for one candidate: what a [`crate::plan::Plan`] reports.
 #[derive(Debug, Clone, PartialEq)]
@@ -228,8 +243,30 @@ impl<'a> ReconfigurationObjective<'a> {
         }
     }
 
-    /// The timing part of a candidate (no separation yet).
-    fn timing(&self, x: &[f64]) -> Evaluation {
+    /// Radius repair of a vehicle whose path is too short to arrive as late as `t` (its window
+    /// ends before `t`): the radius nearest to `rho` on a grid of [`STRETCH_GRID_STEPS`] steps
+    /// over `[R_min, rho_max]` whose window contains `t`, with its path and window; `None`
+    /// when no grid radius does (the candidate stays infeasible).
+    fn stretch(&self, i: usize, slot: Pose, rho: f64, t: f64) -> Option<(DubinsPath, [f64; 2])> {
+        let k = self.free.len();
+        let (lo, hi) = (self.space.lower[k + i], self.space.upper[k + i]);
+        if hi <= lo {
+            return None;
+        }
+        let step = (hi - lo) / STRETCH_GRID_STEPS as f64;
+        let mut grid: Vec<f64> = (0..=STRETCH_GRID_STEPS).map(|g| lo + step * g as f64).collect();
+        grid.sort_by(|a, b| (a - rho).abs().total_cmp(&(b - rho).abs()));
+        let model = self.problem.options.speed_model;
+        grid.into_iter().find_map(|r| {
+            let (p, ok) = self.path_to(i, slot, r);
+            let w = arrival_window_s(&self.problem.vehicles[i], p.length(), model);
+            (ok && w[0] <= t && t <= w[1]).then_some((p, w))
+        })
+    }
+
+    /// The timing part of a candidate (no separation yet); the radius repair is skipped when
+    /// the forming time alone loses to a feasible `bound`.
+    fn timing(&self, x: &[f64], bound: Option<&Fitness>) -> Evaluation {
         let n = self.problem.vehicles.len();
         let k = self.free.len();
         let placement = self.placement_of(x);
@@ -253,6 +290,17 @@ impl<'a> ReconfigurationObjective<'a> {
             has_path.push(ok);
         }
         let t = windows_s.iter().map(|w| w[0]).fold(0.0, f64::max);
+        let value = (t / T_TIE_RESOLUTION_S).round() * T_TIE_RESOLUTION_S;
+        // The repair cannot change T: skip it when T alone already loses.
+        let hopeless = bound.is_some_and(|b| b.is_feasible() && value > b.value);
+        for i in 0..n {
+            if !hopeless && has_path[i] && windows_s[i][1] < t {
+                if let Some((p, w)) = self.stretch(i, slots[assignment[i]], radii[i], t) {
+                    paths[i] = p;
+                    windows_s[i] = w;
+                }
+            }
+        }
         let mut violation = 0.0;
         for (w, ok) in windows_s.iter().zip(&has_path) {
             violation += (t - w[1]).max(0.0);
@@ -264,7 +312,6 @@ impl<'a> ReconfigurationObjective<'a> {
             .iter()
             .map(|p| if t > 0.0 { p.length() / t } else { 0.0 })
             .collect();
-        let value = (t / T_TIE_RESOLUTION_S).round() * T_TIE_RESOLUTION_S;
         Evaluation {
             placement,
             slots,
@@ -315,7 +362,7 @@ impl<'a> ReconfigurationObjective<'a> {
     /// [`CoreError::Dimension`] when `x` does not match [`Objective::dimension`].
     pub fn evaluation(&self, x: &[f64]) -> Result<Evaluation, CoreError> {
         self.check_dimension(x)?;
-        let mut e = self.timing(x);
+        let mut e = self.timing(x, None);
         self.add_separation(&mut e, 0.0);
         Ok(e)
     }
@@ -354,7 +401,7 @@ impl Objective for ReconfigurationObjective<'_> {
                 tie_break: 0.0,
             };
         }
-        let mut e = self.timing(x);
+        let mut e = self.timing(x, None);
         self.add_separation(&mut e, 0.0);
         e.fitness
     }
@@ -368,7 +415,7 @@ impl Objective for ReconfigurationObjective<'_> {
         if self.check_dimension(x).is_err() {
             return None;
         }
-        let mut e = self.timing(x);
+        let mut e = self.timing(x, Some(b));
         let stop_below_m = if b.is_feasible() {
             // Must be feasible and no later than the bound.
             if e.speed_violation_s > 0.0 || e.fitness.value > b.value {

@@ -20,6 +20,6 @@ pub mod simulated_annealing;
 pub use argmin_pso::ArgminPso;
 pub use grid_search::GridSearch;
 pub use nelder_mead::NelderMead;
-pub use pso::Pso;
+pub use pso::{BoundedInit, Pso};
 pub use random_search::RandomSearch;
 pub use simulated_annealing::SimulatedAnnealing;

@@ -1,7 +1,8 @@
 //! Particle swarm optimisation as in Chen et al. 2018: MODEL.md (14) velocity and position
 //! update with `c1 = c2 = 2`, (15) inertia decreasing linearly from `w_max = 0.9` to
 //! `w_min = 0.4`, periodic variables (slot angles) initialised spread uniformly over their
-//! period (the paper's initialisation), velocity clamping, wrapping of periodic variables and
+//! period (the paper's initialisation), bounded ones (turning radii) at their lower bound by
+//! default ([`BoundedInit`]), velocity clamping, wrapping of periodic variables and
 //! clamping of bounded ones.
 //!
 //! The swarm is synchronous: each iteration moves and evaluates every particle in parallel
@@ -45,6 +46,25 @@ pub struct Pso {
     pub w_min: f64,
     /// Largest velocity per variable, as a fraction of the variable's range.
     pub velocity_clamp: f64,
+    /// Where the non-periodic variables start.
+    pub bounded_init: BoundedInit,
+}
+
+/// Initial position of the non-periodic variables (periodic ones are always spread over their
+/// period).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundedInit {
+    /// At the lower bound, with random initial velocities. For the planner these are the
+    /// minimum turning radii, the shortest paths, from which the objective's repair stretches
+    /// the short ones: every particle then starts at the forming time its slot angle allows.
+    /// With uniform radii a placement's time is mostly set by a needlessly long path, and on
+    /// the paper's case the swarm settles on a 66.0 s basin instead of the 59.4 s optimum,
+    /// whose slot angles span only 11 degrees.
+    #[default]
+    Lower,
+    /// Uniform in the interval (the textbook initialisation).
+    Uniform,
 }
 
 impl Default for Pso {
@@ -56,6 +76,7 @@ impl Default for Pso {
             w_max: 0.9,
             w_min: 0.4,
             velocity_clamp: DEFAULT_VELOCITY_CLAMP,
+            bounded_init: BoundedInit::Lower,
         }
     }
 }
@@ -125,7 +146,10 @@ impl Pso {
             x.push(if space.periodic[d] {
                 lo + (hi - lo) * (k as f64 + u) / self.particles as f64
             } else {
-                lo + (hi - lo) * u
+                match self.bounded_init {
+                    BoundedInit::Lower => lo,
+                    BoundedInit::Uniform => lo + (hi - lo) * u,
+                }
             });
             v.push(c * (2.0 * rng.random::<f64>() - 1.0));
         }
@@ -275,6 +299,18 @@ mod tests {
             vec![true, false, false],
         )
         .unwrap()
+    }
+
+    #[test]
+    fn uniform_start_also_finds_the_minimum() {
+        let pso = Pso {
+            bounded_init: BoundedInit::Uniform,
+            ..Pso::default()
+        };
+        let r = pso
+            .minimize(&Sphere, &space(), Budget::Iterations(150), 3)
+            .unwrap();
+        assert!(r.best.value < 1e-6, "{:?}", r.best);
     }
 
     #[test]

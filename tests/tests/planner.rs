@@ -1,0 +1,215 @@
+//! End-to-end tests of the planner on the paper's cases (Chen et al. 2018, MODEL.md): success,
+//! paths ending on their slots, simultaneous arrival within the speed limits, separation
+//! checked by dense sampling, optimality against a brute-force reference, the ten-vehicle case
+//! with optimal assignment, and determinism across seeds and thread counts.
+
+use reform_core::dubins;
+use reform_core::optimizer::Budget;
+use reform_core::plan::Plan;
+use reform_core::planner::{Planner, DEFAULT_BUDGET};
+use reform_core::problem::Problem;
+use reform_core::Pose;
+use reform_formations::paper_cases::{ten_circle_to_circle, triangle_to_circle};
+use reform_optimizers::Pso;
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+/// Sampling step of the independent separation check, seconds (at most 40 m/s of closing
+/// speed, so the sampled minimum is within 0.2 m of the true one).
+const DENSE_DT_S: f64 = 0.01;
+
+fn plan(problem: Problem, budget: Budget, seed: u64) -> Plan {
+    Planner::new(problem)
+        .unwrap()
+        .plan(&Pso::default(), budget, seed)
+        .unwrap()
+}
+
+/// Minimum pairwise distance by sampling every `DENSE_DT_S` over `[0, T]`.
+fn dense_min_separation(plan: &Plan) -> f64 {
+    let t_end = plan.formation_time_s;
+    let steps = (t_end / DENSE_DT_S).ceil() as usize;
+    let mut best = f64::INFINITY;
+    for k in 0..=steps {
+        let t = (k as f64 * DENSE_DT_S).min(t_end);
+        let poses: Vec<Pose> = plan.vehicles.iter().map(|v| v.pose_at_time(t)).collect();
+        for i in 0..poses.len() {
+            for j in i + 1..poses.len() {
+                best = best.min(poses[i].distance_to(&poses[j]));
+            }
+        }
+    }
+    best
+}
+
+/// The checks every successful plan must pass, independently of the planner's code.
+fn check_plan(plan: &Plan, problem: &Problem) {
+    assert!(plan.success, "{:?}", plan.reason);
+    let t = plan.formation_time_s;
+    let mut slots: Vec<usize> = plan.vehicles.iter().map(|v| v.slot).collect();
+    slots.sort_unstable();
+    assert_eq!(
+        slots,
+        (0..problem.vehicles.len()).collect::<Vec<_>>(),
+        "a permutation"
+    );
+    for (v, veh) in plan.vehicles.iter().zip(&problem.vehicles) {
+        // The path starts at the vehicle and ends on its slot pose.
+        assert_eq!(v.path.start, veh.start);
+        let end = v.path.end();
+        assert!(
+            end.distance_to(&v.slot_pose) < 1e-6,
+            "{} ends at {end:?}, slot {:?}",
+            v.id,
+            v.slot_pose
+        );
+        assert!(reform_core::angle::signed_difference(end.heading, v.slot_pose.heading).abs() < 1e-9);
+        // Arrival at T exactly, at a speed inside the envelope.
+        assert!((v.length_m / v.speed_mps - t).abs() < 1e-9 * t);
+        assert!(
+            v.speed_mps >= veh.v_min_mps - 1e-9 && v.speed_mps <= veh.v_max_mps + 1e-9,
+            "{}",
+            v.speed_mps
+        );
+        assert!(v.radius_m >= veh.r_min_m - 1e-12);
+        assert!((v.pose_at_time(t).distance_to(&v.slot_pose)) < 1e-6);
+    }
+    let dense = dense_min_separation(plan);
+    assert!(dense >= problem.options.d_min_m, "dense minimum {dense}");
+    // The reported minimum is attained (so not below the truth) and not above the sampled one.
+    assert!(
+        plan.min_separation_m <= dense + 1e-6,
+        "{} vs {dense}",
+        plan.min_separation_m
+    );
+    assert!(
+        plan.min_separation_m >= dense - 0.25,
+        "{} vs {dense}",
+        plan.min_separation_m
+    );
+}
+
+/// Slot pose i of the paper's circle (centre (300, 300), R_o 200, anticlockwise), MODEL.md (8),
+/// (9), written out here so that the reference does not use the formation's code.
+fn paper_slot(theta_o1: f64, i: usize) -> Pose {
+    let theta = theta_o1 + TAU * i as f64 / 3.0;
+    Pose::new(
+        300.0 + 200.0 * theta.cos(),
+        300.0 + 200.0 * theta.sin(),
+        theta + FRAC_PI_2,
+    )
+}
+
+#[test]
+fn triangle_to_circle_succeeds_and_checks_out() {
+    let problem = triangle_to_circle();
+    let p = plan(triangle_to_circle(), DEFAULT_BUDGET, 7);
+    check_plan(&p, &problem);
+    // The slots are the paper's circle: on it, tangent, anticlockwise, 120 degrees apart.
+    let theta_o1 = (p.vehicles[0].slot_pose.y - 300.0).atan2(p.vehicles[0].slot_pose.x - 300.0);
+    for (i, v) in p.vehicles.iter().enumerate() {
+        assert!(v.slot_pose.distance_to(&paper_slot(theta_o1, i)) < 1e-6);
+    }
+}
+
+/// Forming time of the relaxed problem (speed windows, no separation) for one slot angle, by a
+/// dense scan of each vehicle's radius: `T(theta) = max_i min_rho l_i / v_max` (each l_i
+/// depends only on its own rho_i), provided every other vehicle has a radius whose window
+/// contains T; `None` otherwise.
+fn reference_time(theta_o1: f64, rho_grid: &[f64]) -> Option<f64> {
+    let starts = [(0.0, 0.0), (-100.0, -100.0), (100.0, -100.0)];
+    let lengths: Vec<Vec<f64>> = starts
+        .iter()
+        .enumerate()
+        .map(|(i, &(x, y))| {
+            rho_grid
+                .iter()
+                .map(|&rho| {
+                    dubins::shortest(Pose::new(x, y, 0.0), paper_slot(theta_o1, i), rho)
+                        .unwrap()
+                        .length()
+                })
+                .collect()
+        })
+        .collect();
+    let t = lengths
+        .iter()
+        .map(|l| l.iter().copied().fold(f64::INFINITY, f64::min) / 20.0)
+        .fold(0.0, f64::max);
+    lengths
+        .iter()
+        .all(|l| l.iter().any(|&li| li / 20.0 <= t && li / 15.0 >= t))
+        .then_some(t)
+}
+
+fn best_reference(thetas: impl Iterator<Item = f64>, rho_grid: &[f64]) -> (f64, f64) {
+    thetas
+        .filter_map(|th| reference_time(th, rho_grid).map(|t| (t, th)))
+        .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a })
+}
+
+#[test]
+fn pso_is_within_half_a_percent_of_brute_force() {
+    // Coarse scan: theta every degree, rho every 3 m over [150, 600]; then theta every 0.01
+    // degree and rho every metre around the best coarse angle.
+    let coarse_rho: Vec<f64> = (0..=150).map(|k| 150.0 + 3.0 * f64::from(k)).collect();
+    let (_, th0) = best_reference((0..360).map(|k| f64::from(k).to_radians()), &coarse_rho);
+    let fine_rho: Vec<f64> = (0..=450).map(|k| 150.0 + f64::from(k)).collect();
+    let (t_ref, _) = best_reference(
+        (-100..=100).map(|k| th0 + (f64::from(k) * 0.01).to_radians()),
+        &fine_rho,
+    );
+    let p = plan(triangle_to_circle(), DEFAULT_BUDGET, 7);
+    let t = p.formation_time_s;
+    assert!(p.success);
+    assert!(
+        (t - t_ref).abs() <= 0.005 * t_ref,
+        "PSO {t} s vs brute force {t_ref} s"
+    );
+}
+
+#[test]
+fn ten_vehicles_circle_to_circle_succeed_with_optimal_assignment() {
+    let problem = ten_circle_to_circle();
+    let p = plan(ten_circle_to_circle(), DEFAULT_BUDGET, 7);
+    check_plan(&p, &problem);
+}
+
+#[test]
+fn same_seed_same_plan_whatever_the_thread_count() {
+    let run = |threads: usize, seed: u64| {
+        let mut p = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| plan(triangle_to_circle(), Budget::Iterations(30), seed));
+        p.optimizer.wall_time_s = 0.0;
+        p
+    };
+    let a = run(1, 3);
+    assert_eq!(a, run(2, 3));
+    assert_eq!(a, run(4, 3));
+    assert_eq!(a.seed, 3);
+    assert_ne!(a.optimizer.best_x, run(1, 4).optimizer.best_x);
+}
+
+#[test]
+fn an_infeasible_problem_is_an_answer_not_an_error() {
+    // One fixed speed and no room to stretch the paths: the windows cannot meet.
+    let mut problem = triangle_to_circle();
+    for v in &mut problem.vehicles {
+        v.v_min_mps = 20.0;
+    }
+    problem.options.rho_max_m = Some(150.0);
+    let p = plan(problem, Budget::Iterations(20), 1);
+    assert!(!p.success);
+    let reason = p.reason.unwrap();
+    assert!(reason.contains("below v_min"), "{reason}");
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    let mut problem = triangle_to_circle();
+    problem.options.rho_max_m = Some(100.0);
+    let err = Planner::new(problem).unwrap_err().to_string();
+    assert!(err.contains("rho_max_m") && err.contains("100"), "{err}");
+}
