@@ -6,5 +6,6 @@
 
 pub mod error;
 pub mod plot_plan;
+pub mod sim;
 
 pub use error::AdapterError;

@@ -38,6 +38,7 @@ use crate::error::CoreError;
 use crate::path::Path;
 use crate::speed_envelope::{
     exact_envelope, node_times_s, travel_time_s, ArrivalWindow, Envelope, SpeedGrid, SpeedLimits,
+    ENVELOPE_TOLERANCE_B,
 };
 use crate::speed_profile::SpeedProfile;
 use clarabel::algebra::CscMatrix;
@@ -66,6 +67,13 @@ pub const MIN_INTERVALS: usize = 2;
 /// kinks).
 pub const DEFAULT_INTERVALS: usize = 199;
 
+/// The coarse problem of a [`SpeedQp`] has this many times fewer intervals.
+pub const COARSE_FACTOR: usize = 8;
+
+/// No coarse problem below this many coarse intervals: on such small grids the fine solve is
+/// cheap already and a coarse one would not resolve the profile.
+const MIN_COARSE_INTERVALS: usize = 12;
+
 /// Rows of the QP before the inequalities: `b_0`, `b_N`, time row (Q5').
 const ZERO_ROWS: usize = 3;
 /// Row index of (Q5') in `A`.
@@ -90,6 +98,9 @@ pub struct SpeedQp {
     last_solves: usize,
     /// Whether the last call needed the blend correction after the QP solves.
     last_corrected: bool,
+    /// The same problem on a grid [`COARSE_FACTOR`] times coarser, whose solution is the first
+    /// linearisation point (so that one fine solve is usually enough).
+    coarse: Option<Box<SpeedQp>>,
 }
 
 impl std::fmt::Debug for SpeedQp {
@@ -127,7 +138,23 @@ impl SpeedQp {
         // The kink grid (segment boundaries and envelope kinks), each interval then split.
         let (kink_grid, _) = exact_envelope(path, limits, v_start_mps, v_end_mps)?;
         let (b_start, b_end) = (v_start_mps * v_start_mps, v_end_mps * v_end_mps);
-        let grid = kink_grid.refined(intervals, &[]);
+        let coarse_intervals = intervals / COARSE_FACTOR;
+        let coarse = if coarse_intervals >= MIN_COARSE_INTERVALS {
+            let grid = kink_grid.refined(coarse_intervals, &[]);
+            Some(Box::new(Self::on_grid(grid, b_start, b_end, None)?))
+        } else {
+            None
+        };
+        Self::on_grid(kink_grid.refined(intervals, &[]), b_start, b_end, coarse)
+    }
+
+    /// The problem on `grid`, with an optional coarser problem for the first linearisation.
+    fn on_grid(
+        grid: SpeedGrid,
+        b_start: f64,
+        b_end: f64,
+        coarse: Option<Box<SpeedQp>>,
+    ) -> Result<Self, CoreError> {
         let envelope = Envelope::of_grid(&grid, b_start, b_end)?;
         let window = ArrivalWindow {
             earliest_s: travel_time_s(&grid.s_m, &envelope.upper_b),
@@ -154,6 +181,10 @@ impl SpeedQp {
             verbose: false,
             presolve_enable: false,
             input_sparse_dropzeros: false,
+            // Refinement of each KKT solve halves the speed and buys accuracy that is not
+            // needed: every solution is clipped into the envelope and its time measured with
+            // (E6), and the loop re-solves until the time is within tolerance.
+            iterative_refinement_enable: false,
             ..DefaultSettings::default()
         };
         let solver = DefaultSolver::new(&p, &q, &a, &rhs, &cones, settings)
@@ -170,6 +201,7 @@ impl SpeedQp {
             rhs,
             last_solves: 0,
             last_corrected: false,
+            coarse,
         })
     }
 
@@ -184,8 +216,8 @@ impl SpeedQp {
         &self.grid.s_m
     }
 
-    /// QP solves spent by the last [`SpeedQp::solve`] (0 at a window end, where the profile is
-    /// the envelope itself).
+    /// QP solves spent by the last [`SpeedQp::solve`], those of the coarse problem included
+    /// (0 at a window end, where the profile is the envelope itself).
     pub fn last_solves(&self) -> usize {
         self.last_solves
     }
@@ -232,10 +264,10 @@ impl SpeedQp {
         if arrival_s >= w.latest_s - ARRIVAL_TOLERANCE_S {
             return Ok(self.slowest());
         }
-        let env = &self.envelope;
-        let mut b = blend_on_time(&self.grid.s_m, &env.lower_b, &env.upper_b, arrival_s);
+        let mut b = self.start_point(arrival_s);
+        let coarse_solves = self.coarse.as_ref().map_or(0, |c| c.last_solves);
         for solve in 0..MAX_QP_SOLVES {
-            self.last_solves = solve + 1;
+            self.last_solves = coarse_solves + solve + 1;
             match self.solve_linearised(&b, arrival_s) {
                 Ok(next) => {
                     b = next;
@@ -255,6 +287,39 @@ impl SpeedQp {
         let other = if t > arrival_s { &env.upper_b } else { &env.lower_b };
         let b = blend_on_time(&self.grid.s_m, &b, other, arrival_s);
         Ok(self.profile_of(&b))
+    }
+
+    /// A feasible profile on time to linearise (Q5) at first: the solution of the coarse
+    /// problem interpolated onto this grid (linear interpolation keeps (Q2) and (Q4)), or
+    /// without one the constant-acceleration profile (`b` linear from `b_start` to `b_end`, the
+    /// minimiser of (Q1) under (Q2)); clipped into the envelope (a lattice operation, so
+    /// (Q2)-(Q4) hold), then blended with `U` or `L` until it arrives at `arrival_s`.
+    fn start_point(&mut self, arrival_s: f64) -> Vec<f64> {
+        let coarse_b = self.coarse.as_mut().and_then(|c| {
+            let p = c.solve(arrival_s).ok()?;
+            let b: Vec<f64> = p.speed_mps.iter().map(|v| v * v).collect();
+            Some((p.s_m, b))
+        });
+        let s = &self.grid.s_m;
+        let length = s[s.len() - 1];
+        let env = &self.envelope;
+        let guess: Vec<f64> = s
+            .iter()
+            .enumerate()
+            .map(|(k, &x)| {
+                let b = match &coarse_b {
+                    Some((sc, bc)) => interpolate(sc, bc, x),
+                    None => self.b_start + (self.b_end - self.b_start) * x / length,
+                };
+                b.clamp(env.lower_b[k], env.upper_b[k])
+            })
+            .collect();
+        let other = if travel_time_s(s, &guess) > arrival_s {
+            &env.upper_b
+        } else {
+            &env.lower_b
+        };
+        blend_on_time(s, &guess, other, arrival_s)
     }
 
     /// One QP solve with (Q5) linearised at `b_lin`; the solution clipped into the envelope.
@@ -337,6 +402,19 @@ fn blend_on_time(s: &[f64], x: &[f64], y: &[f64], arrival_s: f64) -> Vec<f64> {
     mix(0.5 * (lo + hi))
 }
 
+/// The piecewise-linear function through `(xs, ys)` at `x` (clamped to the ends).
+fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let k = xs.partition_point(|&v| v <= x);
+    if k == 0 {
+        return ys[0];
+    }
+    if k >= xs.len() {
+        return ys[ys.len() - 1];
+    }
+    let w = (x - xs[k - 1]) / (xs[k] - xs[k - 1]);
+    ys[k - 1] + w * (ys[k] - ys[k - 1])
+}
+
 /// Gradient of the travel time (E6) with respect to the squared speeds, (Q5').
 fn time_gradient(s: &[f64], b: &[f64]) -> Vec<f64> {
     let n = s.len();
@@ -351,14 +429,20 @@ fn time_gradient(s: &[f64], b: &[f64]) -> Vec<f64> {
     g
 }
 
-/// Upper triangle of `P` with `J(b) = b^T P b / 2` the smoothness (Q1).
+/// Upper triangle of `P` with `J(b) = b^T P b / 2` the smoothness (Q1), times `h^3` with
+/// `h = l / N` the mean interval. A positive factor does not move the minimiser; this one makes
+/// the entries of `P` (of order `1 / (2 ds^3)`) of order one like those of `A`, which takes the
+/// interior-point method from 14 to 11 iterations on the benchmark problem.
 fn smoothness_matrix(s: &[f64]) -> CscMatrix<f64> {
     let n = s.len();
+    let h = s[n - 1] / (n - 1) as f64;
+    let h3 = h * h * h;
     let (mut rows, mut cols, mut vals) = (Vec::new(), Vec::new(), Vec::new());
     for k in 0..n.saturating_sub(2) {
         let (ds0, ds1) = (s[k + 1] - s[k], s[k + 2] - s[k + 1]);
-        let weight = 2.0 / (0.5 * (ds0 + ds1)); // factor 2: J = b^T P b / 2
-                                                // a_{k+1} - a_k = d . (b_k, b_{k+1}, b_{k+2})
+        // Factor 2: J = b^T P b / 2; factor h^3: see the doc comment.
+        let weight = h3 * 2.0 / (0.5 * (ds0 + ds1));
+        // a_{k+1} - a_k = d . (b_k, b_{k+1}, b_{k+2})
         let d = [
             1.0 / (2.0 * ds0),
             -1.0 / (2.0 * ds1) - 1.0 / (2.0 * ds0),
@@ -376,9 +460,14 @@ fn smoothness_matrix(s: &[f64]) -> CscMatrix<f64> {
 }
 
 /// `A` and `b` of `A x + s = b`, `s` in (zero cone of [`ZERO_ROWS`]) x (nonnegative cone):
-/// rows (Q2), (Q5') (placeholder values, set before each solve), then (Q3) at the inner nodes
-/// (the end nodes are fixed by (Q2); bounding them too would leave the inequalities without a
-/// strict interior) and (Q4).
+/// rows (Q2), (Q5') (placeholder values, set before each solve), then (Q3) and (Q4).
+///
+/// (Q3) is written only at the inner nodes where the envelope touches the raw cap
+/// (`U_k = cap_k`) or floor (`L_k = v_min^2`). Elsewhere it is implied: `U_k` is a min-plus
+/// convolution `min_j (cap_j + 2 a_max |s_k - s_j|)` (and the end cones), whose minimiser `j`
+/// has `U_j = cap_j`, so `b_k <= U_k` follows from the row at `j` and the rows (Q4) between;
+/// likewise for `L`. The end nodes are fixed by (Q2); bounding them too would leave the
+/// inequalities without a strict interior. Fewer rows make the KKT system smaller.
 fn constraint_matrix(
     grid: &SpeedGrid,
     env: &Envelope,
@@ -402,10 +491,14 @@ fn constraint_matrix(
         put(TIME_ROW, j, -1.0 / n as f64);
     }
     for j in 1..n - 1 {
-        put(rhs.len(), j, 1.0);
-        rhs.push(env.upper_b[j]);
-        put(rhs.len(), j, -1.0);
-        rhs.push(-env.lower_b[j]);
+        if env.upper_b[j] >= grid.node_cap(j) - ENVELOPE_TOLERANCE_B {
+            put(rhs.len(), j, 1.0);
+            rhs.push(env.upper_b[j]);
+        }
+        if env.lower_b[j] <= grid.floor_b + ENVELOPE_TOLERANCE_B {
+            put(rhs.len(), j, -1.0);
+            rhs.push(-env.lower_b[j]);
+        }
     }
     for k in 0..n - 1 {
         let step = grid.slope_b * (s[k + 1] - s[k]);
