@@ -1,5 +1,6 @@
 //! Tests of the `reform` binary, one module per subcommand; each runs the built binary.
 
+mod bench;
 mod dubins;
 
 /// Runs the `reform` binary with `args` and optional standard input; returns (exit code,

@@ -92,10 +92,10 @@ impl Optimizer for NelderMead {
         };
         let mut rng = rng_of(seed);
         let mut iterations = 0u64;
-        for start in 0..starts {
-            if counted.exhausted() {
-                break;
-            }
+        let mut start = 0;
+        // Further starts while the budget lasts (the first `starts` share it; a start that
+        // converges early leaves its rest to the next ones).
+        while !counted.exhausted() && (start < starts || cap.is_some()) {
             let x0 = random_point(space, &mut rng);
             let mut simplex = vec![x0.clone()];
             for i in 0..space.dimension() {
@@ -109,7 +109,8 @@ impl Optimizer for NelderMead {
                 };
                 simplex.push(v);
             }
-            let share = counted.remaining() / (starts - start);
+            let share = counted.remaining() / starts.saturating_sub(start).max(1);
+            start += 1;
             if share <= space.dimension() {
                 // argmin's Nelder-Mead unwraps the costs of its initial simplex, so a start
                 // that cannot afford them evaluates its vertices directly instead.

@@ -10,7 +10,7 @@
 //! its radius: a one-dimensional search per vehicle (the scan, then bisection). Separation (5) is the
 //! only coupling; it is checked by the full objective on the fitted candidate, and when it
 //! fails the fitting is retried with the stretched vehicles aimed at other points of their
-//! windows. The cost per placement grows linearly in `n`.
+//! windows, then with a slightly later T ([`ATTEMPTS`]). The cost per placement grows linearly in `n`.
 //!
 //! The outer search is a seeded grid over the placement box (offset by a random fraction of a
 //! cell) followed by a compass search (Torczon's pattern search) from the best grid points.
@@ -55,10 +55,20 @@ pub const GOLDEN_STEPS: usize = 30;
 /// Most bisection steps of one fit: the radius interval shrinks by 2^40, below any metre.
 pub const MAX_BISECTIONS: usize = 40;
 
-/// Points of the window `[T v_min, T v_max]` (as fractions from `v_min` to `v_max`) at which
-/// a stretched vehicle is aimed, tried in order while separation fails: just inside the
-/// slowest speed (least stretch), then the middle, then near full speed.
-pub const WINDOW_TARGETS: [f64; 3] = [0.02, 0.5, 0.9];
+/// The fittings tried for one placement, in order, until one passes the separation test:
+/// `(inflation, fraction)` aims at `T (1 + inflation)` and puts each stretched vehicle at
+/// `fraction` of its window from `v_min` to `v_max`. First the earliest T with the stretched
+/// vehicles just inside their slowest speed (least stretch), then the middle and near full
+/// speed of their windows, then T later by 1 %, 3 % and 10 % (the latest vehicle stretched
+/// too), which changes every path's timing and so who is where when.
+pub const ATTEMPTS: [(f64, f64); 6] = [
+    (0.0, 0.02),
+    (0.0, 0.5),
+    (0.0, 0.9),
+    (0.01, 0.5),
+    (0.03, 0.5),
+    (0.1, 0.5),
+];
 
 /// Default grid points per placement variable (the grid has `points^k` points for `k`
 /// variables, capped by a third of the budget).
@@ -257,15 +267,20 @@ impl Inner<'_> {
         if self.spent() >= self.budget || !t.is_finite() {
             return None;
         }
+        let critical = order[0];
         let mut best: Option<(Vec<f64>, Fitness)> = None;
-        for frac in WINDOW_TARGETS {
+        for (inflation, frac) in ATTEMPTS {
+            let t_aim = t * (1.0 + inflation);
             let mut x = placement.to_vec();
             for (i, sc) in scans.iter().enumerate() {
                 let v = &self.problem.vehicles[i];
-                let rho = if sc.min_length >= t * v.v_min_mps {
+                let rho = if inflation > 0.0 && i == critical {
+                    // A later T needs the latest vehicle to stretch to it at full speed.
+                    self.fit(i, slots[i], t_aim * v.v_max_mps, sc)
+                } else if sc.min_length >= t_aim * v.v_min_mps {
                     sc.min_rho
                 } else {
-                    let target = t * (v.v_min_mps + frac * (v.v_max_mps - v.v_min_mps));
+                    let target = t_aim * (v.v_min_mps + frac * (v.v_max_mps - v.v_min_mps));
                     self.fit(i, slots[i], target, sc)
                 };
                 x.push(rho);
