@@ -1,7 +1,10 @@
 //! Tests of the `reform` binary, one module per subcommand; each runs the built binary.
 
 mod bench;
+mod check;
 mod dubins;
+mod plan;
+mod simulate;
 
 /// Runs the `reform` binary with `args` and optional standard input; returns (exit code,
 /// stdout, stderr).

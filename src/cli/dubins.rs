@@ -113,12 +113,3 @@ fn run_batch(src: &str) -> anyhow::Result<ExitCode> {
         ExitCode::from(1)
     })
 }
-
-/// The built-in default until the planner exists: a Dubins example of the paper's geometry.
-pub fn run_default() -> anyhow::Result<ExitCode> {
-    let from = Pose::new(0.0, 0.0, 0.0);
-    let to = Pose::new(300.0, 100.0, std::f64::consts::FRAC_PI_2);
-    println!("Dubins path from (0, 0, 0 deg) to (300, 100, 90 deg), radius 150 m:");
-    print_path(&dubins::shortest(from, to, 150.0)?);
-    Ok(ExitCode::SUCCESS)
-}

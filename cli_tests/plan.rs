@@ -1,0 +1,69 @@
+//! `reform plan`: the built-in default case, its JSON and its SVG.
+
+use crate::run_reform;
+
+#[test]
+fn default_case_prints_a_table_and_succeeds() {
+    let (code, out, err) = run_reform(&["plan"], None);
+    assert_eq!(code, 0, "stderr: {err}");
+    for needle in [
+        "uav1",
+        "uav2",
+        "uav3",
+        "formation time T",
+        "min separation",
+        "success            yes",
+    ] {
+        assert!(out.contains(needle), "missing {needle:?} in\n{out}");
+    }
+}
+
+#[test]
+fn no_arguments_runs_the_default_plan() {
+    let (code, out, err) = run_reform(&[], None);
+    assert_eq!(code, 0, "stderr: {err}");
+    assert!(out.contains("formation time T"), "{out}");
+}
+
+#[test]
+fn json_has_the_agreed_fields_and_consistent_numbers() {
+    let (code, out, err) = run_reform(&["plan", "--json"], None);
+    assert_eq!(code, 0, "stderr: {err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    assert_eq!(v["success"], true);
+    let t = v["formation_time_s"].as_f64().unwrap();
+    assert!(v["min_separation_m"].as_f64().unwrap() >= 40.0);
+    let vehicles = v["vehicles"].as_array().unwrap();
+    assert_eq!(vehicles.len(), 3);
+    for veh in vehicles {
+        for key in ["id", "slot", "word", "radius_m", "length_m", "speed_mps"] {
+            assert!(!veh[key].is_null(), "missing {key} in {veh}");
+        }
+        // Every vehicle flies its length in exactly T, within the speed limits.
+        let (l, s) = (
+            veh["length_m"].as_f64().unwrap(),
+            veh["speed_mps"].as_f64().unwrap(),
+        );
+        assert!((l / s - t).abs() < 1e-6 * t, "{l} / {s} vs {t}");
+        assert!((15.0 - 1e-9..=20.0 + 1e-9).contains(&s), "{s}");
+    }
+}
+
+#[test]
+fn svg_is_written() {
+    let dir = std::env::temp_dir().join(format!("reform-plan-svg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("plan.svg");
+    let (code, _, err) = run_reform(&["plan", "--svg", file.to_str().unwrap()], None);
+    assert_eq!(code, 0, "stderr: {err}");
+    let svg = std::fs::read_to_string(&file).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("uav3") && svg.contains("min separation"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_missing_scenario_is_an_error_naming_the_file() {
+    let (code, _, err) = run_reform(&["plan", "no/such/scenario.toml"], None);
+    assert_eq!(code, 2);
+    assert!(err.contains("no/such/scenario.toml"), "{err}");
+}

@@ -1,0 +1,163 @@
+//! `reform plan [SCENARIO]`: plans a reconfiguration and prints a table like Table 1 of
+//! Chen et al. 2018, or the plan as JSON; with no scenario, the paper's triangle-to-circle case.
+
+use anyhow::Context;
+use clap::Args;
+use reform_core::optimizer::{Budget, Optimizer};
+use reform_core::plan::Plan;
+use reform_core::planner::{Planner, DEFAULT_BUDGET, DEFAULT_SEED};
+use reform_core::problem::Problem;
+use reform_core::scenario::Scenario;
+use reform_formations::paper_cases;
+use reform_optimizers::Pso;
+use std::io::Write;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Arguments of `reform plan`.
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// Scenario file (TOML, or JSON when it ends in `.json`); without one, the paper's
+    /// triangle-to-circle case.
+    pub scenario: Option<String>,
+    /// Write the plan as JSON to stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Draw the paths, start and slot poses, the target formation and the point of minimum
+    /// separation into this SVG file.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<String>,
+    /// Seed of every random choice (overrides the scenario's).
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+/// What to plan: the problem, the optimiser, the budget, the seed and a title.
+struct Job {
+    title: String,
+    problem: Problem,
+    optimizer: Box<dyn Optimizer>,
+    budget: Budget,
+    seed: u64,
+}
+
+fn default_job() -> Job {
+    Job {
+        title: "the paper's triangle -> circle case (built-in default)".into(),
+        problem: paper_cases::triangle_to_circle(),
+        optimizer: Box::new(Pso::default()),
+        budget: DEFAULT_BUDGET,
+        seed: DEFAULT_SEED,
+    }
+}
+
+fn job_of(path: &str) -> anyhow::Result<Job> {
+    let s = Scenario::from_path(path).with_context(|| format!("scenario {path}"))?;
+    Ok(Job {
+        title: path.to_string(),
+        problem: s.problem,
+        optimizer: s.optimizer.unwrap_or_else(|| Box::new(Pso::default())),
+        budget: s.budget.unwrap_or(DEFAULT_BUDGET),
+        seed: s.seed,
+    })
+}
+
+/// Runs `reform plan`. Exit code 0 when the plan succeeds, 1 when the problem is infeasible
+/// (the plan is still printed, with the reason).
+pub fn run(a: PlanArgs) -> anyhow::Result<ExitCode> {
+    let mut job = match &a.scenario {
+        Some(path) => job_of(path)?,
+        None => default_job(),
+    };
+    if let Some(seed) = a.seed {
+        job.seed = seed;
+    }
+    let started = Instant::now();
+    let planner = Planner::new(job.problem)?;
+    let plan = planner.plan(job.optimizer.as_ref(), job.budget, job.seed)?;
+    let planning_s = started.elapsed().as_secs_f64();
+    if let Some(file) = &a.svg {
+        let svg = reform_adapters::plot_plan::plan_svg(&plan, planner.problem())?;
+        std::fs::write(file, svg).with_context(|| format!("cannot write {file}"))?;
+    }
+    if a.json {
+        let mut out = std::io::stdout().lock();
+        let written = serde_json::to_writer_pretty(&mut out, &plan)
+            .map_err(std::io::Error::from)
+            .and_then(|()| writeln!(out));
+        match written {
+            // A closed pipe (`reform plan --json | head`) is the reader's choice, not an error.
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+            other => other.context("writing the plan to stdout")?,
+        }
+    } else {
+        print_table(&job.title, &plan, planner.problem(), planning_s);
+    }
+    Ok(if plan.success {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// Runs the built-in default (what `reform` with no arguments does).
+pub fn run_default() -> anyhow::Result<ExitCode> {
+    run(PlanArgs {
+        scenario: None,
+        json: false,
+        svg: None,
+        seed: None,
+    })
+}
+
+fn print_table(title: &str, plan: &Plan, problem: &Problem, planning_s: f64) {
+    println!("reform plan: {title}");
+    println!();
+    println!(
+        "{:<10} {:>4} {:>4} {:>10} {:>30} {:>10} {:>9} {:>17}",
+        "vehicle", "slot", "word", "radius_m", "segments_m", "length_m", "speed_m/s", "window_s"
+    );
+    for v in &plan.vehicles {
+        let [a, b, c] = v.segment_lengths_m;
+        println!(
+            "{:<10} {:>4} {:>4} {:>10.1} {:>30} {:>10.1} {:>9.2} {:>17}",
+            v.id,
+            v.slot + 1,
+            v.word,
+            v.radius_m,
+            format!("{a:.1} + {b:.1} + {c:.1}"),
+            v.length_m,
+            v.speed_mps,
+            format!("{:.2}..{:.2}", v.arrival_window_s[0], v.arrival_window_s[1]),
+        );
+    }
+    println!();
+    println!(
+        "formation time T   {:.2} s (all arrive together)",
+        plan.formation_time_s
+    );
+    if plan.vehicles.len() > 1 {
+        let s = plan.min_separation;
+        println!(
+            "min separation     {:.1} m between {} and {} at t = {:.2} s (d_min {} m)",
+            s.distance_m,
+            plan.vehicles[s.pair[0]].id,
+            plan.vehicles[s.pair[1]].id,
+            s.time_s,
+            problem.options.d_min_m
+        );
+    }
+    let o = &plan.optimizer;
+    println!(
+        "planning time      {:.1} ms ({} with {} evaluations over {} iterations, seed {})",
+        planning_s * 1e3,
+        o.optimizer,
+        o.evaluations,
+        o.iterations,
+        plan.seed
+    );
+    match &plan.reason {
+        None => println!("success            yes"),
+        Some(r) => println!("success            no: {r}"),
+    }
+}
