@@ -65,3 +65,18 @@ fn paper_cases_are_valid() {
     }
     assert_eq!(cases[1].problem.vehicles.len(), 10);
 }
+
+#[test]
+fn triangle_targets_are_drawn_through_their_typetag_name() {
+    let spec = ProblemSpec {
+        target: TargetKind::Triangle,
+        ..ProblemSpec::default()
+    };
+    let p = random_problem(&spec, 3, 0).unwrap();
+    let json = serde_json::to_value(&p.target).unwrap();
+    assert_eq!(json["type"], "triangle");
+    // The leader's x and y are searched, the heading pinned.
+    let free = p.target.variables().iter().filter(|v| v.is_free()).count();
+    assert_eq!(free, 2);
+    assert!(paper_cases().iter().any(|c| c.name == "paper-circle-to-triangle"));
+}
