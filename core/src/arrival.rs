@@ -1,11 +1,12 @@
-//! Arrival windows: the earliest and latest time a vehicle can reach its slot along a path of a
-//! given length, MODEL.md (4).
+//! Arrival windows: the earliest and latest time a vehicle can reach its slot along a path,
+//! MODEL.md (4) for the constant-speed model, the exact speed envelope for the profile model.
 //!
-//! Kept as one function per speed model so that a speed model with a richer envelope (the
-//! Clarabel speed profiles of `SpeedModel::Profile`) swaps in here without touching the
-//! objective or the planner.
+//! Kept as one function per speed model so that the objective and the planner do not depend on
+//! which one is in use.
 
-use crate::problem::SpeedModel;
+use crate::dubins::DubinsPath;
+use crate::problem::{Problem, SpeedModel};
+use crate::profile_plan::{formation_speed_mps, profile_window_s};
 use crate::vehicle::Vehicle;
 
 /// The arrival window `[l / v_max, l / v_min]`, seconds, of a vehicle flying a path of
@@ -14,14 +15,18 @@ pub fn constant_speed_window_s(vehicle: &Vehicle, length_m: f64) -> [f64; 2] {
     [length_m / vehicle.v_max_mps, length_m / vehicle.v_min_mps]
 }
 
-/// The arrival window of `vehicle` along a path of `length_m` metres under `model`, seconds.
-///
-/// `SpeedModel::Profile` uses the constant-speed window until the speed-profile model supplies
-/// its own (a profile that starts at the current speed and ends at the formation speed has a
-/// window inside this one).
-pub fn arrival_window_s(vehicle: &Vehicle, length_m: f64, model: SpeedModel) -> [f64; 2] {
-    match model {
-        SpeedModel::Constant | SpeedModel::Profile => constant_speed_window_s(vehicle, length_m),
+/// The arrival window of vehicle `i` of `problem` along `path` under the problem's speed model,
+/// seconds. `SpeedModel::Profile`: from the vehicle's current speed to the formation speed
+/// within its speed, acceleration and bank limits ([`profile_window_s`]; empty, `[l / v_max,
+/// 0]`, when no such profile exists or the vehicles have no common speed).
+pub fn arrival_window_s(problem: &Problem, i: usize, path: &DubinsPath) -> [f64; 2] {
+    let vehicle = &problem.vehicles[i];
+    match problem.options.speed_model {
+        SpeedModel::Constant => constant_speed_window_s(vehicle, path.length()),
+        SpeedModel::Profile => match formation_speed_mps(&problem.vehicles) {
+            Ok(v_f) => profile_window_s(vehicle, path, v_f),
+            Err(_) => [path.length() / vehicle.v_max_mps, 0.0],
+        },
     }
 }
 
@@ -33,7 +38,7 @@ mod tests {
     #[test]
     fn constant_window_is_length_over_speed_limits() {
         let v = Vehicle::new("a", Pose::new(0.0, 0.0, 0.0), 15.0, 20.0, 150.0);
-        let w = arrival_window_s(&v, 600.0, SpeedModel::Constant);
+        let w = constant_speed_window_s(&v, 600.0);
         assert_eq!(w, [30.0, 40.0]);
     }
 }

@@ -26,6 +26,7 @@ pub mod plan;
 pub mod planner;
 pub mod pose;
 pub mod problem;
+pub mod profile_plan;
 pub mod scenario;
 pub mod separation;
 pub mod speed_envelope;

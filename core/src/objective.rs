@@ -200,14 +200,13 @@ impl<'a> ReconfigurationObjective<'a> {
         match self.problem.options.assignment {
             SlotAssignment::Fixed => (0..n).collect(),
             SlotAssignment::Optimal => {
-                let model = self.problem.options.speed_model;
                 let windows: Vec<Vec<[f64; 2]>> = (0..n)
                     .map(|i| {
                         (0..n)
                             .map(|j| {
                                 let (p, ok) = self.path_to(i, slots[j], radii[i]);
                                 if ok {
-                                    arrival_window_s(&self.problem.vehicles[i], p.length(), model)
+                                    arrival_window_s(self.problem, i, &p)
                                 } else {
                                     [f64::NAN, f64::NAN]
                                 }
@@ -244,11 +243,7 @@ impl<'a> ReconfigurationObjective<'a> {
         let mut windows_s = Vec::with_capacity(n);
         for i in 0..n {
             let (p, ok) = self.path_to(i, slots[assignment[i]], radii[i]);
-            windows_s.push(arrival_window_s(
-                &self.problem.vehicles[i],
-                p.length(),
-                self.problem.options.speed_model,
-            ));
+            windows_s.push(arrival_window_s(self.problem, i, &p));
             paths.push(p);
             has_path.push(ok);
         }

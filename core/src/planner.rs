@@ -9,7 +9,7 @@ use crate::error::CoreError;
 use crate::objective::{Evaluation, ReconfigurationObjective};
 use crate::optimizer::{Budget, OptimizationResult, Optimizer};
 use crate::plan::{MinSeparation, Plan, VehiclePlan};
-use crate::problem::Problem;
+use crate::problem::{Problem, SpeedModel};
 
 /// The default budget: 100 iterations (of a 30-particle swarm, 3030 evaluations), enough for
 /// the paper's cases to converge to within 0.5 % of the brute-force optimum (see the tests).
@@ -49,7 +49,9 @@ impl Planner {
     }
 
     /// Runs `optimizer` on the problem and returns the plan of the best candidate. An
-    /// infeasible problem is an answer: `success = false` with the reason.
+    /// infeasible problem is an answer: `success = false` with the reason. Under
+    /// `SpeedModel::Profile` each vehicle gets its speed profile and the separation is that of
+    /// the profiles ([`crate::profile_plan::apply_profiles`]).
     ///
     /// # Errors
     /// [`CoreError`] when the optimiser rejects its settings or the budget.
@@ -57,7 +59,11 @@ impl Planner {
         let objective = self.objective()?;
         let result = optimizer.minimize(&objective, objective.search_space(), budget, seed)?;
         let evaluation = objective.evaluation(&result.best_x)?;
-        Ok(self.plan_of(&evaluation, result))
+        let mut plan = self.plan_of(&evaluation, result);
+        if self.problem.options.speed_model == SpeedModel::Profile {
+            crate::profile_plan::apply_profiles(&self.problem, &mut plan);
+        }
+        Ok(plan)
     }
 
     /// The plan of one fully evaluated candidate, with the optimiser's report.

@@ -1,0 +1,99 @@
+//! The planner under `speed_model = "profile"` (issue 6) on the paper's triangle -> circle
+//! case: windows from the speed envelope, one on-time profile per vehicle, and the separation
+//! of the vehicles flying their profiles checked against a brute-force scan.
+
+use reform_core::arrival::constant_speed_window_s;
+use reform_core::optimizer::Budget;
+use reform_core::planner::Planner;
+use reform_core::problem::SpeedModel;
+use reform_core::profile_plan::formation_speed_mps;
+use reform_formations::paper_cases;
+use reform_optimizers::Pso;
+
+/// Sampling step of the brute-force separation scan, seconds. Two vehicles close at most at
+/// 2 v_max = 40 m/s, but near a minimum the distance is flat (second order), so the sampled
+/// minimum is within a few millimetres of the true one.
+const BRUTE_STEP_S: f64 = 0.005;
+
+#[test]
+fn profile_plan_flies_on_time_profiles_and_checks_their_separation() {
+    let mut problem = paper_cases::triangle_to_circle();
+    problem.options.speed_model = SpeedModel::Profile;
+    let starts = [16.0, 19.0, 18.0];
+    for (v, s) in problem.vehicles.iter_mut().zip(starts) {
+        v.speed_mps = Some(s);
+    }
+    let v_f = formation_speed_mps(&problem.vehicles).unwrap();
+    assert_eq!(v_f, 17.5); // the paper's [15, 20] m/s, midpoint
+    let planner = Planner::new(problem).unwrap();
+    let plan = planner.plan(&Pso::default(), Budget::Iterations(40), 7).unwrap();
+    assert!(plan.success, "{:?}", plan.reason);
+    let t = plan.formation_time_s;
+    let mut latest_earliest: f64 = 0.0;
+    for (vp, (veh, s0)) in plan
+        .vehicles
+        .iter()
+        .zip(planner.problem().vehicles.iter().zip(starts))
+    {
+        let p = vp.profile.as_ref().expect("a profile per vehicle");
+        let n = p.s_m.len();
+        assert!(n > 100 && p.speed_mps.len() == n && p.time_s.len() == n);
+        assert!(
+            (p.arrival_time_s() - t).abs() < 1e-3,
+            "{} arrives at {}",
+            vp.id,
+            p.arrival_time_s()
+        );
+        assert!((p.speed_mps[0] - s0).abs() < 1e-9);
+        assert!((p.speed_mps[n - 1] - v_f).abs() < 1e-9);
+        assert!((p.s_m[n - 1] - vp.length_m).abs() < 1e-6);
+        // The profile window lies inside the constant-speed window [l / v_max, l / v_min] and
+        // holds T.
+        let [e, l] = vp.arrival_window_s;
+        let [ce, cl] = constant_speed_window_s(veh, vp.length_m);
+        assert!(
+            e >= ce - 1e-9 && l <= cl + 1e-9,
+            "{:?} vs {:?}",
+            vp.arrival_window_s,
+            [ce, cl]
+        );
+        assert!(e <= t + 1e-9 && t <= l + 1e-9);
+        latest_earliest = latest_earliest.max(e);
+    }
+    // T is the latest of the earliest arrivals (MODEL.md (13) with the profile windows).
+    assert!((t - latest_earliest).abs() < 1e-9);
+    // Brute-force separation of the profile positions in time.
+    let mut brute = f64::INFINITY;
+    let steps = (t / BRUTE_STEP_S).ceil() as usize;
+    for k in 0..=steps {
+        let time = (k as f64 * BRUTE_STEP_S).min(t);
+        let poses: Vec<_> = plan.vehicles.iter().map(|v| v.pose_at_time(time)).collect();
+        for i in 0..poses.len() {
+            for j in i + 1..poses.len() {
+                brute = brute.min((poses[i].x - poses[j].x).hypot(poses[i].y - poses[j].y));
+            }
+        }
+    }
+    let reported = plan.min_separation_m;
+    assert!(
+        reported <= brute + 1e-6,
+        "reported {reported} above the sampled {brute}"
+    );
+    assert!(brute - reported < 0.05, "reported {reported} vs sampled {brute}");
+    assert!(reported >= planner.problem().options.d_min_m);
+}
+
+#[test]
+fn an_unreachable_start_speed_is_an_answer_not_a_crash() {
+    let mut problem = paper_cases::triangle_to_circle();
+    problem.options.speed_model = SpeedModel::Profile;
+    problem.vehicles[1].speed_mps = Some(25.0); // above v_max 20
+    let planner = Planner::new(problem).unwrap();
+    let plan = planner.plan(&Pso::default(), Budget::Iterations(5), 7).unwrap();
+    assert!(!plan.success);
+    let reason = plan.reason.unwrap();
+    assert!(
+        reason.contains("uav2") && reason.contains("v_start_mps"),
+        "{reason}"
+    );
+}
