@@ -6,5 +6,6 @@
 
 pub mod error;
 pub mod plot_plan;
+pub mod plot_speed;
 
 pub use error::AdapterError;

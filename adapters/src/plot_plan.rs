@@ -1,5 +1,7 @@
 //! An SVG drawing of a plan (plotters, SVG backend): each vehicle's Dubins path with its start
-//! and slot poses, the target formation through its slots, and the point of minimum separation.
+//! and slot poses, the target formation through its slots, and the point of minimum separation;
+//! below it, when the vehicles fly speed profiles, their speed over time
+//! ([`crate::plot_speed`]).
 
 use crate::error::AdapterError;
 use plotters::prelude::*;
@@ -59,8 +61,20 @@ pub fn plan_svg(plan: &Plan, problem: &Problem) -> Result<String, AdapterError> 
     let arrow_len = ARROW_FRACTION * span;
     let mut buf = String::new();
     {
-        let root = SVGBackend::with_string(&mut buf, DRAWING_SIZE_PX).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_err)?;
+        // With speed profiles, the speed-over-time chart goes below the map.
+        let profiles = crate::plot_speed::has_profiles(plan);
+        let extra = if profiles {
+            crate::plot_speed::SPEED_CHART_HEIGHT_PX
+        } else {
+            0
+        };
+        let full = SVGBackend::with_string(&mut buf, (DRAWING_SIZE_PX.0, DRAWING_SIZE_PX.1 + extra))
+            .into_drawing_area();
+        full.fill(&WHITE).map_err(plot_err)?;
+        let (root, speed_area) = full.split_vertically(DRAWING_SIZE_PX.1);
+        if profiles {
+            crate::plot_speed::draw_speeds(&speed_area, plan)?;
+        }
         let caption = format!(
             "T = {:.2} s, min separation {:.1} m{}",
             plan.formation_time_s,

@@ -6,7 +6,7 @@ use clap::Args;
 use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::plan::Plan;
 use reform_core::planner::{Planner, DEFAULT_BUDGET, DEFAULT_SEED};
-use reform_core::problem::Problem;
+use reform_core::problem::{Problem, SpeedModel};
 use reform_core::scenario::Scenario;
 use reform_formations::paper_cases;
 use reform_optimizers::Pso;
@@ -30,6 +30,11 @@ pub struct PlanArgs {
     /// Seed of every random choice (overrides the scenario's).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Speed model (overrides the scenario's `planner.speed_model`): `constant`, one speed
+    /// `l / T` per vehicle (the paper), or `profile`, a smooth speed profile per vehicle from
+    /// its current speed to the formation speed within its acceleration and bank limits.
+    #[arg(long, value_name = "MODEL", value_parser = ["constant", "profile"])]
+    pub speed_model: Option<String>,
 }
 
 /// What to plan: the problem, the optimiser, the budget, the seed and a title.
@@ -72,6 +77,11 @@ pub fn run(a: PlanArgs) -> anyhow::Result<ExitCode> {
     if let Some(seed) = a.seed {
         job.seed = seed;
     }
+    match a.speed_model.as_deref() {
+        Some("profile") => job.problem.options.speed_model = SpeedModel::Profile,
+        Some("constant") => job.problem.options.speed_model = SpeedModel::Constant,
+        _ => {}
+    }
     let started = Instant::now();
     let planner = Planner::new(job.problem)?;
     let plan = planner.plan(job.optimizer.as_ref(), job.budget, job.seed)?;
@@ -107,6 +117,7 @@ pub fn run_default() -> anyhow::Result<ExitCode> {
         json: false,
         svg: None,
         seed: None,
+        speed_model: None,
     })
 }
 
@@ -156,6 +167,12 @@ fn print_table(title: &str, plan: &Plan, problem: &Problem, planning_s: f64) {
         o.iterations,
         plan.seed
     );
+    if plan.vehicles.iter().any(|v| v.profile.is_some()) {
+        println!(
+            "speed model        profile: each vehicle from its current speed to the formation \
+             speed (speed_m/s above is the mean l / T)"
+        );
+    }
     match &plan.reason {
         None => println!("success            yes"),
         Some(r) => println!("success            no: {r}"),
