@@ -5,7 +5,9 @@
 //! For a candidate `x`: the placement gives the slot poses (formation), the slot assignment
 //! gives each vehicle its slot ([`crate::assignment`]), each vehicle flies the shortest Dubins
 //! path to its slot with its radius `rho_i`; its arrival window is `[l_i / v_max, l_i / v_min]`
-//! (MODEL.md (4), [`crate::arrival`]); the forming time is `T = max_i l_i / v_max` (MODEL.md
+//! (MODEL.md (4), [`crate::arrival`]; under `SpeedModel::Profile` the exact window of its speed
+//! envelope, [`crate::profile_plan`], and the separation below stays the constant-speed one
+//! during the search, replaced in the final plan by that of the profiles); the forming time is `T = max_i l_i / v_max` (MODEL.md
 //! (6), (13)); each vehicle then flies at `v_i = l_i / T`, and the separation (5) is checked on
 //! those constant-speed tracks ([`crate::separation`]).
 //!
