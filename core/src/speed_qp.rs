@@ -244,8 +244,8 @@ impl SpeedQp {
     ///
     /// # Errors
     /// [`CoreError::NotFinite`] for a NaN time; [`CoreError::ArrivalOutsideWindow`] with the
-    /// window when `arrival_s` is outside it; [`CoreError::Solver`] when Clarabel fails on the
-    /// first solve.
+    /// window when `arrival_s` is outside it. A Clarabel failure is not an error: the feasible
+    /// on-time profile of the last step is returned ([`SpeedQp::last_corrected`] tells).
     pub fn solve(&mut self, arrival_s: f64) -> Result<SpeedProfile, CoreError> {
         CoreError::check_finite("arrival_s", arrival_s)?;
         let w = self.window;
@@ -276,7 +276,8 @@ impl SpeedQp {
                         return Ok(self.profile_of(&b));
                     }
                 }
-                Err(e) if solve == 0 => return Err(e),
+                // The current profile is feasible and (after the blend below) on time: a
+                // solver failure costs smoothness, never a wrong profile.
                 Err(_) => break,
             }
         }

@@ -351,3 +351,21 @@ fn bad_speeds_and_unreachable_ends_are_typed_errors() {
         Err(CoreError::InvalidParameter { .. })
     ));
 }
+
+#[test]
+fn times_just_inside_the_window_ends_give_flyable_profiles() {
+    let (path, lim, _) = straight_arc_straight();
+    let mut qp = SpeedQp::new(&path, &lim, 22.0, 15.0, DEFAULT_INTERVALS).unwrap();
+    let w = qp.window();
+    for t in [
+        w.earliest_s + 2.0 * ARRIVAL_TOLERANCE_S,
+        w.earliest_s + 0.01,
+        w.latest_s - 0.01,
+        w.latest_s - 2.0 * ARRIVAL_TOLERANCE_S,
+    ] {
+        let p = qp.solve(t).unwrap();
+        assert_flyable(&path, &lim, &p, 22.0, 15.0, t);
+        assert!((p.arrival_time_s() - t).abs() <= ARRIVAL_TOLERANCE_S);
+        assert!(!qp.last_corrected(), "fallback needed at {t}");
+    }
+}
