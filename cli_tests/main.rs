@@ -6,6 +6,7 @@ mod dubins;
 mod export;
 mod plan;
 mod simulate;
+mod plan_profile;
 
 /// Runs the `reform` binary with `args` and optional standard input; returns (exit code,
 /// stdout, stderr).

@@ -11,5 +11,6 @@ pub mod mission;
 pub mod plot_plan;
 pub mod sample_plan;
 pub mod sim;
+pub mod plot_speed;
 
 pub use error::AdapterError;

@@ -5,7 +5,9 @@
 //! For a candidate `x`: the placement gives the slot poses (formation), the slot assignment
 //! gives each vehicle its slot ([`crate::assignment`]), each vehicle flies the shortest Dubins
 //! path to its slot with its radius `rho_i`; its arrival window is `[l_i / v_max, l_i / v_min]`
-//! (MODEL.md (4), [`crate::arrival`]); the forming time is `T = max_i l_i / v_max` (MODEL.md
+//! (MODEL.md (4), [`crate::arrival`]; under `SpeedModel::Profile` the exact window of its speed
+//! envelope, [`crate::profile_plan`], and the separation below stays the constant-speed one
+//! during the search, replaced in the final plan by that of the profiles); the forming time is `T = max_i l_i / v_max` (MODEL.md
 //! (6), (13)); each vehicle then flies at `v_i = l_i / T`, and the separation (5) is checked on
 //! those constant-speed tracks ([`crate::separation`]).
 //!
@@ -215,14 +217,13 @@ impl<'a> ReconfigurationObjective<'a> {
         match self.problem.options.assignment {
             SlotAssignment::Fixed => (0..n).collect(),
             SlotAssignment::Optimal => {
-                let model = self.problem.options.speed_model;
                 let windows: Vec<Vec<[f64; 2]>> = (0..n)
                     .map(|i| {
                         (0..n)
                             .map(|j| {
                                 let (p, ok) = self.path_to(i, slots[j], radii[i]);
                                 if ok {
-                                    arrival_window_s(&self.problem.vehicles[i], p.length(), model)
+                                    arrival_window_s(self.problem, i, &p)
                                 } else {
                                     [f64::NAN, f64::NAN]
                                 }
@@ -281,11 +282,7 @@ impl<'a> ReconfigurationObjective<'a> {
         let mut windows_s = Vec::with_capacity(n);
         for i in 0..n {
             let (p, ok) = self.path_to(i, slots[assignment[i]], radii[i]);
-            windows_s.push(arrival_window_s(
-                &self.problem.vehicles[i],
-                p.length(),
-                self.problem.options.speed_model,
-            ));
+            windows_s.push(arrival_window_s(self.problem, i, &p));
             paths.push(p);
             has_path.push(ok);
         }
