@@ -1,1 +1,24 @@
-//! Live MAVLink: codec, transports, mission upload client and simulated vehicle endpoints.
+//! Live MAVLink (common dialect, the `mavlink` crate for every byte on the wire): datagram
+//! codec, UDP transports (with a seeded lossy wrapper for tests), the mission upload client,
+//! and simulated vehicles as MAVLink endpoints that a ground station can watch.
+//!
+//! Each vehicle endpoint owns its own UDP socket and answers every peer at the address it
+//! spoke from, in the MAVLink version it spoke (v1 peers such as pymavlink's default get v1
+//! frames). Every wait is bounded by a configured timeout.
+
+pub mod address;
+pub mod channel;
+pub mod codec;
+// MISSION_REQUEST and MISSION_ITEM are deprecated (2020) but still sent by older peers, which
+// the endpoint and the upload client must understand.
+#[allow(deprecated)]
+pub mod endpoint;
+#[allow(deprecated)]
+pub mod mission_wire;
+pub mod state_source;
+pub mod transport;
+#[allow(deprecated)]
+pub mod upload;
+
+pub use ::mavlink::dialects::common::MavMessage;
+pub use ::mavlink::MavlinkVersion;

@@ -1,0 +1,653 @@
+//! A simulated vehicle as a MAVLink endpoint on its own UDP socket: HEARTBEAT at 1 Hz (fixed
+//! wing), GLOBAL_POSITION_INT, ATTITUDE and VFR_HUD at 5 Hz, the mission download protocol for
+//! its mission, and mission upload (which replaces it).
+//!
+//! Like a vehicle on `udpin`, it waits for a peer to speak first, then streams to every peer
+//! it has heard from (and to any `initial_peers`, for ground stations that listen, such as
+//! QGroundControl on 14550). It answers each peer in the MAVLink version the peer last used.
+//! Being the side that must not stall, it re-sends MISSION_COUNT (download) and
+//! MISSION_REQUEST_INT (upload) on time-out, as MAVProxy never does. Malformed datagrams and
+//! messages for other systems are counted and ignored.
+
+use super::channel::{ChannelStats, MavChannel};
+use super::mission_wire::{from_wire, to_item_float, to_item_int};
+use super::state_source::StateSource;
+use super::transport::Link;
+use crate::error::AdapterError;
+use crate::geodesy::LocalFrame;
+use crate::mission::MissionItem;
+use ::mavlink::dialects::common::{
+    MavAutopilot, MavMessage, MavMissionResult, MavMissionType, MavModeFlag, MavState, MavType,
+    ATTITUDE_DATA, GLOBAL_POSITION_INT_DATA, HEARTBEAT_DATA, MISSION_ACK_DATA, MISSION_COUNT_DATA,
+    MISSION_REQUEST_INT_DATA, VFR_HUD_DATA,
+};
+use ::mavlink::MavlinkVersion;
+use serde::Serialize;
+use std::net::SocketAddr;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+/// Longest single wait of the endpoint's loop: bounds how late it sees the stop flag and how
+/// late a telemetry tick may be (a tenth of the 200 ms telemetry period).
+const LOOP_WAIT: Duration = Duration::from_millis(20);
+
+/// Most peers streamed to; the oldest is forgotten past this (a vehicle has a few ground
+/// stations, not a crowd; bounds the work of a flood of spoofed senders).
+const MAX_PEERS: usize = 8;
+
+/// Settings of a vehicle endpoint.
+#[derive(Debug, Clone)]
+pub struct EndpointConfig {
+    /// Our system id.
+    pub system_id: u8,
+    /// Our component id (1: autopilot).
+    pub component_id: u8,
+    /// The mission served for download (replaced by an accepted upload).
+    pub mission: Vec<MissionItem>,
+    /// Most items an upload may have; more are refused with MAV_MISSION_NO_SPACE.
+    pub capacity: usize,
+    /// Local frame of the telemetry (its origin is the home point).
+    pub frame: LocalFrame,
+    /// Period of HEARTBEAT.
+    pub heartbeat_period: Duration,
+    /// Period of GLOBAL_POSITION_INT, ATTITUDE and VFR_HUD.
+    pub telemetry_period: Duration,
+    /// Wait for the peer's next message in a mission transfer before re-sending ours.
+    pub resend_timeout: Duration,
+    /// Re-sends before a transfer is abandoned.
+    pub max_resends: u32,
+    /// Simulated seconds per wall-clock second.
+    pub speed_up: f64,
+    /// Peers to stream to before any has spoken (e.g. a ground station's listening port).
+    pub initial_peers: Vec<SocketAddr>,
+}
+
+impl EndpointConfig {
+    /// Defaults: component 1, capacity 1000 items, 1 Hz heartbeat, 5 Hz telemetry, 500 ms
+    /// re-send time-out, 10 re-sends, real time, no initial peers.
+    pub fn new(system_id: u8, mission: Vec<MissionItem>, frame: LocalFrame) -> Self {
+        EndpointConfig {
+            system_id,
+            component_id: 1,
+            mission,
+            capacity: 1000,
+            frame,
+            heartbeat_period: Duration::from_secs(1),
+            telemetry_period: Duration::from_millis(200),
+            resend_timeout: Duration::from_millis(500),
+            max_resends: 10,
+            speed_up: 1.0,
+            initial_peers: Vec::new(),
+        }
+    }
+}
+
+/// What an endpoint has done and seen.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct EndpointStats {
+    /// The channel's counts (datagrams, messages, malformed, garbage bytes).
+    pub channel: ChannelStats,
+    /// Messages addressed to another system, ignored.
+    pub foreign_messages: u64,
+    /// Uploads accepted.
+    pub uploads_accepted: u64,
+    /// Uploads refused.
+    pub uploads_refused: u64,
+    /// Uploads abandoned after `max_resends`.
+    pub uploads_abandoned: u64,
+    /// Downloads completed (the peer's MISSION_ACK received).
+    pub downloads_completed: u64,
+    /// Heartbeats sent.
+    pub heartbeats_sent: u64,
+    /// Telemetry messages sent.
+    pub telemetry_sent: u64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Peer {
+    addr: SocketAddr,
+    version: MavlinkVersion,
+    target: (u8, u8),
+}
+
+#[derive(Debug)]
+struct Receiving {
+    peer: Peer,
+    count: usize,
+    items: Vec<MissionItem>,
+    deadline: Instant,
+    resends: u32,
+}
+
+#[derive(Debug)]
+struct Serving {
+    peer: Peer,
+    requested_any: bool,
+    deadline: Instant,
+    resends: u32,
+}
+
+struct Endpoint<L> {
+    channel: MavChannel<L>,
+    config: EndpointConfig,
+    source: Box<dyn StateSource>,
+    peers: Vec<Peer>,
+    mission: Arc<Mutex<Vec<MissionItem>>>,
+    stats: Arc<Mutex<EndpointStats>>,
+    receiving: Option<Receiving>,
+    serving: Option<Serving>,
+    last_accepted: Option<(SocketAddr, usize)>,
+    started: Instant,
+}
+
+/// A running endpoint; dropping it stops and joins its thread.
+#[derive(Debug)]
+pub struct EndpointHandle {
+    addr: SocketAddr,
+    system_id: u8,
+    stop: Arc<AtomicBool>,
+    stats: Arc<Mutex<EndpointStats>>,
+    mission: Arc<Mutex<Vec<MissionItem>>>,
+    thread: Option<JoinHandle<Result<(), AdapterError>>>,
+}
+
+impl EndpointHandle {
+    /// The UDP address it listens on.
+    pub fn local_addr(&self) -> SocketAddr {
+        self.addr
+    }
+
+    /// Its system id.
+    pub fn system_id(&self) -> u8 {
+        self.system_id
+    }
+
+    /// Counts so far.
+    pub fn stats(&self) -> EndpointStats {
+        *self.stats.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The mission it holds now.
+    pub fn mission(&self) -> Vec<MissionItem> {
+        self.mission.lock().unwrap_or_else(|e| e.into_inner()).clone()
+    }
+
+    /// Whether its thread has ended (it only ends on stop or a socket error).
+    pub fn is_finished(&self) -> bool {
+        self.thread.as_ref().is_none_or(JoinHandle::is_finished)
+    }
+
+    /// Stops the endpoint, waits for its thread (at most one loop wait, 20 ms) and returns
+    /// its final counts.
+    ///
+    /// # Errors
+    /// The socket error that ended the thread early, if any.
+    pub fn stop(mut self) -> Result<EndpointStats, AdapterError> {
+        self.stop.store(true, Ordering::SeqCst);
+        if let Some(t) = self.thread.take() {
+            match t.join() {
+                Ok(r) => r?,
+                Err(_) => {
+                    return Err(AdapterError::io(
+                        "endpoint thread",
+                        std::io::Error::other("panicked"),
+                    ))
+                }
+            }
+        }
+        Ok(self.stats())
+    }
+}
+
+impl Drop for EndpointHandle {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::SeqCst);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+/// Starts an endpoint on `link` in its own thread.
+///
+/// # Errors
+/// [`AdapterError::InvalidParameter`] for a speed-up that is not finite and positive;
+/// [`AdapterError::Io`] when the link has no local address.
+pub fn spawn_endpoint<L: Link + 'static>(
+    link: L,
+    config: EndpointConfig,
+    source: Box<dyn StateSource>,
+) -> Result<EndpointHandle, AdapterError> {
+    if !(config.speed_up.is_finite() && config.speed_up > 0.0) {
+        return Err(AdapterError::invalid(
+            "speed_up",
+            config.speed_up,
+            "must be finite and positive",
+        ));
+    }
+    let channel = MavChannel::new(link, config.system_id, config.component_id);
+    let addr = channel.local_addr()?;
+    let stop = Arc::new(AtomicBool::new(false));
+    let stats = Arc::new(Mutex::new(EndpointStats::default()));
+    let mission = Arc::new(Mutex::new(config.mission.clone()));
+    let peers = config
+        .initial_peers
+        .iter()
+        .map(|&addr| Peer {
+            addr,
+            version: MavlinkVersion::V2,
+            target: (0, 0),
+        })
+        .collect();
+    let system_id = config.system_id;
+    let mut ep = Endpoint {
+        channel,
+        config,
+        source,
+        peers,
+        mission: Arc::clone(&mission),
+        stats: Arc::clone(&stats),
+        receiving: None,
+        serving: None,
+        last_accepted: None,
+        started: Instant::now(),
+    };
+    let stop_flag = Arc::clone(&stop);
+    let thread = std::thread::Builder::new()
+        .name(format!("mavlink-sys{system_id}"))
+        .spawn(move || ep.run(&stop_flag))
+        .map_err(|e| AdapterError::io("starting the endpoint thread", e))?;
+    Ok(EndpointHandle {
+        addr,
+        system_id,
+        stop,
+        stats,
+        mission,
+        thread: Some(thread),
+    })
+}
+
+impl<L: Link> Endpoint<L> {
+    fn stats_mut(&self) -> std::sync::MutexGuard<'_, EndpointStats> {
+        self.stats.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    fn send(&mut self, m: &MavMessage, peer: Peer) -> Result<(), AdapterError> {
+        self.channel.send(m, peer.addr, peer.version)
+    }
+
+    fn run(&mut self, stop: &AtomicBool) -> Result<(), AdapterError> {
+        let mut next_heartbeat = Instant::now();
+        let mut next_telemetry = Instant::now();
+        while !stop.load(Ordering::SeqCst) {
+            let now = Instant::now();
+            if now >= next_heartbeat {
+                self.broadcast_heartbeat()?;
+                next_heartbeat = now + self.config.heartbeat_period;
+            }
+            if now >= next_telemetry {
+                self.broadcast_telemetry()?;
+                next_telemetry = now + self.config.telemetry_period;
+            }
+            self.check_timeouts()?;
+            let wake = next_heartbeat.min(next_telemetry);
+            let wait = wake.saturating_duration_since(Instant::now()).min(LOOP_WAIT);
+            if let Some((m, from)) = self.channel.recv(wait)? {
+                self.handle(m, from)?;
+            }
+            let ch = self.channel.stats();
+            self.stats_mut().channel = ch;
+        }
+        Ok(())
+    }
+
+    fn heartbeat(&self) -> MavMessage {
+        MavMessage::HEARTBEAT(HEARTBEAT_DATA {
+            custom_mode: 0,
+            mavtype: MavType::MAV_TYPE_FIXED_WING,
+            autopilot: MavAutopilot::MAV_AUTOPILOT_GENERIC,
+            base_mode: MavModeFlag::MAV_MODE_FLAG_AUTO_ENABLED
+                | MavModeFlag::MAV_MODE_FLAG_SAFETY_ARMED
+                | MavModeFlag::MAV_MODE_FLAG_STABILIZE_ENABLED,
+            system_status: MavState::MAV_STATE_ACTIVE,
+            mavlink_version: 3,
+        })
+    }
+
+    fn broadcast_heartbeat(&mut self) -> Result<(), AdapterError> {
+        let hb = self.heartbeat();
+        for p in self.peers.clone() {
+            self.send(&hb, p)?;
+            self.stats_mut().heartbeats_sent += 1;
+        }
+        Ok(())
+    }
+
+    fn broadcast_telemetry(&mut self) -> Result<(), AdapterError> {
+        if self.peers.is_empty() {
+            return Ok(());
+        }
+        let elapsed = self.started.elapsed();
+        let t_s = elapsed.as_secs_f64() * self.config.speed_up;
+        let time_boot_ms = u32::try_from(elapsed.as_millis()).unwrap_or(u32::MAX);
+        let s = self.source.state_at(t_s);
+        let (lat, lon) = self.config.frame.to_geodetic(s.east_m, s.north_m);
+        let home_alt_m = self.config.frame.home().alt_m;
+        // Compass heading: clockwise from north, [0, 360).
+        let compass_deg = (90.0 - s.heading_rad.to_degrees()).rem_euclid(360.0);
+        let (vn, ve) = (
+            s.speed_mps * s.heading_rad.sin(),
+            s.speed_mps * s.heading_rad.cos(),
+        );
+        let yaw = compass_deg.to_radians();
+        let msgs = [
+            MavMessage::GLOBAL_POSITION_INT(GLOBAL_POSITION_INT_DATA {
+                time_boot_ms,
+                lat: (lat * 1e7).round() as i32,
+                lon: (lon * 1e7).round() as i32,
+                alt: ((home_alt_m + s.alt_m) * 1e3).round() as i32,
+                relative_alt: (s.alt_m * 1e3).round() as i32,
+                vx: (vn * 100.0).round() as i16,
+                vy: (ve * 100.0).round() as i16,
+                vz: 0,
+                hdg: (compass_deg * 100.0).round() as u16 % 36_000,
+            }),
+            MavMessage::ATTITUDE(ATTITUDE_DATA {
+                time_boot_ms,
+                roll: s.bank_rad as f32,
+                pitch: 0.0,
+                yaw: (if yaw > std::f64::consts::PI {
+                    yaw - std::f64::consts::TAU
+                } else {
+                    yaw
+                }) as f32,
+                rollspeed: 0.0,
+                pitchspeed: 0.0,
+                yawspeed: -s.turn_rate_rps as f32,
+            }),
+            MavMessage::VFR_HUD(VFR_HUD_DATA {
+                airspeed: s.speed_mps as f32,
+                groundspeed: s.speed_mps as f32,
+                alt: (home_alt_m + s.alt_m) as f32,
+                climb: 0.0,
+                heading: compass_deg.round() as i16 % 360,
+                throttle: 50,
+            }),
+        ];
+        for p in self.peers.clone() {
+            for m in &msgs {
+                self.send(m, p)?;
+            }
+            self.stats_mut().telemetry_sent += msgs.len() as u64;
+        }
+        Ok(())
+    }
+
+    fn request(&mut self, seq: usize, peer: Peer) -> Result<(), AdapterError> {
+        let m = MavMessage::MISSION_REQUEST_INT(MISSION_REQUEST_INT_DATA {
+            seq: seq as u16,
+            target_system: peer.target.0,
+            target_component: peer.target.1,
+            mission_type: MavMissionType::MAV_MISSION_TYPE_MISSION,
+        });
+        self.send(&m, peer)
+    }
+
+    fn ack(
+        &mut self,
+        result: MavMissionResult,
+        mission_type: MavMissionType,
+        peer: Peer,
+    ) -> Result<(), AdapterError> {
+        let m = MavMessage::MISSION_ACK(MISSION_ACK_DATA {
+            target_system: peer.target.0,
+            target_component: peer.target.1,
+            mavtype: result,
+            mission_type,
+            opaque_id: 0,
+        });
+        self.send(&m, peer)
+    }
+
+    fn count(&mut self, n: usize, mission_type: MavMissionType, peer: Peer) -> Result<(), AdapterError> {
+        let m = MavMessage::MISSION_COUNT(MISSION_COUNT_DATA {
+            count: n as u16,
+            target_system: peer.target.0,
+            target_component: peer.target.1,
+            mission_type,
+            opaque_id: 0,
+        });
+        self.send(&m, peer)
+    }
+
+    fn check_timeouts(&mut self) -> Result<(), AdapterError> {
+        let now = Instant::now();
+        let timeout = self.config.resend_timeout;
+        if let Some(r) = &mut self.receiving {
+            if now >= r.deadline {
+                if r.resends >= self.config.max_resends {
+                    self.receiving = None;
+                    self.stats_mut().uploads_abandoned += 1;
+                } else {
+                    r.resends += 1;
+                    r.deadline = now + timeout;
+                    let (next, peer) = (r.items.len(), r.peer);
+                    self.request(next, peer)?;
+                }
+            }
+        }
+        if let Some(s) = &mut self.serving {
+            if now >= s.deadline {
+                if s.resends >= self.config.max_resends || s.requested_any {
+                    // After the first request the peer drives the download; we only re-send
+                    // MISSION_COUNT, so a stalled peer just ends the transfer.
+                    self.serving = None;
+                } else {
+                    s.resends += 1;
+                    s.deadline = now + timeout;
+                    let peer = s.peer;
+                    let n = self.mission_len();
+                    self.count(n, MavMissionType::MAV_MISSION_TYPE_MISSION, peer)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn mission_len(&self) -> usize {
+        self.mission.lock().unwrap_or_else(|e| e.into_inner()).len()
+    }
+
+    /// Records the peer; a new one gets our heartbeat at once, so it need not wait for the
+    /// next 1 Hz tick to learn who we are.
+    fn note_peer(
+        &mut self,
+        from: SocketAddr,
+        version: MavlinkVersion,
+        target: (u8, u8),
+    ) -> Result<Peer, AdapterError> {
+        let peer = Peer {
+            addr: from,
+            version,
+            target,
+        };
+        if let Some(p) = self.peers.iter_mut().find(|p| p.addr == from) {
+            *p = peer;
+        } else {
+            if self.peers.len() >= MAX_PEERS {
+                self.peers.remove(0);
+            }
+            self.peers.push(peer);
+            let hb = self.heartbeat();
+            self.send(&hb, peer)?;
+            self.stats_mut().heartbeats_sent += 1;
+        }
+        Ok(peer)
+    }
+
+    fn handle(&mut self, m: super::codec::Received, from: SocketAddr) -> Result<(), AdapterError> {
+        use ::mavlink::Message;
+        if let Some(t) = m.message.target_system_id() {
+            if t != 0 && t != self.config.system_id {
+                self.stats_mut().foreign_messages += 1;
+                return Ok(());
+            }
+        }
+        let peer = self.note_peer(from, m.version, (m.header.system_id as u8, m.header.component_id))?;
+        let timeout = self.config.resend_timeout;
+        match &m.message {
+            MavMessage::MISSION_REQUEST_LIST(r) => {
+                if r.mission_type == MavMissionType::MAV_MISSION_TYPE_MISSION {
+                    let n = self.mission_len();
+                    self.count(n, r.mission_type, peer)?;
+                    self.serving = Some(Serving {
+                        peer,
+                        requested_any: false,
+                        deadline: Instant::now() + timeout,
+                        resends: 0,
+                    });
+                } else {
+                    self.count(0, r.mission_type, peer)?;
+                }
+            }
+            MavMessage::MISSION_REQUEST_INT(r)
+                if r.mission_type == MavMissionType::MAV_MISSION_TYPE_MISSION =>
+            {
+                self.serve_item(usize::from(r.seq), true, peer)?;
+            }
+            MavMessage::MISSION_REQUEST(r) if r.mission_type == MavMissionType::MAV_MISSION_TYPE_MISSION => {
+                self.serve_item(usize::from(r.seq), false, peer)?;
+            }
+            MavMessage::MISSION_ACK(a)
+                if a.mission_type == MavMissionType::MAV_MISSION_TYPE_MISSION && self.serving.is_some() =>
+            {
+                self.serving = None;
+                self.stats_mut().downloads_completed += 1;
+            }
+            MavMessage::MISSION_COUNT(c) => {
+                self.start_upload(usize::from(c.count), c.mission_type, peer)?;
+            }
+            MavMessage::MISSION_ITEM_INT(_) | MavMessage::MISSION_ITEM(_) => {
+                if let Some((seq, mt, item)) = from_wire(&m.message) {
+                    if mt == MavMissionType::MAV_MISSION_TYPE_MISSION {
+                        self.receive_item(usize::from(seq), item, peer)?;
+                    }
+                }
+            }
+            MavMessage::MISSION_CLEAR_ALL(c) => {
+                if c.mission_type == MavMissionType::MAV_MISSION_TYPE_MISSION {
+                    self.mission.lock().unwrap_or_else(|e| e.into_inner()).clear();
+                }
+                self.ack(MavMissionResult::MAV_MISSION_ACCEPTED, c.mission_type, peer)?;
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn serve_item(&mut self, seq: usize, int: bool, peer: Peer) -> Result<(), AdapterError> {
+        let item = self
+            .mission
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .get(seq)
+            .copied();
+        let Some(item) = item else {
+            return self.ack(
+                MavMissionResult::MAV_MISSION_INVALID_SEQUENCE,
+                MavMissionType::MAV_MISSION_TYPE_MISSION,
+                peer,
+            );
+        };
+        if let Some(s) = &mut self.serving {
+            s.requested_any = true;
+            s.deadline = Instant::now() + self.config.resend_timeout * (self.config.max_resends + 1);
+        }
+        let m = if int {
+            to_item_int(&item, seq as u16, peer.target)
+        } else {
+            to_item_float(&item, seq as u16, peer.target)
+        };
+        self.send(&m, peer)
+    }
+
+    fn start_upload(
+        &mut self,
+        n: usize,
+        mission_type: MavMissionType,
+        peer: Peer,
+    ) -> Result<(), AdapterError> {
+        if mission_type != MavMissionType::MAV_MISSION_TYPE_MISSION {
+            let r = if n == 0 {
+                MavMissionResult::MAV_MISSION_ACCEPTED
+            } else {
+                MavMissionResult::MAV_MISSION_UNSUPPORTED
+            };
+            return self.ack(r, mission_type, peer);
+        }
+        if let Some(r) = &self.receiving {
+            if r.peer.addr == peer.addr && r.count == n {
+                // A re-sent MISSION_COUNT: our request was lost; ask again.
+                let next = r.items.len();
+                return self.request(next, peer);
+            }
+        }
+        if n > self.config.capacity {
+            self.stats_mut().uploads_refused += 1;
+            return self.ack(MavMissionResult::MAV_MISSION_NO_SPACE, mission_type, peer);
+        }
+        if n == 0 {
+            self.mission.lock().unwrap_or_else(|e| e.into_inner()).clear();
+            self.stats_mut().uploads_accepted += 1;
+            return self.ack(MavMissionResult::MAV_MISSION_ACCEPTED, mission_type, peer);
+        }
+        self.last_accepted = None;
+        self.receiving = Some(Receiving {
+            peer,
+            count: n,
+            items: Vec::with_capacity(n),
+            deadline: Instant::now() + self.config.resend_timeout,
+            resends: 0,
+        });
+        self.request(0, peer)
+    }
+
+    fn receive_item(&mut self, seq: usize, item: MissionItem, peer: Peer) -> Result<(), AdapterError> {
+        let Some(r) = &mut self.receiving else {
+            // The last item again after we accepted: our ACK was lost; send it again.
+            if self.last_accepted == Some((peer.addr, seq + 1)) {
+                return self.ack(
+                    MavMissionResult::MAV_MISSION_ACCEPTED,
+                    MavMissionType::MAV_MISSION_TYPE_MISSION,
+                    peer,
+                );
+            }
+            return Ok(());
+        };
+        if r.peer.addr != peer.addr {
+            return Ok(());
+        }
+        if seq == r.items.len() {
+            r.items.push(item);
+            r.resends = 0;
+            r.deadline = Instant::now() + self.config.resend_timeout;
+        }
+        if r.items.len() == r.count {
+            let items = std::mem::take(&mut r.items);
+            let count = r.count;
+            self.receiving = None;
+            *self.mission.lock().unwrap_or_else(|e| e.into_inner()) = items;
+            self.last_accepted = Some((peer.addr, count));
+            self.stats_mut().uploads_accepted += 1;
+            return self.ack(
+                MavMissionResult::MAV_MISSION_ACCEPTED,
+                MavMissionType::MAV_MISSION_TYPE_MISSION,
+                peer,
+            );
+        }
+        let next = r.items.len();
+        self.request(next, peer)
+    }
+}

@@ -1,0 +1,311 @@
+//! MAVLink over loopback (ports from the OS, every wait bounded): upload through 20 % seeded
+//! loss both ways, refusal, a silent endpoint, garbage, MAVLink 1 peers, download, telemetry.
+
+use mavlink::dialects::common::{
+    MavMessage, MavMissionResult, MavMissionType, MavType, HEARTBEAT_DATA, MISSION_ACK_DATA,
+    MISSION_REQUEST_INT_DATA, MISSION_REQUEST_LIST_DATA,
+};
+use mavlink::MavlinkVersion;
+use reform_adapters::geodesy::{GeoPoint, LocalFrame};
+use reform_adapters::mavlink::channel::MavChannel;
+use reform_adapters::mavlink::endpoint::{spawn_endpoint, EndpointConfig, EndpointHandle};
+use reform_adapters::mavlink::mission_wire::from_wire;
+use reform_adapters::mavlink::state_source::PlannedTrajectory;
+use reform_adapters::mavlink::transport::{Link, LossyLink, UdpLink};
+use reform_adapters::mavlink::upload::{upload_mission, UploadConfig, UploadOutcome};
+use reform_adapters::mission::{vehicle_mission, MissionItem, MissionOptions};
+use reform_adapters::sample_plan::{triangle_to_circle_plan, SAMPLE_CIRCLE};
+use std::net::SocketAddr;
+use std::time::{Duration, Instant};
+
+/// Coordinates survive MISSION_ITEM_INT to half its resolution, degrees.
+const WIRE_TOL_DEG: f64 = 1e-7;
+
+/// Short protocol time-outs for loopback (round trip well under a millisecond), so tests
+/// finish in a second even when a fifth of the datagrams vanish.
+const FAST: Duration = Duration::from_millis(25);
+
+fn home() -> GeoPoint {
+    GeoPoint::new(47.397742, 8.545594, 488.0, "home").unwrap()
+}
+
+fn mission(k: usize) -> Vec<MissionItem> {
+    let plan = triangle_to_circle_plan(SAMPLE_CIRCLE, 0.3);
+    let o = MissionOptions {
+        loiter: Some(SAMPLE_CIRCLE),
+        ..MissionOptions::new(home())
+    };
+    vehicle_mission(&plan.vehicles[k], &o).unwrap().items
+}
+
+fn endpoint<L: Link + 'static>(link: L, system_id: u8, capacity: usize) -> EndpointHandle {
+    let plan = triangle_to_circle_plan(SAMPLE_CIRCLE, 0.3);
+    let mut c = EndpointConfig::new(system_id, mission(0), LocalFrame::new(home()));
+    c.capacity = capacity;
+    c.resend_timeout = FAST;
+    c.max_resends = 50;
+    let src = PlannedTrajectory::new(plan.vehicles[0].clone(), Some(SAMPLE_CIRCLE), 100.0);
+    spawn_endpoint(link, c, Box::new(src)).unwrap()
+}
+
+fn loopback() -> UdpLink {
+    UdpLink::bind("127.0.0.1:0").unwrap()
+}
+
+fn fast_config(target: Option<u8>) -> UploadConfig {
+    UploadConfig {
+        target_system: target,
+        retry_timeout: FAST,
+        max_retries: 50,
+        total_timeout: Duration::from_secs(10),
+        ..UploadConfig::default()
+    }
+}
+
+fn assert_same(a: &[MissionItem], b: &[MissionItem]) {
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(b) {
+        assert_eq!(
+            (x.command, x.frame, x.params, x.alt_m),
+            (y.command, y.frame, y.params, y.alt_m)
+        );
+        assert!((x.lat_deg - y.lat_deg).abs() < WIRE_TOL_DEG);
+        assert!((x.lon_deg - y.lon_deg).abs() < WIRE_TOL_DEG);
+    }
+}
+
+#[test]
+fn upload_survives_20_percent_loss_both_ways() {
+    for seed in [1_u64, 2, 3] {
+        let ep = endpoint(LossyLink::new(loopback(), 0.2, seed), 3, 1000);
+        let items = mission(1);
+        let mut ch = MavChannel::new(LossyLink::new(loopback(), 0.2, 100 + seed), 255, 190);
+        let r = upload_mission(&mut ch, Some(ep.local_addr()), &items, &fast_config(None)).unwrap();
+        assert_eq!(
+            r.outcome,
+            UploadOutcome::Accepted { items: items.len() },
+            "seed {seed}"
+        );
+        assert!(
+            r.retries > 0,
+            "with 20 % loss some message must have been re-sent"
+        );
+        assert_same(&ep.mission(), &items);
+        let stats = ep.stop().unwrap();
+        assert_eq!(stats.uploads_accepted, 1);
+    }
+}
+
+#[test]
+fn refused_upload_reports_the_result() {
+    let ep = endpoint(loopback(), 1, 3);
+    let mut ch = MavChannel::new(loopback(), 255, 190);
+    let r = upload_mission(&mut ch, Some(ep.local_addr()), &mission(0), &fast_config(Some(1))).unwrap();
+    assert_eq!(
+        r.outcome,
+        UploadOutcome::Refused {
+            result: "MAV_MISSION_NO_SPACE".into()
+        }
+    );
+    assert_eq!(ep.stop().unwrap().uploads_refused, 1);
+}
+
+#[test]
+fn silent_endpoint_times_out_within_its_bound() {
+    let silent = loopback();
+    let addr = silent.local_addr().unwrap();
+    let mut ch = MavChannel::new(loopback(), 255, 190);
+    let cfg = UploadConfig {
+        max_retries: 3,
+        ..fast_config(Some(1))
+    };
+    let t0 = Instant::now();
+    let r = upload_mission(&mut ch, Some(addr), &mission(0), &cfg).unwrap();
+    assert_eq!(
+        r.outcome,
+        UploadOutcome::TimedOut {
+            waiting_for: "MISSION_REQUEST_INT for item 0".into()
+        }
+    );
+    assert_eq!(r.retries, 3);
+    // 4 waits of 25 ms; a second is the bound with any scheduling slack.
+    assert!(t0.elapsed() < Duration::from_secs(1));
+    // Without a target id it waits for a heartbeat that never comes.
+    let r = upload_mission(
+        &mut ch,
+        Some(addr),
+        &mission(0),
+        &UploadConfig {
+            target_system: None,
+            total_timeout: Duration::from_millis(300),
+            ..cfg
+        },
+    )
+    .unwrap();
+    assert!(
+        matches!(r.outcome, UploadOutcome::TimedOut { ref waiting_for } if waiting_for.contains("HEARTBEAT"))
+    );
+    drop(silent);
+}
+
+fn heartbeat() -> MavMessage {
+    MavMessage::HEARTBEAT(HEARTBEAT_DATA {
+        mavtype: MavType::MAV_TYPE_GCS,
+        ..HEARTBEAT_DATA::default()
+    })
+}
+
+/// Downloads the mission as a ground station would, in `version`; bounded by `deadline`.
+fn download<L: Link>(
+    ch: &mut MavChannel<L>,
+    to: SocketAddr,
+    version: MavlinkVersion,
+    deadline: Instant,
+) -> Vec<MissionItem> {
+    ch.send(
+        &MavMessage::MISSION_REQUEST_LIST(MISSION_REQUEST_LIST_DATA {
+            target_system: 1,
+            target_component: 1,
+            mission_type: MavMissionType::MAV_MISSION_TYPE_MISSION,
+        }),
+        to,
+        version,
+    )
+    .unwrap();
+    let mut n = None;
+    let mut items = Vec::new();
+    while Instant::now() < deadline {
+        let Some((m, _)) = ch.recv(Duration::from_millis(100)).unwrap() else {
+            continue;
+        };
+        assert_eq!(m.version, version, "the endpoint answers in the peer's version");
+        let want = match &m.message {
+            MavMessage::MISSION_COUNT(c) => {
+                n = Some(usize::from(c.count));
+                Some(0)
+            }
+            MavMessage::MISSION_ITEM_INT(_) => {
+                let (seq, _, item) = from_wire(&m.message).unwrap();
+                if usize::from(seq) == items.len() {
+                    items.push(item);
+                }
+                Some(items.len())
+            }
+            _ => None,
+        };
+        if let (Some(next), Some(n)) = (want, n) {
+            if next == n {
+                ch.send(
+                    &MavMessage::MISSION_ACK(MISSION_ACK_DATA {
+                        target_system: 1,
+                        target_component: 1,
+                        mavtype: MavMissionResult::MAV_MISSION_ACCEPTED,
+                        ..MISSION_ACK_DATA::default()
+                    }),
+                    to,
+                    version,
+                )
+                .unwrap();
+                return items;
+            }
+            ch.send(
+                &MavMessage::MISSION_REQUEST_INT(MISSION_REQUEST_INT_DATA {
+                    seq: next as u16,
+                    target_system: 1,
+                    target_component: 1,
+                    mission_type: MavMissionType::MAV_MISSION_TYPE_MISSION,
+                }),
+                to,
+                version,
+            )
+            .unwrap();
+        }
+    }
+    panic!("download did not finish in time ({} items)", items.len());
+}
+
+#[test]
+fn garbage_and_foreign_messages_are_counted_and_the_endpoint_keeps_serving() {
+    let ep = endpoint(loopback(), 1, 1000);
+    let raw = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    for k in 0..5u8 {
+        raw.send_to(&[0xFD, k, 0, 0, 0xFF, 0x13, 0x37, 9, 9, 9], ep.local_addr())
+            .unwrap();
+    }
+    let mut ch = MavChannel::new(loopback(), 255, 190);
+    // A request for system 9 is foreign to system 1.
+    ch.send(
+        &MavMessage::MISSION_REQUEST_LIST(MISSION_REQUEST_LIST_DATA {
+            target_system: 9,
+            target_component: 1,
+            mission_type: MavMissionType::MAV_MISSION_TYPE_MISSION,
+        }),
+        ep.local_addr(),
+        MavlinkVersion::V2,
+    )
+    .unwrap();
+    let items = download(
+        &mut ch,
+        ep.local_addr(),
+        MavlinkVersion::V2,
+        Instant::now() + Duration::from_secs(5),
+    );
+    assert_same(&items, &mission(0));
+    // Our final MISSION_ACK may still be in flight: wait for it, bounded.
+    let deadline = Instant::now() + Duration::from_secs(2);
+    while ep.stats().downloads_completed == 0 && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let s = ep.stop().unwrap();
+    assert_eq!(s.channel.malformed_datagrams, 5);
+    assert_eq!(s.channel.garbage_bytes, 50);
+    assert_eq!(s.foreign_messages, 1);
+    assert_eq!(s.downloads_completed, 1);
+}
+
+#[test]
+fn mavlink1_peer_gets_telemetry_and_the_mission_in_mavlink1() {
+    let ep = endpoint(loopback(), 1, 1000);
+    let mut ch = MavChannel::new(loopback(), 255, 190);
+    // Speak first (as a GCS on udpout does), then watch the stream.
+    ch.send(&heartbeat(), ep.local_addr(), MavlinkVersion::V1)
+        .unwrap();
+    let mut seen = std::collections::BTreeSet::new();
+    let deadline = Instant::now() + Duration::from_secs(3);
+    while seen.len() < 4 && Instant::now() < deadline {
+        if let Some((m, _)) = ch.recv(Duration::from_millis(100)).unwrap() {
+            assert_eq!(m.version, MavlinkVersion::V1);
+            assert_eq!(m.header.system_id, 1);
+            match &m.message {
+                MavMessage::HEARTBEAT(h) => {
+                    assert_eq!(h.mavtype, MavType::MAV_TYPE_FIXED_WING);
+                    seen.insert("HEARTBEAT");
+                }
+                MavMessage::GLOBAL_POSITION_INT(g) => {
+                    // Near home (the sample flies within 1 km), 100 m above it.
+                    assert!((f64::from(g.lat) / 1e7 - home().lat_deg).abs() < 0.01);
+                    assert_eq!(g.relative_alt, 100_000);
+                    seen.insert("GLOBAL_POSITION_INT");
+                }
+                MavMessage::ATTITUDE(_) => {
+                    seen.insert("ATTITUDE");
+                }
+                MavMessage::VFR_HUD(v) => {
+                    let planned = triangle_to_circle_plan(SAMPLE_CIRCLE, 0.3).vehicles[0].speed_mps;
+                    assert!((f64::from(v.groundspeed) - planned).abs() < 1e-4);
+                    seen.insert("VFR_HUD");
+                }
+                _ => {}
+            }
+        }
+    }
+    assert_eq!(seen.len(), 4, "{seen:?}");
+    let items = download(
+        &mut ch,
+        ep.local_addr(),
+        MavlinkVersion::V1,
+        Instant::now() + Duration::from_secs(5),
+    );
+    assert_same(&items, &mission(0));
+    ep.stop().unwrap();
+}
