@@ -2,6 +2,7 @@
 
 mod dubins;
 mod export;
+mod mavlink;
 
 /// Runs the `reform` binary with `args` and optional standard input; returns (exit code,
 /// stdout, stderr).

@@ -2,6 +2,7 @@
 
 pub mod dubins;
 pub mod export;
+pub mod mavlink;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -22,6 +23,8 @@ pub enum Command {
     Dubins(dubins::DubinsArgs),
     /// A plan's missions as QGC WPL 110, QGroundControl .plan, GeoJSON or CSV files.
     Export(export::ExportArgs),
+    /// MAVLink: upload missions to vehicles, or serve simulated vehicles.
+    Mavlink(mavlink::MavlinkArgs),
 }
 
 /// Runs the parsed command line.
@@ -29,6 +32,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Some(Command::Dubins(a)) => dubins::run(a),
         Some(Command::Export(a)) => export::run(a),
+        Some(Command::Mavlink(a)) => mavlink::run(a),
         None => dubins::run_default(),
     }
 }

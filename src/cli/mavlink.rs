@@ -1,0 +1,260 @@
+//! `reform mavlink`: upload a plan's missions to vehicles (`upload`), or serve the plan's
+//! vehicles as simulated MAVLink endpoints (`serve-sim`).
+
+use super::export::{load_plan, mission_options, MissionArgs};
+use anyhow::{bail, Context};
+use clap::{Args, Subcommand};
+use reform_adapters::geodesy::LocalFrame;
+use reform_adapters::mavlink::address::MavAddress;
+use reform_adapters::mavlink::channel::MavChannel;
+use reform_adapters::mavlink::endpoint::{spawn_endpoint, EndpointConfig};
+use reform_adapters::mavlink::state_source::PlannedTrajectory;
+use reform_adapters::mavlink::transport::UdpLink;
+use reform_adapters::mavlink::upload::{upload_mission, UploadConfig, UploadOutcome};
+use reform_adapters::mavlink::MavlinkVersion;
+use reform_adapters::mission::plan_missions;
+use std::io::Write;
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+/// System id of `reform` as a ground station (255: the conventional GCS id).
+const GCS_SYSTEM_ID: u8 = 255;
+/// Component id of `reform` as a ground station (MAV_COMP_ID_MISSIONPLANNER).
+const GCS_COMPONENT_ID: u8 = 190;
+
+/// Arguments of `reform mavlink`.
+#[derive(Debug, Args)]
+pub struct MavlinkArgs {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: MavlinkCommand,
+}
+
+/// The `mavlink` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum MavlinkCommand {
+    /// Upload each vehicle's mission over MAVLink, all vehicles in parallel.
+    Upload(UploadArgs),
+    /// Serve each planned vehicle as a simulated MAVLink vehicle on its own UDP port.
+    ServeSim(ServeSimArgs),
+}
+
+/// Arguments of `reform mavlink upload`.
+#[derive(Debug, Args)]
+pub struct UploadArgs {
+    /// A plan (`reform plan` output, JSON).
+    pub input: PathBuf,
+    /// Mission options.
+    #[command(flatten)]
+    pub mission: MissionArgs,
+    /// `ID=URL` per vehicle, URL `udpout:HOST:PORT` or `udpin:HOST:PORT`; repeat.
+    #[arg(long = "vehicle", required = true)]
+    pub vehicles: Vec<String>,
+    /// The vehicles' system id; by default learnt from each one's HEARTBEAT.
+    #[arg(long)]
+    pub target_system: Option<u8>,
+    /// Wait for each answer before re-sending, milliseconds.
+    #[arg(long, default_value_t = 500)]
+    pub retry_timeout_ms: u64,
+    /// Re-sends of one message before giving up.
+    #[arg(long, default_value_t = 10)]
+    pub max_retries: u32,
+    /// Bound of each vehicle's whole upload, seconds.
+    #[arg(long, default_value_t = 60.0)]
+    pub total_timeout_s: f64,
+    /// Send MAVLink 1 frames (for peers that only speak v1).
+    #[arg(long)]
+    pub mavlink1: bool,
+}
+
+/// Arguments of `reform mavlink serve-sim`.
+#[derive(Debug, Args)]
+pub struct ServeSimArgs {
+    /// A plan (`reform plan` output, JSON).
+    pub input: PathBuf,
+    /// Mission options (the served mission and the telemetry's home).
+    #[command(flatten)]
+    pub mission: MissionArgs,
+    /// UDP port of the first vehicle; vehicle k (0-based) gets BASE+k and system id k+1.
+    /// 0: every port is picked by the OS (printed at start).
+    #[arg(long, default_value_t = 14560)]
+    pub base_port: u16,
+    /// Address to bind.
+    #[arg(long, default_value = "127.0.0.1")]
+    pub bind: String,
+    /// Simulated seconds per wall-clock second.
+    #[arg(long, default_value_t = 1.0)]
+    pub speed_up: f64,
+    /// Stop after this many wall-clock seconds (default: run until interrupted).
+    #[arg(long)]
+    pub duration_s: Option<f64>,
+    /// A ground station to stream to before it speaks, `HOST:PORT` (e.g. QGroundControl's
+    /// 127.0.0.1:14550); repeat.
+    #[arg(long = "gcs")]
+    pub gcs: Vec<SocketAddr>,
+}
+
+/// Runs `reform mavlink`.
+pub fn run(a: MavlinkArgs) -> anyhow::Result<ExitCode> {
+    match a.command {
+        MavlinkCommand::Upload(u) => upload(u),
+        MavlinkCommand::ServeSim(s) => serve_sim(s),
+    }
+}
+
+fn upload(a: UploadArgs) -> anyhow::Result<ExitCode> {
+    let plan = load_plan(&a.input)?;
+    let options = mission_options(&a.mission, &plan)?;
+    let missions = plan_missions(&plan, &options)?;
+    if !(a.total_timeout_s.is_finite() && a.total_timeout_s > 0.0) {
+        bail!(
+            "--total-timeout-s must be finite and positive, got {}",
+            a.total_timeout_s
+        );
+    }
+    let config = UploadConfig {
+        target_system: a.target_system,
+        retry_timeout: Duration::from_millis(a.retry_timeout_ms.max(1)),
+        max_retries: a.max_retries,
+        total_timeout: Duration::from_secs_f64(a.total_timeout_s),
+        version: if a.mavlink1 {
+            MavlinkVersion::V1
+        } else {
+            MavlinkVersion::V2
+        },
+        ..UploadConfig::default()
+    };
+    let mut jobs = Vec::new();
+    for spec in &a.vehicles {
+        let Some((id, url)) = spec.split_once('=') else {
+            bail!("--vehicle {spec:?}: expected ID=URL");
+        };
+        let mission = missions
+            .iter()
+            .find(|m| m.vehicle_id == id)
+            .with_context(|| format!("--vehicle {spec:?}: no vehicle {id:?} in the plan"))?;
+        let address = MavAddress::parse(url, &format!("--vehicle {id}"))?;
+        jobs.push((id.to_string(), address, mission.items.clone()));
+    }
+    let results: Vec<(String, anyhow::Result<_>)> = std::thread::scope(|s| {
+        let handles: Vec<_> = jobs
+            .iter()
+            .map(|(id, address, items)| {
+                let config = &config;
+                let h = s.spawn(move || -> anyhow::Result<_> {
+                    let (link, remote) = match *address {
+                        MavAddress::UdpOut(to) => {
+                            let any = if to.is_ipv4() { "0.0.0.0:0" } else { "[::]:0" };
+                            (UdpLink::bind(any)?, Some(to))
+                        }
+                        MavAddress::UdpIn(at) => {
+                            (UdpLink::bind(at).with_context(|| format!("binding {at}"))?, None)
+                        }
+                    };
+                    let mut ch = MavChannel::new(link, GCS_SYSTEM_ID, GCS_COMPONENT_ID);
+                    Ok(upload_mission(&mut ch, remote, items, config)?)
+                });
+                (id.clone(), h)
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|(id, h)| {
+                let r = h
+                    .join()
+                    .unwrap_or_else(|_| Err(anyhow::anyhow!("upload thread panicked")));
+                (id, r)
+            })
+            .collect()
+    });
+    let mut all_ok = true;
+    for (id, r) in results {
+        match r {
+            Ok(rep) => match &rep.outcome {
+                UploadOutcome::Accepted { items } => println!(
+                    "{id}: accepted {items} items ({} re-sends, {:.2} s)",
+                    rep.retries, rep.elapsed_s
+                ),
+                UploadOutcome::Refused { result } => {
+                    all_ok = false;
+                    println!("{id}: refused {result}");
+                }
+                UploadOutcome::TimedOut { waiting_for } => {
+                    all_ok = false;
+                    println!(
+                        "{id}: timed out waiting for {waiting_for} ({} re-sends, {:.2} s)",
+                        rep.retries, rep.elapsed_s
+                    );
+                }
+            },
+            Err(e) => {
+                all_ok = false;
+                println!("{id}: error {e:#}");
+            }
+        }
+    }
+    Ok(if all_ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn serve_sim(a: ServeSimArgs) -> anyhow::Result<ExitCode> {
+    let plan = load_plan(&a.input)?;
+    let options = mission_options(&a.mission, &plan)?;
+    let missions = plan_missions(&plan, &options)?;
+    if plan.vehicles.len() > 254 {
+        bail!("{} vehicles: at most 254 system ids", plan.vehicles.len());
+    }
+    if let Some(d) = a.duration_s {
+        if !(d.is_finite() && d >= 0.0) {
+            bail!("--duration-s must be finite and non-negative, got {d}");
+        }
+    }
+    let frame = LocalFrame::new(options.home);
+    let mut handles = Vec::new();
+    for (k, (v, m)) in plan.vehicles.iter().zip(&missions).enumerate() {
+        let port = if a.base_port == 0 {
+            0
+        } else {
+            a.base_port
+                .checked_add(k as u16)
+                .context("--base-port + vehicle index exceeds 65535")?
+        };
+        let bind = format!("{}:{port}", a.bind);
+        let link = UdpLink::bind(bind.as_str()).with_context(|| format!("binding {bind}"))?;
+        let system_id = (k + 1) as u8;
+        let mut config = EndpointConfig::new(system_id, m.items.clone(), frame.clone());
+        config.speed_up = a.speed_up;
+        config.initial_peers = a.gcs.clone();
+        let source = PlannedTrajectory::new(v.clone(), options.loiter, options.altitude_m);
+        let h = spawn_endpoint(link, config, Box::new(source))?;
+        println!(
+            "{} system {} udp {} ({} mission items)",
+            v.id,
+            system_id,
+            h.local_addr(),
+            m.items.len()
+        );
+        handles.push((v.id.clone(), h));
+    }
+    std::io::stdout().flush()?;
+    let start = Instant::now();
+    loop {
+        if a.duration_s.is_some_and(|d| start.elapsed().as_secs_f64() >= d) {
+            break;
+        }
+        if handles.iter().any(|(_, h)| h.is_finished()) {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    for (id, h) in handles {
+        let s = h.stop()?;
+        println!("{id}: {}", serde_json::to_string(&s)?);
+    }
+    Ok(ExitCode::SUCCESS)
+}
