@@ -1,8 +1,11 @@
 //! Tests of the `reform` binary, one module per subcommand; each runs the built binary.
 
+mod check;
 mod dubins;
 mod export;
 mod mavlink;
+mod plan;
+mod simulate;
 
 /// Runs the `reform` binary with `args` and optional standard input; returns (exit code,
 /// stdout, stderr).

@@ -1,22 +1,33 @@
-//! The error type of the adapters crate: bad export options, unreadable mission files,
-//! MAVLink transport failures.
+//! The error type of reform-adapters: what can go wrong when a plan meets the world
+//! (simulation settings, plots,
+//! mission files, MAVLink transport).
 
+use reform_core::CoreError;
 use thiserror::Error;
 
-/// What can go wrong in an adapter. Every variant names the field, file or peer involved.
-#[derive(Debug, Error)]
+/// Everything that can go wrong in reform-adapters. Each variant names the field and the value.
+#[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum AdapterError {
-    /// A parameter is out of its domain.
-    #[error("invalid {field} = {value}: {reason}")]
+    /// An error of the core model (a bad pose, vehicle or path).
+    #[error(transparent)]
+    Core(#[from] CoreError),
+    /// A setting outside its allowed range or inconsistent with another.
+    #[error("{field}: {value} {reason}")]
     InvalidParameter {
-        /// Which parameter.
+        /// Path of the offending field, e.g. `sim.step_s`.
         field: String,
-        /// Its value, as text.
+        /// The offending value, as text.
         value: String,
         /// Why it is rejected.
         reason: String,
     },
+    /// Something the adapter does not handle (for example a clothoid segment in the simulator).
+    #[error("unsupported: {0}")]
+    Unsupported(String),
+    /// Drawing a plot failed.
+    #[error("plot: {0}")]
+    Plot(String),
     /// A mission file could not be parsed.
     #[error("{format} line {line}: {reason}")]
     Parse {
@@ -28,13 +39,12 @@ pub enum AdapterError {
         reason: String,
     },
     /// A socket or file operation failed.
-    #[error("{context}: {source}")]
+    #[error("{context}: {reason}")]
     Io {
         /// What was being done.
         context: String,
-        /// The underlying error.
-        #[source]
-        source: std::io::Error,
+        /// The operating system's error, as text.
+        reason: String,
     },
     /// A MAVLink message could not be encoded.
     #[error("MAVLink encoding of {message}: {reason}")]
@@ -44,18 +54,15 @@ pub enum AdapterError {
         /// The crate's error, as text.
         reason: String,
     },
-    /// An error from the core crate.
-    #[error(transparent)]
-    Core(#[from] reform_core::error::CoreError),
 }
 
 impl AdapterError {
     /// Shorthand for [`AdapterError::InvalidParameter`].
-    pub fn invalid(field: &str, value: impl std::fmt::Display, reason: &str) -> Self {
+    pub fn invalid(field: impl Into<String>, value: impl ToString, reason: impl Into<String>) -> Self {
         AdapterError::InvalidParameter {
-            field: field.to_string(),
+            field: field.into(),
             value: value.to_string(),
-            reason: reason.to_string(),
+            reason: reason.into(),
         }
     }
 
@@ -63,7 +70,31 @@ impl AdapterError {
     pub fn io(context: impl Into<String>, source: std::io::Error) -> Self {
         AdapterError::Io {
             context: context.into(),
-            source,
+            reason: source.to_string(),
+        }
+    }
+
+    /// `value` if it is finite and strictly positive.
+    ///
+    /// # Errors
+    /// [`AdapterError::InvalidParameter`] naming `field` and `value` otherwise.
+    pub fn check_positive(field: impl Into<String>, value: f64) -> Result<f64, Self> {
+        if value.is_finite() && value > 0.0 {
+            Ok(value)
+        } else {
+            Err(Self::invalid(field, value, "must be a finite number above 0"))
+        }
+    }
+
+    /// `value` if it is finite and `>= 0`.
+    ///
+    /// # Errors
+    /// [`AdapterError::InvalidParameter`] naming `field` and `value` otherwise.
+    pub fn check_non_negative(field: impl Into<String>, value: f64) -> Result<f64, Self> {
+        if value.is_finite() && value >= 0.0 {
+            Ok(value)
+        } else {
+            Err(Self::invalid(field, value, "must be a finite number >= 0"))
         }
     }
 }

@@ -36,21 +36,21 @@ impl GeoPoint {
     pub fn new(lat_deg: f64, lon_deg: f64, alt_m: f64, field: &str) -> Result<Self, AdapterError> {
         if !lat_deg.is_finite() || lat_deg.abs() > 90.0 {
             return Err(AdapterError::invalid(
-                &format!("{field}.lat_deg"),
+                format!("{field}.lat_deg"),
                 lat_deg,
                 "must be finite and in [-90, 90]",
             ));
         }
         if !lon_deg.is_finite() || lon_deg.abs() > 180.0 {
             return Err(AdapterError::invalid(
-                &format!("{field}.lon_deg"),
+                format!("{field}.lon_deg"),
                 lon_deg,
                 "must be finite and in [-180, 180]",
             ));
         }
         if !alt_m.is_finite() {
             return Err(AdapterError::invalid(
-                &format!("{field}.alt_m"),
+                format!("{field}.alt_m"),
                 alt_m,
                 "must be finite",
             ));

@@ -44,7 +44,7 @@ pub enum MavlinkCommand {
 /// Arguments of `reform mavlink upload`.
 #[derive(Debug, Args)]
 pub struct UploadArgs {
-    /// A plan (`reform plan` output, JSON).
+    /// A plan (`reform plan --json` output) or a scenario (planned first).
     pub input: PathBuf,
     /// Mission options.
     #[command(flatten)]
@@ -72,7 +72,7 @@ pub struct UploadArgs {
 /// Arguments of `reform mavlink serve-sim`.
 #[derive(Debug, Args)]
 pub struct ServeSimArgs {
-    /// A plan (`reform plan` output, JSON).
+    /// A plan (`reform plan --json` output) or a scenario (planned first).
     pub input: PathBuf,
     /// Mission options (the served mission and the telemetry's home).
     #[command(flatten)]

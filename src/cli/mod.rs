@@ -1,8 +1,12 @@
 //! The subcommands of `reform`, one module each.
 
+pub mod bench;
+pub mod check;
 pub mod dubins;
 pub mod export;
 pub mod mavlink;
+pub mod plan;
+pub mod simulate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -21,6 +25,14 @@ pub struct Cli {
 pub enum Command {
     /// Shortest Dubins path between two poses, or a batch of them from CSV.
     Dubins(dubins::DubinsArgs),
+    /// Plan a reconfiguration (the paper's triangle-to-circle case without a scenario file).
+    Plan(plan::PlanArgs),
+    /// Validate a scenario file and print what it holds.
+    Check(check::CheckArgs),
+    /// Compare optimisers on seeded random problems and the paper's cases.
+    Bench(bench::BenchArgs),
+    /// Fly a plan with the fixed-wing simulator and report cross-track, arrival and separation.
+    Simulate(simulate::SimulateArgs),
     /// A plan's missions as QGC WPL 110, QGroundControl .plan, GeoJSON or CSV files.
     Export(export::ExportArgs),
     /// MAVLink: upload missions to vehicles, or serve simulated vehicles.
@@ -31,8 +43,12 @@ pub enum Command {
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Some(Command::Dubins(a)) => dubins::run(a),
+        Some(Command::Plan(a)) => plan::run(a),
+        None => plan::run_default(),
+        Some(Command::Check(a)) => check::run(a),
+        Some(Command::Bench(a)) => bench::run(a),
+        Some(Command::Simulate(a)) => simulate::run(a),
         Some(Command::Export(a)) => export::run(a),
         Some(Command::Mavlink(a)) => mavlink::run(a),
-        None => dubins::run_default(),
     }
 }
