@@ -3,7 +3,7 @@
 //!
 //! `cargo bench -p reform-adapters --bench mavlink -- --warm-up-time 1 --measurement-time 3`
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_main, Criterion};
 use reform_adapters::geodesy::{GeoPoint, LocalFrame};
 use reform_adapters::mavlink::channel::MavChannel;
 use reform_adapters::mavlink::codec::{decode_datagram, encode};
@@ -70,5 +70,9 @@ fn benches(c: &mut Criterion) {
     drop(ep);
 }
 
-criterion_group!(mavlink_benches, benches);
-criterion_main!(mavlink_benches);
+// The macro's generated function has no doc comment.
+#[allow(missing_docs)]
+mod group {
+    criterion::criterion_group!(mavlink_benches, super::benches);
+}
+criterion_main!(group::mavlink_benches);
