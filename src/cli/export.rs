@@ -10,6 +10,7 @@ use reform_adapters::mission::{
 use reform_core::plan::Plan;
 use reform_core::planner::{Planner, DEFAULT_BUDGET};
 use reform_core::scenario::Scenario;
+use reform_core::vehicle::Vehicle;
 use reform_optimizers::Pso;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -75,11 +76,19 @@ pub struct ExportArgs {
 /// # Errors
 /// When the file cannot be read, is neither a plan nor a valid scenario, or planning fails.
 pub fn load_plan(path: &Path) -> anyhow::Result<Plan> {
+    Ok(load_plan_with_vehicles(path)?.0)
+}
+
+/// As [`load_plan`], with the scenario's vehicles (their limits) when the input is a scenario.
+///
+/// # Errors
+/// As [`load_plan`].
+pub fn load_plan_with_vehicles(path: &Path) -> anyhow::Result<(Plan, Option<Vec<Vehicle>>)> {
     let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     let is_toml = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
     if !is_toml {
         if let Ok(plan) = serde_json::from_str::<Plan>(&text) {
-            return Ok(plan);
+            return Ok((plan, None));
         }
     }
     let s = Scenario::from_path(path)
@@ -94,7 +103,7 @@ pub fn load_plan(path: &Path) -> anyhow::Result<Plan> {
             plan.reason.as_deref().unwrap_or("no reason given")
         );
     }
-    Ok(plan)
+    Ok((plan, Some(planner.problem().vehicles.clone())))
 }
 
 fn parse_loiter(s: &str) -> anyhow::Result<LoiterCircle> {

@@ -1,18 +1,20 @@
 //! `reform mavlink`: upload a plan's missions to vehicles (`upload`), or serve the plan's
 //! vehicles as simulated MAVLink endpoints (`serve-sim`).
 
-use super::export::{load_plan, mission_options, MissionArgs};
+use super::export::{load_plan, load_plan_with_vehicles, mission_options, MissionArgs};
 use anyhow::{bail, Context};
 use clap::{Args, Subcommand};
 use reform_adapters::geodesy::LocalFrame;
 use reform_adapters::mavlink::address::MavAddress;
 use reform_adapters::mavlink::channel::MavChannel;
 use reform_adapters::mavlink::endpoint::{spawn_endpoint, EndpointConfig};
-use reform_adapters::mavlink::state_source::PlannedTrajectory;
+use reform_adapters::mavlink::sim_source::simulated_fleet;
+use reform_adapters::mavlink::state_source::{PlannedTrajectory, StateSource};
 use reform_adapters::mavlink::transport::UdpLink;
 use reform_adapters::mavlink::upload::{upload_mission, UploadConfig, UploadOutcome};
 use reform_adapters::mavlink::MavlinkVersion;
 use reform_adapters::mission::plan_missions;
+use reform_adapters::sim::{AircraftParams, SimConfig};
 use std::io::Write;
 use std::net::SocketAddr;
 use std::path::PathBuf;
@@ -90,11 +92,29 @@ pub struct ServeSimArgs {
     /// Stop after this many wall-clock seconds (default: run until interrupted).
     #[arg(long)]
     pub duration_s: Option<f64>,
+    /// What the endpoints stream: `sim` flies the plan with the fixed-wing simulator (L1
+    /// guidance, then the hold on the target circle for 30 min), `planned` streams the planned
+    /// trajectory itself.
+    #[arg(long, value_enum, default_value_t = StateSourceKind::Sim)]
+    pub source: StateSourceKind,
     /// A ground station to stream to before it speaks, `HOST:PORT` (e.g. QGroundControl's
     /// 127.0.0.1:14550); repeat.
     #[arg(long = "gcs")]
     pub gcs: Vec<SocketAddr>,
 }
+
+/// What `serve-sim` streams.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum StateSourceKind {
+    /// The fixed-wing simulator flying the plan.
+    Sim,
+    /// The planned trajectory.
+    Planned,
+}
+
+/// How long the simulator holds on the target circle after the forming time, seconds: long
+/// enough to watch the formation in a ground station; the state stays as it ended after it.
+const SERVE_HOLD_S: f64 = 1800.0;
 
 /// Runs `reform mavlink`.
 pub fn run(a: MavlinkArgs) -> anyhow::Result<ExitCode> {
@@ -203,9 +223,36 @@ fn upload(a: UploadArgs) -> anyhow::Result<ExitCode> {
 }
 
 fn serve_sim(a: ServeSimArgs) -> anyhow::Result<ExitCode> {
-    let plan = load_plan(&a.input)?;
+    let (plan, vehicles) = load_plan_with_vehicles(&a.input)?;
     let options = mission_options(&a.mission, &plan)?;
     let missions = plan_missions(&plan, &options)?;
+    let mut sources: Vec<Box<dyn StateSource>> = match a.source {
+        StateSourceKind::Planned => plan
+            .vehicles
+            .iter()
+            .map(|v| {
+                Box::new(PlannedTrajectory::new(
+                    v.clone(),
+                    options.loiter,
+                    options.altitude_m,
+                )) as Box<dyn StateSource>
+            })
+            .collect(),
+        StateSourceKind::Sim => {
+            let aircraft: Vec<AircraftParams> = match &vehicles {
+                Some(vs) => vs.iter().map(AircraftParams::from_vehicle).collect(),
+                None => vec![AircraftParams::paper(); plan.vehicles.len()],
+            };
+            let config = SimConfig {
+                hold_s: SERVE_HOLD_S,
+                ..SimConfig::default()
+            };
+            simulated_fleet(&plan, &aircraft, &config, options.altitude_m)?
+                .into_iter()
+                .map(|v| Box::new(v) as Box<dyn StateSource>)
+                .collect()
+        }
+    };
     if plan.vehicles.len() > 254 {
         bail!("{} vehicles: at most 254 system ids", plan.vehicles.len());
     }
@@ -230,8 +277,8 @@ fn serve_sim(a: ServeSimArgs) -> anyhow::Result<ExitCode> {
         let mut config = EndpointConfig::new(system_id, m.items.clone(), frame.clone());
         config.speed_up = a.speed_up;
         config.initial_peers = a.gcs.clone();
-        let source = PlannedTrajectory::new(v.clone(), options.loiter, options.altitude_m);
-        let h = spawn_endpoint(link, config, Box::new(source))?;
+        let source = sources.remove(0);
+        let h = spawn_endpoint(link, config, source)?;
         println!(
             "{} system {} udp {} ({} mission items)",
             v.id,

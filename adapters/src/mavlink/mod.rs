@@ -15,6 +15,7 @@ pub mod codec;
 pub mod endpoint;
 #[allow(deprecated)]
 pub mod mission_wire;
+pub mod sim_source;
 pub mod state_source;
 pub mod transport;
 #[allow(deprecated)]
