@@ -14,6 +14,12 @@ const FIRMWARE_GENERIC: u32 = 0;
 /// MAV_TYPE_FIXED_WING.
 const VEHICLE_FIXED_WING: u32 = 1;
 
+/// An `f32` as the `f64` its shortest decimal text denotes (19.999828, not
+/// 19.999828338623047): the same `f32` when read back, and readable in the file.
+fn short(v: f32) -> f64 {
+    v.to_string().parse().unwrap_or(f64::from(v))
+}
+
 /// The mission as `.plan` JSON; `cruise_speed_mps` fills the plan's `cruiseSpeed`.
 pub fn to_qgc_plan(mission: &Mission, cruise_speed_mps: f64) -> Value {
     let items: Vec<Value> = mission
@@ -28,8 +34,8 @@ pub fn to_qgc_plan(mission: &Mission, cruise_speed_mps: f64) -> Value {
                 "command": it.command_id(),
                 "doJumpId": k + 1,
                 "frame": it.frame_id(),
-                "params": [p1, p2, p3, p4, it.lat_deg, it.lon_deg, it.alt_m],
-                "Altitude": it.alt_m,
+                "params": [short(p1), short(p2), short(p3), short(p4), it.lat_deg, it.lon_deg, short(it.alt_m)],
+                "Altitude": short(it.alt_m),
                 "AltitudeMode": 1,
                 "AMSLAltAboveTerrain": null,
             })
