@@ -69,3 +69,32 @@ fn bad_home_is_named() {
     assert!(err.contains("lat_deg") && err.contains("95"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_scenario_is_planned_then_exported_with_its_target_circle() {
+    let dir = temp_dir("scenario");
+    let scenario = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/triangle_to_circle.toml");
+    let o = dir.display().to_string();
+    let (code, out, err) = run_reform(
+        &[
+            "export",
+            scenario,
+            "--home",
+            "47.397742,8.545594,488",
+            "--format",
+            "plan",
+            "--out",
+            &o,
+        ],
+        None,
+    );
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.matches(".plan").count(), 3, "{out}");
+    let text = std::fs::read_to_string(dir.join("uav1.plan")).unwrap();
+    let (_, items) = reform_adapters::mission::qgc_plan::parse_qgc_plan(&text).unwrap();
+    let last = items.last().unwrap();
+    // The scenario's circle: R = 200 m, anticlockwise (negative loiter radius).
+    assert_eq!(last.command_id(), 17);
+    assert!((last.params[2] + 200.0).abs() < 1e-3, "{:?}", last.params);
+    let _ = std::fs::remove_dir_all(&dir);
+}

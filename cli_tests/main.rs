@@ -7,6 +7,7 @@ mod export;
 mod plan;
 mod simulate;
 mod plan_profile;
+mod mavlink;
 
 /// Runs the `reform` binary with `args` and optional standard input; returns (exit code,
 /// stdout, stderr).

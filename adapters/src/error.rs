@@ -1,11 +1,12 @@
 //! The error type of reform-adapters: what can go wrong when a plan meets the world
-//! (simulation settings, plots, mission files, MAVLink transport).
+//! (simulation settings, plots,
+//! mission files, MAVLink transport).
 
 use reform_core::CoreError;
 use thiserror::Error;
 
 /// Everything that can go wrong in reform-adapters. Each variant names the field and the value.
-#[derive(Debug, Error)]
+#[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum AdapterError {
     /// An error of the core model (a bad pose, vehicle or path).
@@ -38,13 +39,12 @@ pub enum AdapterError {
         reason: String,
     },
     /// A socket or file operation failed.
-    #[error("{context}: {source}")]
+    #[error("{context}: {reason}")]
     Io {
         /// What was being done.
         context: String,
-        /// The underlying error.
-        #[source]
-        source: std::io::Error,
+        /// The operating system's error, as text.
+        reason: String,
     },
     /// A MAVLink message could not be encoded.
     #[error("MAVLink encoding of {message}: {reason}")]
@@ -63,6 +63,14 @@ impl AdapterError {
             field: field.into(),
             value: value.to_string(),
             reason: reason.into(),
+        }
+    }
+
+    /// Shorthand for [`AdapterError::Io`].
+    pub fn io(context: impl Into<String>, source: std::io::Error) -> Self {
+        AdapterError::Io {
+            context: context.into(),
+            reason: source.to_string(),
         }
     }
 
@@ -87,13 +95,6 @@ impl AdapterError {
             Ok(value)
         } else {
             Err(Self::invalid(field, value, "must be a finite number >= 0"))
-        }
-    }
-    /// Shorthand for [`AdapterError::Io`].
-    pub fn io(context: impl Into<String>, source: std::io::Error) -> Self {
-        AdapterError::Io {
-            context: context.into(),
-            source,
         }
     }
 }

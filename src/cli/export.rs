@@ -8,6 +8,10 @@ use reform_adapters::mission::{
     csv_table, file_stem, geojson, plan_missions, qgc_plan, wpl, LoiterCircle, MissionOptions,
 };
 use reform_core::plan::Plan;
+use reform_core::planner::{Planner, DEFAULT_BUDGET};
+use reform_core::scenario::Scenario;
+use reform_core::vehicle::Vehicle;
+use reform_optimizers::Pso;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -52,7 +56,7 @@ pub struct MissionArgs {
 /// Arguments of `reform export`.
 #[derive(Debug, Args)]
 pub struct ExportArgs {
-    /// A plan (`reform plan` output, JSON).
+    /// A plan (`reform plan --json` output) or a scenario (planned first).
     pub input: PathBuf,
     /// Mission options.
     #[command(flatten)]
@@ -65,19 +69,41 @@ pub struct ExportArgs {
     pub out: PathBuf,
 }
 
-/// Reads a plan from `path`: a JSON [`Plan`]. A scenario file needs the planner first.
+/// Reads a plan from `path`: a JSON [`Plan`] (`reform plan --json` output), or a scenario
+/// (`.toml`, or a `.json` that is not a plan), which is planned here with its optimiser, budget
+/// and seed (PSO and the planner's defaults when it names none).
 ///
 /// # Errors
-/// When the file cannot be read or is not a plan.
+/// When the file cannot be read, is neither a plan nor a valid scenario, or planning fails.
 pub fn load_plan(path: &Path) -> anyhow::Result<Plan> {
+    Ok(load_plan_with_vehicles(path)?.0)
+}
+
+/// As [`load_plan`], with the scenario's vehicles (their limits) when the input is a scenario.
+///
+/// # Errors
+/// As [`load_plan`].
+pub fn load_plan_with_vehicles(path: &Path) -> anyhow::Result<(Plan, Option<Vec<Vehicle>>)> {
     let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    if path.extension().and_then(|e| e.to_str()) == Some("toml") {
-        bail!(
-            "{}: a scenario; plan it first with `reform plan` and pass the plan JSON",
-            path.display()
+    let is_toml = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+    if !is_toml {
+        if let Ok(plan) = serde_json::from_str::<Plan>(&text) {
+            return Ok((plan, None));
+        }
+    }
+    let s = Scenario::from_path(path)
+        .with_context(|| format!("{}: neither a plan (JSON) nor a scenario", path.display()))?;
+    let planner = Planner::new(s.problem)?;
+    let optimizer = s.optimizer.unwrap_or_else(|| Box::new(Pso::default()));
+    let plan = planner.plan(optimizer.as_ref(), s.budget.unwrap_or(DEFAULT_BUDGET), s.seed)?;
+    if !plan.success {
+        eprintln!(
+            "warning: {}: the plan does not meet every constraint: {}",
+            path.display(),
+            plan.reason.as_deref().unwrap_or("no reason given")
         );
     }
-    serde_json::from_str(&text).with_context(|| format!("{}: not a plan (JSON)", path.display()))
+    Ok((plan, Some(planner.problem().vehicles.clone())))
 }
 
 fn parse_loiter(s: &str) -> anyhow::Result<LoiterCircle> {

@@ -4,6 +4,7 @@ pub mod bench;
 pub mod check;
 pub mod dubins;
 pub mod export;
+pub mod mavlink;
 pub mod plan;
 pub mod simulate;
 
@@ -34,6 +35,8 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// A plan's missions as QGC WPL 110, QGroundControl .plan, GeoJSON or CSV files.
     Export(export::ExportArgs),
+    /// MAVLink: upload missions to vehicles, or serve simulated vehicles.
+    Mavlink(mavlink::MavlinkArgs),
 }
 
 /// Runs the parsed command line.
@@ -46,5 +49,6 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Bench(a)) => bench::run(a),
         Some(Command::Simulate(a)) => simulate::run(a),
         Some(Command::Export(a)) => export::run(a),
+        Some(Command::Mavlink(a)) => mavlink::run(a),
     }
 }
