@@ -4,10 +4,10 @@ mod bench;
 mod check;
 mod dubins;
 mod export;
-mod plan;
-mod simulate;
-mod plan_profile;
 mod mavlink;
+mod plan;
+mod plan_profile;
+mod simulate;
 
 /// Runs the `reform` binary with `args` and optional standard input; returns (exit code,
 /// stdout, stderr).

@@ -9,8 +9,8 @@ pub mod geodesy;
 pub mod mavlink;
 pub mod mission;
 pub mod plot_plan;
+pub mod plot_speed;
 pub mod sample_plan;
 pub mod sim;
-pub mod plot_speed;
 
 pub use error::AdapterError;

@@ -257,10 +257,9 @@ impl<'a> ReconfigurationObjective<'a> {
         let step = (hi - lo) / STRETCH_GRID_STEPS as f64;
         let mut grid: Vec<f64> = (0..=STRETCH_GRID_STEPS).map(|g| lo + step * g as f64).collect();
         grid.sort_by(|a, b| (a - rho).abs().total_cmp(&(b - rho).abs()));
-        let model = self.problem.options.speed_model;
         grid.into_iter().find_map(|r| {
             let (p, ok) = self.path_to(i, slot, r);
-            let w = arrival_window_s(&self.problem.vehicles[i], p.length(), model);
+            let w = arrival_window_s(self.problem, i, &p);
             (ok && w[0] <= t && t <= w[1]).then_some((p, w))
         })
     }
