@@ -1,0 +1,108 @@
+//! The whole pipeline across the crates, on the scenario files a user copies: file -> problem
+//! -> plan -> JSON -> simulator -> mission files, each step checked against what the step
+//! before it promised.
+
+use reform_adapters::geodesy::GeoPoint;
+use reform_adapters::mission::{plan_missions, wpl, MissionOptions};
+use reform_adapters::sim::{simulate, AircraftParams, SimConfig};
+use reform_core::plan::Plan;
+use reform_core::planner::{Planner, DEFAULT_BUDGET};
+use reform_core::scenario::Scenario;
+use reform_optimizers::Pso;
+use std::path::PathBuf;
+
+/// A path must end on its slot pose; 1e-6 m is far above the rounding of a closed-form Dubins
+/// path of a few kilometres (about 1e-12 m) and far below any error that would matter.
+const END_TOLERANCE_M: f64 = 1e-6;
+
+fn scenarios_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
+}
+
+fn plan_scenario(path: &std::path::Path) -> (Scenario, Plan) {
+    reform_formations::link();
+    let scenario = Scenario::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let default_optimizer = Pso::default();
+    let optimizer = scenario.optimizer.as_deref().unwrap_or(&default_optimizer);
+    let budget = scenario.budget.unwrap_or(DEFAULT_BUDGET);
+    let seed = scenario.seed;
+    // Planner::new takes the problem; rebuild it from the file so the scenario stays usable.
+    let again = Scenario::from_path(path).unwrap();
+    let plan = Planner::new(again.problem)
+        .unwrap()
+        .plan(optimizer, budget, seed)
+        .unwrap();
+    (scenario, plan)
+}
+
+#[test]
+fn every_shipped_scenario_plans_to_a_plan_that_checks_out() {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(scenarios_dir())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 5, "the paper's cases ship as files: {files:?}");
+    for path in files {
+        let (scenario, plan) = plan_scenario(&path);
+        let name = path.display();
+        assert!(plan.success, "{name}: {:?}", plan.reason);
+        assert_eq!(plan.seed, scenario.seed, "{name}: the seed is reported");
+        let t = plan.formation_time_s;
+        for (v, veh) in plan.vehicles.iter().zip(&scenario.problem.vehicles) {
+            assert_eq!(v.id, veh.id);
+            assert!(
+                v.path.end().distance_to(&v.slot_pose) < END_TOLERANCE_M,
+                "{name}: {}",
+                v.id
+            );
+            assert!(
+                v.pose_at_time(t).distance_to(&v.slot_pose) < END_TOLERANCE_M,
+                "{name}: {}",
+                v.id
+            );
+            assert!(v.radius_m >= veh.r_min_m, "{name}: {}", v.id);
+        }
+        assert!(
+            plan.min_separation_m >= scenario.problem.options.d_min_m,
+            "{name}: {}",
+            plan.min_separation_m
+        );
+        // The JSON a ground station or another planner reads gives back the same plan.
+        let json = serde_json::to_string(&plan).unwrap();
+        let back: Plan = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, plan, "{name}");
+    }
+}
+
+#[test]
+fn the_paper_case_is_flown_as_planned_and_exported_to_missions() {
+    let (scenario, plan) = plan_scenario(&scenarios_dir().join("triangle_to_circle.toml"));
+    assert!(plan.success);
+
+    let aircraft: Vec<AircraftParams> = scenario
+        .problem
+        .vehicles
+        .iter()
+        .map(AircraftParams::from_vehicle)
+        .collect();
+    let outcome = simulate(&plan, &aircraft, &SimConfig::default()).unwrap();
+    let report = &outcome.report;
+    assert!(report.success, "{:?}", report.failures);
+    assert!(report.max_cross_track_m < 2.0, "{}", report.max_cross_track_m);
+    assert!(report.arrival_spread_s.unwrap() < 1.0);
+    assert!(report.min_separation_m.unwrap() >= scenario.problem.options.d_min_m);
+
+    let home = GeoPoint::new(28.2, 112.9, 50.0, "home").unwrap();
+    let missions = plan_missions(&plan, &MissionOptions::new(home)).unwrap();
+    assert_eq!(missions.len(), plan.vehicles.len());
+    for m in &missions {
+        let text = wpl::to_wpl(m);
+        let (_, items) = wpl::parse_wpl(&text).unwrap();
+        assert_eq!(items.len(), m.items.len());
+        for (a, b) in items.iter().zip(&m.items) {
+            assert_eq!(a.command_id(), b.command_id());
+        }
+    }
+}
