@@ -67,3 +67,40 @@ fn a_missing_scenario_is_an_error_naming_the_file() {
     assert_eq!(code, 2);
     assert!(err.contains("no/such/scenario.toml"), "{err}");
 }
+
+#[test]
+fn a_scenario_file_is_planned() {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/triangle_to_circle.toml");
+    let (code, out, err) = run_reform(&["plan", file, "--json", "--seed", "3"], None);
+    assert_eq!(code, 0, "stderr: {err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    assert_eq!(v["success"], true);
+    assert_eq!(v["seed"], 3, "--seed overrides the file's seed");
+    assert_eq!(v["vehicles"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn an_infeasible_scenario_exits_with_1_and_says_why() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/triangle_to_circle.toml"
+    ))
+    .unwrap()
+    .replace("v_min_mps = 15.0", "v_min_mps = 20.0")
+    .replace(
+        "speed_model = \"constant\"",
+        "speed_model = \"constant\"\nrho_max_m = 150.0",
+    )
+    .replace("iterations = 200", "iterations = 10");
+    let dir = std::env::temp_dir().join(format!("reform-plan-infeasible-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("infeasible.toml");
+    std::fs::write(&file, text).unwrap();
+    let (code, out, err) = run_reform(&["plan", file.to_str().unwrap()], None);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(code, 1, "stdout: {out}\nstderr: {err}");
+    assert!(
+        out.contains("success            no") && out.contains("below v_min"),
+        "{out}"
+    );
+}

@@ -10,8 +10,8 @@
 //! those constant-speed tracks ([`crate::separation`]).
 //!
 //! Radius repair: a vehicle whose path is too short to arrive as late as T (its window ends
-//! before T) gets the radius nearest to its `rho_i` whose window contains T, from a grid over
-//! `[R_min, rho_max]` ([`STRETCH_GRID_STEPS`]). The repair is Baldwinian: the optimiser's
+//! before T) gets a larger radius whose window contains T, by bisection on `[rho_i, rho_max]`
+//! ([`STRETCH_BISECTIONS`]). The repair is Baldwinian: the optimiser's
 //! point is not changed, its fitness is that of the repaired candidate, and the plan reports
 //! the repaired radius. Without it, a placement is feasible only where random radii happen to
 //! stretch every short path into its narrow band at once, and the swarm settles on a worse
@@ -71,12 +71,11 @@ pub const DEFAULT_RHO_MAX_FACTOR: f64 = 4.0;
 /// among the infeasible ones.
 pub const NO_PATH_VIOLATION: f64 = 1e6;
 
-/// Number of grid steps of the radius repair over `[R_min, rho_max]`. The repair must hit the
-/// set of radii whose path length lies in `[T v_min, T v_max]`, a band `T (v_max - v_min)`
-/// wide (about 300 m in the paper's case); a path grows by at most about `2 pi` metres per
-/// metre of radius, so that set is some 50 m of radius wide, and 48 steps over the default
-/// 450 m range (under 10 m apart) cannot step over it.
-pub const STRETCH_GRID_STEPS: usize = 48;
+/// Most halvings of the radius repair's bisection. The repair must hit the radii whose path
+/// length lies in `[T v_min, T v_max]`, a band `T (v_max - v_min)` wide (about 300 m in the
+/// paper's case); a path grows by at most about `2 pi` metres per metre of radius, so that
+/// set is some 50 m of radius wide, and 12 halvings of a 450 m range reach 0.1 m, far below it.
+pub const STRETCH_BISECTIONS: usize = 12;
 
 /// Everything the objective computes for one candidate: what a [`crate::plan::Plan`] reports.
 #[derive(Debug, Clone, PartialEq)]
@@ -105,6 +104,9 @@ pub struct Evaluation {
     /// The fitness.
     pub fitness: Fitness,
 }
+
+/// Paths of every vehicle (row) to every slot (column), with whether the word set has one.
+type PathMatrix = Vec<Vec<(DubinsPath, bool)>>;
 
 /// The objective of the reconfiguration problem, MODEL.md (13).
 #[derive(Debug)]
@@ -210,18 +212,22 @@ impl<'a> ReconfigurationObjective<'a> {
     /// The assignment for these slots and radii (module docs of [`crate::assignment`]): for
     /// `optimal`, the bottleneck assignment of the earliest arrivals; among the assignments that
     /// reach that bottleneck, one where every vehicle's window contains it when one exists.
-    fn assign(&self, slots: &[Pose], radii: &[f64]) -> Vec<usize> {
+    fn assign(&self, slots: &[Pose], radii: &[f64]) -> (Vec<usize>, Option<PathMatrix>) {
         let n = self.problem.vehicles.len();
         match self.problem.options.assignment {
-            SlotAssignment::Fixed => (0..n).collect(),
+            SlotAssignment::Fixed => ((0..n).collect(), None),
             SlotAssignment::Optimal => {
                 let model = self.problem.options.speed_model;
-                let windows: Vec<Vec<[f64; 2]>> = (0..n)
-                    .map(|i| {
-                        (0..n)
-                            .map(|j| {
-                                let (p, ok) = self.path_to(i, slots[j], radii[i]);
-                                if ok {
+                let paths: PathMatrix = (0..n)
+                    .map(|i| (0..n).map(|j| self.path_to(i, slots[j], radii[i])).collect())
+                    .collect();
+                let windows: Vec<Vec<[f64; 2]>> = paths
+                    .iter()
+                    .enumerate()
+                    .map(|(i, row)| {
+                        row.iter()
+                            .map(|(p, ok)| {
+                                if *ok {
                                     arrival_window_s(&self.problem.vehicles[i], p.length(), model)
                                 } else {
                                     [f64::NAN, f64::NAN]
@@ -235,33 +241,60 @@ impl<'a> ReconfigurationObjective<'a> {
                     .map(|row| row.iter().map(|w| w[0]).collect())
                     .collect();
                 let Some((bottleneck, t_star)) = bottleneck_assignment(&cost) else {
-                    return (0..n).collect();
+                    return ((0..n).collect(), Some(paths));
                 };
-                perfect_matching(n, |i, j| windows[i][j][0] <= t_star && windows[i][j][1] >= t_star)
-                    .unwrap_or(bottleneck)
+                let assignment =
+                    perfect_matching(n, |i, j| windows[i][j][0] <= t_star && windows[i][j][1] >= t_star)
+                        .unwrap_or(bottleneck);
+                (assignment, Some(paths))
             }
         }
     }
 
     /// Radius repair of a vehicle whose path is too short to arrive as late as `t` (its window
-    /// ends before `t`): the radius nearest to `rho` on a grid of [`STRETCH_GRID_STEPS`] steps
-    /// over `[R_min, rho_max]` whose window contains `t`, with its path and window; `None`
-    /// when no grid radius does (the candidate stays infeasible).
+    /// ends before `t`): a radius in `(rho, rho_max]` whose window contains `t`, with its path
+    /// and window, found by bisection between the too-short `rho` and `rho_max` (when the path
+    /// at `rho_max` is too long; at most [`STRETCH_BISECTIONS`] halvings). `None` when the
+    /// path at `rho_max` is still too short or the bisection finds no such radius: the
+    /// candidate then stays infeasible. Bisection assumes the length grows with the radius
+    /// between the two ends, as it does for the stretched paths of a reconfiguration (loops of
+    /// radius `rho`); where it does not, the repair may miss and the optimiser's own radii
+    /// still cover the box.
     fn stretch(&self, i: usize, slot: Pose, rho: f64, t: f64) -> Option<(DubinsPath, [f64; 2])> {
         let k = self.free.len();
-        let (lo, hi) = (self.space.lower[k + i], self.space.upper[k + i]);
+        let model = self.problem.options.speed_model;
+        let vehicle = &self.problem.vehicles[i];
+        let try_radius = |r: f64| {
+            let (p, ok) = self.path_to(i, slot, r);
+            let w = arrival_window_s(vehicle, p.length(), model);
+            (ok, p, w)
+        };
+        let (mut lo, mut hi) = (rho, self.space.upper[k + i]);
         if hi <= lo {
             return None;
         }
-        let step = (hi - lo) / STRETCH_GRID_STEPS as f64;
-        let mut grid: Vec<f64> = (0..=STRETCH_GRID_STEPS).map(|g| lo + step * g as f64).collect();
-        grid.sort_by(|a, b| (a - rho).abs().total_cmp(&(b - rho).abs()));
-        let model = self.problem.options.speed_model;
-        grid.into_iter().find_map(|r| {
-            let (p, ok) = self.path_to(i, slot, r);
-            let w = arrival_window_s(&self.problem.vehicles[i], p.length(), model);
-            (ok && w[0] <= t && t <= w[1]).then_some((p, w))
-        })
+        let (ok, p, w) = try_radius(hi);
+        if !ok || w[1] < t {
+            return None;
+        }
+        if w[0] <= t {
+            return Some((p, w));
+        }
+        for _ in 0..STRETCH_BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            let (ok, p, w) = try_radius(mid);
+            if !ok {
+                return None;
+            }
+            if w[1] < t {
+                lo = mid;
+            } else if w[0] > t {
+                hi = mid;
+            } else {
+                return Some((p, w));
+            }
+        }
+        None
     }
 
     /// The timing part of a candidate (no separation yet); the radius repair is skipped when
@@ -275,12 +308,15 @@ impl<'a> ReconfigurationObjective<'a> {
             Ok(s) => s,
             Err(_) => vec![Pose::new(f64::NAN, f64::NAN, 0.0); n],
         };
-        let assignment = self.assign(&slots, radii);
+        let (assignment, matrix) = self.assign(&slots, radii);
         let mut paths = Vec::with_capacity(n);
         let mut has_path = Vec::with_capacity(n);
         let mut windows_s = Vec::with_capacity(n);
         for i in 0..n {
-            let (p, ok) = self.path_to(i, slots[assignment[i]], radii[i]);
+            let (p, ok) = match &matrix {
+                Some(m) => m[i][assignment[i]],
+                None => self.path_to(i, slots[assignment[i]], radii[i]),
+            };
             windows_s.push(arrival_window_s(
                 &self.problem.vehicles[i],
                 p.length(),

@@ -11,12 +11,12 @@
 pub mod arbitrary;
 pub mod chevron;
 pub mod circle;
-pub mod paper_cases;
 pub mod column;
 pub mod diamond;
 pub mod echelon;
 pub mod grid;
 pub mod line;
+pub mod paper_cases;
 pub mod placement;
 pub mod rigid;
 pub mod slot_offset;

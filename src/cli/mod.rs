@@ -1,7 +1,7 @@
 //! The subcommands of `reform`, one module each.
 
-pub mod check;
 pub mod bench;
+pub mod check;
 pub mod dubins;
 pub mod plan;
 pub mod simulate;
