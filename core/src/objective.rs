@@ -5,7 +5,9 @@
 //! For a candidate `x`: the placement gives the slot poses (formation), the slot assignment
 //! gives each vehicle its slot ([`crate::assignment`]), each vehicle flies the shortest Dubins
 //! path to its slot with its radius `rho_i`; its arrival window is `[l_i / v_max, l_i / v_min]`
-//! (MODEL.md (4), [`crate::arrival`]); the forming time is `T = max_i l_i / v_max` (MODEL.md
+//! (MODEL.md (4), [`crate::arrival`]; under `SpeedModel::Profile` the exact window of its speed
+//! envelope, [`crate::profile_plan`], and the separation below stays the constant-speed one
+//! during the search, replaced in the final plan by that of the profiles); the forming time is `T = max_i l_i / v_max` (MODEL.md
 //! (6), (13)); each vehicle then flies at `v_i = l_i / T`, and the separation (5) is checked on
 //! those constant-speed tracks ([`crate::separation`]).
 //!
@@ -217,7 +219,6 @@ impl<'a> ReconfigurationObjective<'a> {
         match self.problem.options.assignment {
             SlotAssignment::Fixed => ((0..n).collect(), None),
             SlotAssignment::Optimal => {
-                let model = self.problem.options.speed_model;
                 let paths: PathMatrix = (0..n)
                     .map(|i| (0..n).map(|j| self.path_to(i, slots[j], radii[i])).collect())
                     .collect();
@@ -228,7 +229,7 @@ impl<'a> ReconfigurationObjective<'a> {
                         row.iter()
                             .map(|(p, ok)| {
                                 if *ok {
-                                    arrival_window_s(&self.problem.vehicles[i], p.length(), model)
+                                    arrival_window_s(self.problem, i, p)
                                 } else {
                                     [f64::NAN, f64::NAN]
                                 }
@@ -262,11 +263,9 @@ impl<'a> ReconfigurationObjective<'a> {
     /// still cover the box.
     fn stretch(&self, i: usize, slot: Pose, rho: f64, t: f64) -> Option<(DubinsPath, [f64; 2])> {
         let k = self.free.len();
-        let model = self.problem.options.speed_model;
-        let vehicle = &self.problem.vehicles[i];
         let try_radius = |r: f64| {
             let (p, ok) = self.path_to(i, slot, r);
-            let w = arrival_window_s(vehicle, p.length(), model);
+            let w = arrival_window_s(self.problem, i, &p);
             (ok, p, w)
         };
         let (mut lo, mut hi) = (rho, self.space.upper[k + i]);
@@ -317,11 +316,7 @@ impl<'a> ReconfigurationObjective<'a> {
                 Some(m) => m[i][assignment[i]],
                 None => self.path_to(i, slots[assignment[i]], radii[i]),
             };
-            windows_s.push(arrival_window_s(
-                &self.problem.vehicles[i],
-                p.length(),
-                self.problem.options.speed_model,
-            ));
+            windows_s.push(arrival_window_s(self.problem, i, &p));
             paths.push(p);
             has_path.push(ok);
         }

@@ -1,22 +1,25 @@
 //! `reform simulate`: fly a plan with the fixed-wing simulator (reform-adapters `sim`) and
-//! report how well it is flown; with no input, the paper's triangle-to-circle case.
+//! report how well it is flown; a scenario (or, with no input, the paper's triangle-to-circle
+//! case) is planned first with the planner (`reform plan`).
 
 use anyhow::{bail, Context};
 use clap::Args;
-use reform_adapters::sim::hand_plan::best_on_grid;
 use reform_adapters::sim::{plot, simulate, AircraftParams, SimConfig, SimOutcome, WindConfig};
-use reform_core::formation::Formation;
+use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::plan::Plan;
-use reform_core::vehicle::Vehicle;
-use reform_core::Pose;
-use reform_formations::{Circle, CircleDirection};
+use reform_core::planner::{Planner, DEFAULT_BUDGET, DEFAULT_SEED};
+use reform_core::problem::Problem;
+use reform_core::scenario::Scenario;
+use reform_formations::paper_cases;
+use reform_optimizers::Pso;
 use std::process::ExitCode;
 
 /// Arguments of `reform simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// A plan (`PLAN.json`, as `reform plan --json` writes it) or a scenario file; none: the
-    /// paper's triangle-to-circle case.
+    /// A plan (`PLAN.json`, as `reform plan --json` writes it, or an object with the plan under
+    /// `plan`) or a scenario file (TOML, or JSON with a `formation`), planned first; none: the
+    /// paper's triangle-to-circle case, planned first.
     pub input: Option<String>,
     /// Wind `SPEED_MPS,FROM_DEG`: mean speed and the direction it comes from (degrees
     /// counter-clockwise from east), plus seeded gusts of 20 % of the speed.
@@ -31,6 +34,14 @@ pub struct SimulateArgs {
     /// Write planned against flown paths, cross-track and separation over time to this SVG.
     #[arg(long)]
     pub svg: Option<String>,
+}
+
+/// What the input file holds.
+enum Input {
+    /// A plan, flown as it is.
+    Plan(Plan),
+    /// A scenario, planned first.
+    Scenario(Scenario),
 }
 
 fn parse_wind(s: &str) -> anyhow::Result<WindConfig> {
@@ -53,45 +64,28 @@ fn parse_wind(s: &str) -> anyhow::Result<WindConfig> {
     Ok(WindConfig::gusty(speed, from.to_radians()))
 }
 
-/// The paper's three vehicles (Chen et al. 2018, section 5): starts (0, 0), (-100, -100),
-/// (100, -100) heading along +x, v in [15, 20] m/s, R_min = 150 m.
-fn paper_vehicles() -> Vec<Vehicle> {
-    [(0.0, 0.0), (-100.0, -100.0), (100.0, -100.0)]
+/// Plans `problem` with the scenario's optimiser and budget (PSO and the planner's default
+/// budget when it names none); returns the plan, the aircraft of its vehicles and `d_min_m`.
+fn plan_problem(
+    problem: Problem,
+    optimizer: Option<Box<dyn Optimizer>>,
+    budget: Option<Budget>,
+    seed: u64,
+) -> anyhow::Result<(Plan, Vec<AircraftParams>, f64)> {
+    let planner = Planner::new(problem)?;
+    let optimizer = optimizer.unwrap_or_else(|| Box::new(Pso::default()));
+    let plan = planner.plan(optimizer.as_ref(), budget.unwrap_or(DEFAULT_BUDGET), seed)?;
+    let problem = planner.problem();
+    let aircraft = problem
+        .vehicles
         .iter()
-        .enumerate()
-        .map(|(k, &(x, y))| Vehicle::new(format!("uav{}", k + 1), Pose::new(x, y, 0.0), 15.0, 20.0, 150.0))
-        .collect()
-}
-
-/// The paper's triangle-to-circle case, planned by brute force over the slot angle (1 degree)
-/// and the radii (150-600 m, 5 m): the planner's PSO replaces this once it is on main.
-fn paper_plan(vehicles: &[Vehicle]) -> anyhow::Result<Plan> {
-    let circle = Circle {
-        centre_x_m: 300.0,
-        centre_y_m: 300.0,
-        radius_m: 200.0,
-        direction: CircleDirection::Anticlockwise,
-        theta_o1_rad: None,
-    };
-    let grid: Vec<f64> = (0..360).map(|k| f64::from(k).to_radians()).collect();
-    let radii: Vec<f64> = (0..=90).map(|k| 150.0 + 5.0 * f64::from(k)).collect();
-    let n = vehicles.len();
-    let plan = best_on_grid(
-        vehicles,
-        |theta| circle.slots(&[theta], n).unwrap_or_default(),
-        &grid,
-        &radii,
-        reform_core::problem::DEFAULT_D_MIN_M,
-        7,
-    )?;
-    Ok(plan)
+        .map(AircraftParams::from_vehicle)
+        .collect();
+    Ok((plan, aircraft, problem.options.d_min_m))
 }
 
 /// Reads a plan from JSON: a `Plan` itself or an object holding one under `plan`.
-fn read_plan(path: &str) -> anyhow::Result<Plan> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {path}"))?;
-    let value: serde_json::Value =
-        serde_json::from_str(&text).with_context(|| format!("{path}: not JSON"))?;
+fn read_plan(path: &str, value: serde_json::Value) -> anyhow::Result<Plan> {
     let inner = value.get("plan").cloned().unwrap_or(value);
     serde_json::from_value(inner).with_context(|| format!("{path}: not a plan"))
 }
@@ -195,22 +189,45 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     if let Some(w) = &a.wind {
         config.wind = parse_wind(w)?;
     }
-    let (plan, aircraft) = match &a.input {
+    let scenario = match &a.input {
+        None => None,
+        Some(path) => {
+            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {path}"))?;
+            let json: Option<serde_json::Value> = if path.ends_with(".json") {
+                Some(serde_json::from_str(&text).with_context(|| format!("{path}: not JSON"))?)
+            } else {
+                None
+            };
+            match json {
+                Some(v) if v.get("formation").is_none() => Some(Input::Plan(read_plan(path, v)?)),
+                _ => Some(Input::Scenario(
+                    if json.is_some() {
+                        Scenario::from_json_str(&text)
+                    } else {
+                        Scenario::from_toml_str(&text)
+                    }
+                    .map_err(|e| anyhow::anyhow!("{path}: {e}"))?,
+                )),
+            }
+        }
+    };
+    let (plan, aircraft) = match scenario {
         None => {
-            let vehicles = paper_vehicles();
-            let plan = paper_plan(&vehicles)?;
-            let aircraft: Vec<AircraftParams> = vehicles.iter().map(AircraftParams::from_vehicle).collect();
+            let (plan, aircraft, d_min_m) =
+                plan_problem(paper_cases::triangle_to_circle(), None, None, DEFAULT_SEED)?;
+            config.thresholds.d_min_m = d_min_m;
             (plan, aircraft)
         }
-        Some(path) if path.ends_with(".json") => {
-            let plan = read_plan(path)?;
+        Some(Input::Plan(plan)) => {
             // A plan carries no envelope: the paper's aircraft fly it.
             let aircraft = vec![AircraftParams::paper(); plan.vehicles.len()];
             (plan, aircraft)
         }
-        Some(path) => bail!(
-            "{path}: scenario files need the scenario parser (core/src/scenario.rs), not on this branch yet; give a PLAN.json"
-        ),
+        Some(Input::Scenario(s)) => {
+            let (plan, aircraft, d_min_m) = plan_problem(s.problem, s.optimizer, s.budget, s.seed)?;
+            config.thresholds.d_min_m = d_min_m;
+            (plan, aircraft)
+        }
     };
     if !plan.success {
         eprintln!(
