@@ -46,6 +46,9 @@ fn prints_vehicles_limits_and_free_variables() {
     assert!(out.contains("d_min_m 40"), "{out}");
     assert!(out.contains("seed 7"), "{out}");
     assert!(out.contains("budget 200 iterations"), "{out}");
+    // rho_i in [R_min, rho_max]: no rho_max_m in the file, so the planner's default factor.
+    let rho_max = reform_core::objective::DEFAULT_RHO_MAX_FACTOR * 150.0;
+    assert!(out.contains(&format!("uav1 [150, {rho_max}]")), "{out}");
 
     let (code, out, _) = run_reform(&["check", &scenario("circle_to_triangle.toml")], None);
     assert_eq!(code, 0);
@@ -101,6 +104,8 @@ fn json_scenarios_check_too() {
     std::fs::remove_file(&path).ok();
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("seed 5") && out.contains("vehicles 1"), "{out}");
+    assert!(out.contains("optimizer none given"), "{out}");
+    assert!(out.contains("budget none given"), "{out}");
 }
 
 #[test]

@@ -104,12 +104,23 @@ fn describe(name: &str, s: &Scenario) -> anyhow::Result<String> {
             )?,
         }
     }
+    let radii: Vec<String> = p
+        .vehicles
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            format!(
+                "{} [{}, {}]",
+                v.id,
+                v.r_min_m,
+                reform_core::objective::rho_max_m(p, i)
+            )
+        })
+        .collect();
     writeln!(
         out,
-        "  plus one turning radius per vehicle, from its r_min_m up to {}",
-        p.options
-            .rho_max_m
-            .map_or("the planner's default".to_string(), |r| format!("{r} m"))
+        "  plus one turning radius per vehicle, m: {}",
+        radii.join(", ")
     )?;
     let o = &p.options;
     writeln!(
@@ -122,12 +133,16 @@ fn describe(name: &str, s: &Scenario) -> anyhow::Result<String> {
     )?;
     match &s.optimizer {
         Some(opt) => writeln!(out, "optimizer {}: {}", opt.name(), serde_json::to_string(opt)?)?,
-        None => writeln!(out, "optimizer (the planner's default)")?,
+        None => writeln!(out, "optimizer none given: `reform plan` uses the PSO")?,
     }
     match s.budget {
         Some(Budget::Iterations(n)) => writeln!(out, "budget {n} iterations")?,
         Some(Budget::Evaluations(n)) => writeln!(out, "budget {n} evaluations")?,
-        None => writeln!(out, "budget (the planner's default)")?,
+        None => writeln!(
+            out,
+            "budget none given: the planner's default {:?}",
+            reform_core::planner::DEFAULT_BUDGET
+        )?,
     }
     Ok(out)
 }
