@@ -1,8 +1,12 @@
 //! Tests of the `reform` binary, one module per subcommand; each runs the built binary.
 
+mod bench;
 mod check;
 mod dubins;
+mod export;
+mod mavlink;
 mod plan;
+mod plan_profile;
 mod simulate;
 
 /// Runs the `reform` binary with `args` and optional standard input; returns (exit code,

@@ -1,5 +1,6 @@
 //! The error type of reform-adapters: what can go wrong when a plan meets the world
-//! (simulation settings, plots).
+//! (simulation settings, plots,
+//! mission files, MAVLink transport).
 
 use reform_core::CoreError;
 use thiserror::Error;
@@ -27,6 +28,32 @@ pub enum AdapterError {
     /// Drawing a plot failed.
     #[error("plot: {0}")]
     Plot(String),
+    /// A mission file could not be parsed.
+    #[error("{format} line {line}: {reason}")]
+    Parse {
+        /// The file format (e.g. "QGC WPL 110").
+        format: &'static str,
+        /// 1-based line (0 when the format has no lines, e.g. JSON).
+        line: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A socket or file operation failed.
+    #[error("{context}: {reason}")]
+    Io {
+        /// What was being done.
+        context: String,
+        /// The operating system's error, as text.
+        reason: String,
+    },
+    /// A MAVLink message could not be encoded.
+    #[error("MAVLink encoding of {message}: {reason}")]
+    Encode {
+        /// Message name.
+        message: &'static str,
+        /// The crate's error, as text.
+        reason: String,
+    },
 }
 
 impl AdapterError {
@@ -36,6 +63,14 @@ impl AdapterError {
             field: field.into(),
             value: value.to_string(),
             reason: reason.into(),
+        }
+    }
+
+    /// Shorthand for [`AdapterError::Io`].
+    pub fn io(context: impl Into<String>, source: std::io::Error) -> Self {
+        AdapterError::Io {
+            context: context.into(),
+            reason: source.to_string(),
         }
     }
 

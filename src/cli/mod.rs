@@ -3,6 +3,8 @@
 pub mod bench;
 pub mod check;
 pub mod dubins;
+pub mod export;
+pub mod mavlink;
 pub mod plan;
 pub mod simulate;
 
@@ -31,6 +33,10 @@ pub enum Command {
     Bench(bench::BenchArgs),
     /// Fly a plan with the fixed-wing simulator and report cross-track, arrival and separation.
     Simulate(simulate::SimulateArgs),
+    /// A plan's missions as QGC WPL 110, QGroundControl .plan, GeoJSON or CSV files.
+    Export(export::ExportArgs),
+    /// MAVLink: upload missions to vehicles, or serve simulated vehicles.
+    Mavlink(mavlink::MavlinkArgs),
 }
 
 /// Runs the parsed command line.
@@ -42,5 +48,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Check(a)) => check::run(a),
         Some(Command::Bench(a)) => bench::run(a),
         Some(Command::Simulate(a)) => simulate::run(a),
+        Some(Command::Export(a)) => export::run(a),
+        Some(Command::Mavlink(a)) => mavlink::run(a),
     }
 }
