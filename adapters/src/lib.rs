@@ -7,5 +7,6 @@
 pub mod error;
 pub mod plot_plan;
 pub mod plot_speed;
+pub mod sim;
 
 pub use error::AdapterError;

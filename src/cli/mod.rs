@@ -1,7 +1,10 @@
 //! The subcommands of `reform`, one module each.
 
+pub mod bench;
+pub mod check;
 pub mod dubins;
 pub mod plan;
+pub mod simulate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -22,6 +25,12 @@ pub enum Command {
     Dubins(dubins::DubinsArgs),
     /// Plan a reconfiguration (the paper's triangle-to-circle case without a scenario file).
     Plan(plan::PlanArgs),
+    /// Validate a scenario file and print what it holds.
+    Check(check::CheckArgs),
+    /// Compare optimisers on seeded random problems and the paper's cases.
+    Bench(bench::BenchArgs),
+    /// Fly a plan with the fixed-wing simulator and report cross-track, arrival and separation.
+    Simulate(simulate::SimulateArgs),
 }
 
 /// Runs the parsed command line.
@@ -30,5 +39,8 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Dubins(a)) => dubins::run(a),
         Some(Command::Plan(a)) => plan::run(a),
         None => plan::run_default(),
+        Some(Command::Check(a)) => check::run(a),
+        Some(Command::Bench(a)) => bench::run(a),
+        Some(Command::Simulate(a)) => simulate::run(a),
     }
 }
