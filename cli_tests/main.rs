@@ -1,7 +1,10 @@
 //! Tests of the `reform` binary, one module per subcommand; each runs the built binary.
 
+mod bench;
 mod check;
 mod dubins;
+mod export;
+mod mavlink;
 mod plan;
 mod plan_profile;
 mod simulate;
