@@ -23,10 +23,11 @@ use reform_core::math::Vector2;
 use reform_core::plan::{Plan, VehiclePlan};
 use reform_core::Pose;
 
-/// Fleet size from which vehicle updates run in parallel. One vehicle step costs about a
-/// microsecond, a rayon fork-join about ten; below a few dozen vehicles the sequential loop
-/// is faster (see `docs/sim.md` for the measurement).
-pub const PARALLEL_MIN_VEHICLES: usize = 32;
+/// Fleet size from which vehicle updates run in parallel. One vehicle step costs well under a
+/// microsecond and a rayon fork-join per step costs more than that many steps: on an idle
+/// 2-core machine (150 s at 50 Hz) 12 vehicles take 32 ms sequential against 168 ms parallel,
+/// and 48 vehicles 168 ms against 362 ms, so only fleets of several hundred can gain.
+pub const PARALLEL_MIN_VEHICLES: usize = 256;
 
 /// One vehicle in flight.
 #[derive(Debug, Clone)]
