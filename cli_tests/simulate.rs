@@ -154,6 +154,31 @@ direction = "anticlockwise"
     let (code, _, err) = run_reform(&["simulate", path.to_str().unwrap()], None);
     assert_eq!(code, 2);
     assert!(err.contains("vehicles[2].v_min") && err.contains("25"), "{err}");
+
+    // Thresholds come from the scenario's [simulation] table: an impossible 1 mm cross-track
+    // bound fails the same flight that passed above, and a bad threshold is named.
+    let strict = toml.replace(
+        "[formation]",
+        "[simulation]\ncross_track_max_m = 0.001\narrival_spread_max_s = 5.0\n[formation]",
+    );
+    std::fs::write(&path, &strict).unwrap();
+    let (code, out, err) = run_reform(&["simulate", path.to_str().unwrap(), "--json"], None);
+    assert_eq!(code, 1, "stderr: {err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["thresholds"]["cross_track_max_m"], 0.001);
+    assert_eq!(v["thresholds"]["arrival_spread_max_s"], 5.0);
+    assert_eq!(v["success"], false);
+    std::fs::write(
+        &path,
+        strict.replace("cross_track_max_m = 0.001", "cross_track_max_m = -1.0"),
+    )
+    .unwrap();
+    let (code, _, err) = run_reform(&["simulate", path.to_str().unwrap()], None);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("simulation.cross_track_max_m") && err.contains("-1"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -31,6 +31,9 @@
 //! bank_max_deg = 30.0        # bank limit; R_min = v_max^2 / (g tan phi_max), MODEL.md (2)
 //! speed_mps = 18.0           # optional current speed; default none
 //! accel_max_mps2 = 1.0       # optional; default vehicle::DEFAULT_ACCEL_MAX_MPS2 = 1 m/s^2
+//! [simulation]               # optional: pass thresholds of `reform simulate`
+//! cross_track_max_m = 2.0    # default 2 m (the paper's path-following result)
+//! arrival_spread_max_s = 1.0 # default 1 s
 //! [formation]                # required; typetag: `type` names the formation
 //! type = "circle"
 //! centre_x_m = 300.0
@@ -222,8 +225,44 @@ pub struct ScenarioFile {
     pub budget: Option<Budget>,
     /// The vehicles, in order.
     pub vehicles: Vec<VehicleSpec>,
+    /// Pass thresholds of a simulated flight of the plan.
+    #[serde(default, skip_serializing_if = "SimulationSection::is_default")]
+    pub simulation: SimulationSection,
     /// The target formation (typetag, `type = "..."`).
     pub formation: Box<dyn Formation>,
+}
+
+/// The `[simulation]` table: what a simulated flight of the plan must achieve to pass (the
+/// separation threshold is the planner's `d_min_m`). `None` leaves the simulator's default.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSection {
+    /// Largest allowed cross-track error after capture, metres.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cross_track_max_m: Option<f64>,
+    /// Largest allowed spread between the earliest and latest arrival, seconds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arrival_spread_max_s: Option<f64>,
+}
+
+impl SimulationSection {
+    fn is_default(&self) -> bool {
+        *self == SimulationSection::default()
+    }
+
+    /// Checks that every given threshold is finite and positive.
+    ///
+    /// # Errors
+    /// [`CoreError`] naming `simulation.<field>` and its value.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        if let Some(v) = self.cross_track_max_m {
+            CoreError::check_positive("simulation.cross_track_max_m", v)?;
+        }
+        if let Some(v) = self.arrival_spread_max_s {
+            CoreError::check_positive("simulation.arrival_spread_max_s", v)?;
+        }
+        Ok(())
+    }
 }
 
 /// Line and column (1-based, column in characters) of byte offset `offset` of `text`.
@@ -383,11 +422,13 @@ impl ScenarioFile {
             options: self.planner.to_options(),
         };
         problem.validate().map_err(planner_field)?;
+        self.simulation.validate()?;
         Ok(Scenario {
             problem,
             optimizer: self.optimizer,
             budget: self.budget,
             seed: self.seed.unwrap_or(DEFAULT_SEED),
+            simulation: self.simulation,
         })
     }
 }
@@ -426,6 +467,8 @@ pub struct Scenario {
     pub budget: Option<Budget>,
     /// The seed ([`DEFAULT_SEED`] when the file gives none).
     pub seed: u64,
+    /// Pass thresholds of a simulated flight.
+    pub simulation: SimulationSection,
 }
 
 impl Scenario {

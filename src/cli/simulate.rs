@@ -224,6 +224,12 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
             (plan, aircraft)
         }
         Some(Input::Scenario(s)) => {
+            if let Some(v) = s.simulation.cross_track_max_m {
+                config.thresholds.cross_track_max_m = v;
+            }
+            if let Some(v) = s.simulation.arrival_spread_max_s {
+                config.thresholds.arrival_spread_max_s = v;
+            }
             let (plan, aircraft, d_min_m) = plan_problem(s.problem, s.optimizer, s.budget, s.seed)?;
             config.thresholds.d_min_m = d_min_m;
             (plan, aircraft)
