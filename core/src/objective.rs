@@ -41,7 +41,7 @@ use crate::optimizer::{Fitness, Objective, SearchSpace};
 use crate::plan::MinSeparation;
 use crate::pose::Pose;
 use crate::problem::{Problem, SlotAssignment};
-use crate::separation::{min_separation_until, ConstantSpeedTrack};
+use crate::separation::{min_separation_until, PreparedTrack};
 
 /// Forming times closer than this are ties, seconds. A millisecond is 2 cm of flight at
 /// 20 m/s: two orders of magnitude below the path-following error of the paper's flight test
@@ -364,11 +364,11 @@ impl<'a> ReconfigurationObjective<'a> {
 
     /// Adds the separation to a timed candidate, stopping early below `stop_below_m`.
     fn add_separation(&self, e: &mut Evaluation, stop_below_m: f64) {
-        let tracks: Vec<ConstantSpeedTrack<'_>> = e
+        let tracks: Vec<PreparedTrack> = e
             .paths
             .iter()
             .zip(&e.speeds_mps)
-            .map(|(path, &speed_mps)| ConstantSpeedTrack { path, speed_mps })
+            .map(|(path, &speed_mps)| PreparedTrack::new(path, speed_mps))
             .collect();
         e.separation = min_separation_until(&tracks, e.formation_time_s, stop_below_m);
         let d_min = self.problem.options.d_min_m;

@@ -13,6 +13,7 @@
 
 use crate::dubins::DubinsPath;
 use crate::plan::MinSeparation;
+use crate::pose::Pose;
 
 /// No step of the scan skips an approach more than this below the running minimum, metres.
 /// Half a metre is far below any safety distance in use (tens of metres) and far above the
@@ -66,13 +67,123 @@ impl Track for ConstantSpeedTrack<'_> {
     }
 }
 
+/// A Dubins path flown at one constant speed from time 0, like [`ConstantSpeedTrack`], with the
+/// start pose of each segment (and the sine and cosine of its heading) computed once: a state
+/// costs one segment advance instead of up to three. The states are bit-for-bit those of
+/// [`ConstantSpeedTrack`] in position (the same operations in the same order on the same
+/// numbers) and in velocity up to rounding (the heading is not renormalised to `[0, 2 pi)`
+/// before its sine and cosine, which saves one of them per state).
+#[derive(Debug, Clone, Copy)]
+pub struct PreparedTrack {
+    /// Start pose of each segment.
+    starts: [Pose; 3],
+    /// `(sin, cos)` of each segment's start heading.
+    start_sin_cos: [(f64, f64); 3],
+    /// Turn direction of each segment (+1 left, -1 right, 0 straight).
+    dirs: [f64; 3],
+    /// Segment lengths, metres.
+    lengths_m: [f64; 3],
+    /// Total length, metres.
+    length_m: f64,
+    /// Turning radius, metres.
+    radius_m: f64,
+    /// Speed, m/s.
+    speed_mps: f64,
+}
+
+impl PreparedTrack {
+    /// The track of `path` flown at `speed_mps`.
+    pub fn new(path: &DubinsPath, speed_mps: f64) -> Self {
+        let dirs = path.word.directions();
+        let radius_m = path.radius_m;
+        let lengths_m = path.segment_lengths_m;
+        let mut starts = [path.start; 3];
+        for k in 1..3 {
+            starts[k] = advance(starts[k - 1], dirs[k - 1], radius_m, lengths_m[k - 1]);
+        }
+        let start_sin_cos = starts.map(|p| (p.heading.sin(), p.heading.cos()));
+        PreparedTrack {
+            starts,
+            start_sin_cos,
+            dirs,
+            lengths_m,
+            length_m: path.length(),
+            radius_m,
+            speed_mps,
+        }
+    }
+
+    /// Position and unit heading vector `(cos, sin)` at arc length `s` (the position as
+    /// [`DubinsPath::pose_at`]; the heading vector of the unnormalised heading, which differs
+    /// from that of the normalised one only in rounding).
+    fn position_and_direction(&self, s: f64) -> ([f64; 2], [f64; 2]) {
+        let mut remaining = s.clamp(0.0, self.length_m);
+        let mut k = 0;
+        while k < 2 && remaining > self.lengths_m[k] {
+            remaining -= self.lengths_m[k];
+            k += 1;
+        }
+        let step = remaining.min(self.lengths_m[k]);
+        let pose = self.starts[k];
+        let (sin_h, cos_h) = self.start_sin_cos[k];
+        let dir = self.dirs[k];
+        if dir == 0.0 {
+            ([pose.x + step * cos_h, pose.y + step * sin_h], [cos_h, sin_h])
+        } else {
+            let h1 = pose.heading + dir * (step / self.radius_m);
+            let (sin_h1, cos_h1) = h1.sin_cos();
+            (
+                [
+                    pose.x + dir * self.radius_m * (sin_h1 - sin_h),
+                    pose.y - dir * self.radius_m * (cos_h1 - cos_h),
+                ],
+                [cos_h1, sin_h1],
+            )
+        }
+    }
+}
+
+/// Moves `pose` by arc length `s` along a segment of direction `dir` and radius `radius` (the
+/// same operations as the Dubins module's own advance, MODEL.md (10)).
+fn advance(pose: Pose, dir: f64, radius: f64, s: f64) -> Pose {
+    let h = pose.heading;
+    if dir == 0.0 {
+        Pose::new(pose.x + s * h.cos(), pose.y + s * h.sin(), h)
+    } else {
+        let h1 = h + dir * (s / radius);
+        Pose::new(
+            pose.x + dir * radius * (h1.sin() - h.sin()),
+            pose.y - dir * radius * (h1.cos() - h.cos()),
+            h1,
+        )
+    }
+}
+
+impl Track for PreparedTrack {
+    fn state_at(&self, t: f64) -> ([f64; 2], [f64; 2]) {
+        let (p, [c, s]) = self.position_and_direction(self.speed_mps * t.max(0.0));
+        (p, [self.speed_mps * c, self.speed_mps * s])
+    }
+
+    fn speed_bound_mps(&self) -> f64 {
+        self.speed_mps
+    }
+
+    /// Centripetal acceleration on the arcs, `v^2 / rho`; zero on the straight.
+    fn accel_bound_mps2(&self) -> f64 {
+        self.speed_mps * self.speed_mps / self.radius_m
+    }
+}
+
 /// Distance and its rate of change between two tracks at time `t`.
 fn distance_and_rate<A: Track, B: Track>(a: &A, b: &B, t: f64) -> (f64, f64) {
     let (pa, va) = a.state_at(t);
     let (pb, vb) = b.state_at(t);
     let r = [pa[0] - pb[0], pa[1] - pb[1]];
     let v = [va[0] - vb[0], va[1] - vb[1]];
-    let d = r[0].hypot(r[1]);
+    // No overflow or underflow at the distances of vehicles, so the plain root (cheaper than
+    // `hypot`) is exact to rounding.
+    let d = (r[0] * r[0] + r[1] * r[1]).sqrt();
     let rate = if d > 0.0 {
         (r[0] * v[0] + r[1] * v[1]) / d
     } else {
@@ -353,6 +464,41 @@ mod tests {
                 (at - m.distance_m).abs() < 1e-9,
                 "reported time and pair reproduce it"
             );
+        }
+    }
+
+    #[test]
+    fn prepared_tracks_match_constant_speed_tracks() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for _case in 0..50 {
+            let from = Pose::new(
+                rng.random_range(-300.0..300.0),
+                rng.random_range(-300.0..300.0),
+                rng.random_range(0.0..std::f64::consts::TAU),
+            );
+            let to = Pose::new(
+                rng.random_range(-300.0..300.0),
+                rng.random_range(-300.0..300.0),
+                rng.random_range(0.0..std::f64::consts::TAU),
+            );
+            let path = dubins::shortest(from, to, rng.random_range(50.0..200.0)).unwrap();
+            let speed_mps = rng.random_range(15.0..20.0);
+            let plain = ConstantSpeedTrack {
+                path: &path,
+                speed_mps,
+            };
+            let prepared = PreparedTrack::new(&path, speed_mps);
+            let horizon = path.length() / speed_mps;
+            for k in 0..=200 {
+                let t = horizon * (k as f64 / 190.0) - 1.0;
+                let (p0, v0) = plain.state_at(t);
+                let (p1, v1) = prepared.state_at(t);
+                assert_eq!(p0, p1, "position at t = {t}");
+                for d in 0..2 {
+                    assert!((v0[d] - v1[d]).abs() <= 1e-12 * speed_mps, "velocity at t = {t}");
+                }
+            }
+            assert_eq!(plain.accel_bound_mps2(), prepared.accel_bound_mps2());
         }
     }
 
