@@ -3,17 +3,19 @@
 //! CSC words (Chen et al. 2018). MODEL.md (10)-(12).
 //!
 //! The closed forms are those of Shkel and Lumelsky (2001), rewritten on the vectors that join
-//! the turning-circle centres (MODEL.md (10)) in units of the radius: no bearing to the goal is
-//! needed, so a query costs two `sin_cos`, four square roots and one `atan2` (plus one `acos`
-//! for a CCC word) per word evaluated. Instead of Shkel and Lumelsky's case table (with the
-//! corrections OMPL adopted), the words are pruned with cheap lower bounds that need no
-//! `atan2`: LSL turns by exactly the heading change `delta`, or `delta + 2 pi` when two cross
-//! products show its first arc exceeds `delta`; RSR the same mirrored; LSR and RSL by at least
-//! the least turn over the octant of their tangent direction; a CCC word by its middle arc
-//! plus the least outer arcs. Words are evaluated in increasing order of bound and evaluation
-//! stops when the next bound exceeds the best length found, so the result is identical, bit
-//! for bit, to evaluating every word ([`shortest_in_exhaustive`]); on random queries about 1.2
-//! words are evaluated per query instead of 6.
+//! the turning-circle centres (MODEL.md (10)) in the start's body frame and in units of the
+//! radius: no bearing to the goal is needed, and the words that start with a right turn are
+//! the mirror images of LSL, LSR and LRL, so three closed forms serve the six words. A query
+//! costs two `sincos`, four square roots and one `atan2` per word evaluated (plus one `acos`
+//! for a three-arc word). Instead of Shkel and Lumelsky's case table (with the corrections OMPL
+//! adopted), the words are pruned with cheap lower bounds that need neither `atan2` nor `acos`:
+//! LSL turns by exactly the heading change `delta`, or `delta + 2 pi` when two cross products
+//! show its first arc exceeds `delta`; RSR the same mirrored; LSR and RSL by at least the
+//! least turn over the octant of their tangent direction; a three-arc word by bounds of
+//! `asin` on its middle arc plus the least outer arcs. The word of least bound is evaluated
+//! first, then only the words whose bound does not exceed the best length found, so the
+//! result is identical, bit for bit, to evaluating every word ([`shortest_in_exhaustive`]);
+//! on random queries about 1.24 words (and 0.26 `acos`) are evaluated per query instead of 6.
 //!
 //! Robustness (where Dubins code usually breaks: a needless full loop of `2 pi rho`): segment
 //! angles within [`ANGLE_SNAP_RAD`] of `2 pi` are taken as 0; a squared tangent a rounding
@@ -320,39 +322,46 @@ impl Path for DubinsPath {
     }
 }
 
-/// Normalises an angle to `[0, 2 pi)` and snaps values within [`ANGLE_SNAP_RAD`] of `2 pi` to 0.
+/// `if condition { a } else { b }` without a branch (a bit mask), for conditions that the data
+/// decide at random (the sign of an angle, the side of a tangent): a mispredicted branch costs
+/// more than computing both sides.
+#[inline]
+fn select(condition: bool, a: f64, b: f64) -> f64 {
+    if condition {
+        a
+    } else {
+        b
+    }
+}
+
+/// Wraps an angle in `[-2 pi, 4 pi)` into `[0, 2 pi)` by one exact addition or subtraction,
+/// without a branch, and snaps values within [`ANGLE_SNAP_RAD`] of `2 pi` to 0. On that range
+/// the result is, bit for bit, [`normalize`] followed by the snap (see its note on exactness).
+#[inline]
+fn wrap_snap(a: f64) -> f64 {
+    let r = a + select(a < 0.0, TAU, 0.0) - select(a >= TAU, TAU, 0.0);
+    select(TAU - r < ANGLE_SNAP_RAD, 0.0, r)
+}
+
+/// Normalises any finite angle to `[0, 2 pi)` and snaps values within [`ANGLE_SNAP_RAD`] of
+/// `2 pi` to 0.
 #[inline]
 fn mod2pi_snap(a: f64) -> f64 {
-    let r = normalize(a);
-    if TAU - r < ANGLE_SNAP_RAD {
-        0.0
+    if (-TAU..2.0 * TAU).contains(&a) {
+        wrap_snap(a)
     } else {
-        r
+        let r = normalize(a);
+        select(TAU - r < ANGLE_SNAP_RAD, 0.0, r)
     }
 }
 
-/// `sqrt(p2)`, with `p2` in `[-P2_SNAP, 0)` taken as `0` and `None` below that.
+/// `acos(c)` with `c` clamped to `[-1, 1]`: a three-arc word exists up to [`ACOS_SNAP`]
+/// beyond -1 ([`triple_exists`]). `libm`'s acos: within an ulp like the platform's, faster
+/// than glibc's (10 ns against 18 ns here) and the same on every platform (see
+/// [`Query::new`]).
 #[inline]
-fn snap_sqrt(p2: f64) -> Option<f64> {
-    if p2 >= 0.0 {
-        Some(p2.sqrt())
-    } else if p2 >= -P2_SNAP {
-        Some(0.0)
-    } else {
-        None
-    }
-}
-
-/// `acos(c)`, with `c` within [`ACOS_SNAP`] outside `[-1, 1]` clamped and `None` beyond.
-#[inline]
-fn snap_acos(c: f64) -> Option<f64> {
-    if c.abs() <= 1.0 {
-        Some(c.acos())
-    } else if c.abs() <= 1.0 + ACOS_SNAP {
-        Some(c.clamp(-1.0, 1.0).acos())
-    } else {
-        None
-    }
+fn clamped_acos(c: f64) -> f64 {
+    libm::acos(c.clamp(-1.0, 1.0))
 }
 
 /// Index of a word in [`DubinsWord::ALL`] (the tie-break order: among equally long words the
@@ -362,188 +371,232 @@ fn index_of(word: DubinsWord) -> usize {
     word as usize
 }
 
-/// One query in units of the radius, with everything the six words share computed once.
+/// One query in units of the radius, in the start's body frame (origin at the start, x along
+/// the start heading), with everything the six words share computed once.
 ///
-/// Works in the world frame translated to the start and scaled by `1 / rho`, so it needs no
-/// bearing to the goal (no `atan2` for it) and stays exact when the goal equals the start.
-/// The four vectors join turning-circle centres, MODEL.md (10): from the start's left (right)
-/// circle to the goal's left (right) circle. A word's first angle is the heading of its
-/// tangent (or of its centre line) relative to the start heading, read off by rotating the
-/// vector by `-psi_start` instead of subtracting angles.
+/// The frame needs no bearing to the goal (no `atan2` for it) and is exact when the goal
+/// equals the start. The four vectors join turning-circle centres, MODEL.md (10): the start's
+/// left (right) centre is `(0, 1)` (`(0, -1)`), the goal's `g + (-sin delta, cos delta)`
+/// (`g + (sin delta, -cos delta)`). The vectors of words that start with a right turn are
+/// stored mirrored (`y -> -y`), so that their closed forms are those of the left-handed twin.
 #[derive(Debug, Clone, Copy)]
 struct Query {
-    /// `cos` and `sin` of the start heading.
-    cos0: f64,
-    sin0: f64,
-    /// Heading change `psi_goal - psi_start` in `[0, 2 pi)`, snapped as [`mod2pi_snap`].
-    delta: f64,
-    /// `cos` and `sin` of the heading change.
-    cos_delta: f64,
-    sin_delta: f64,
-    /// Start-left to goal-left centre (LSL, LRL).
-    v_ll: [f64; 2],
-    /// Start-right to goal-right centre (RSR, RLR).
-    v_rr: [f64; 2],
-    /// Start-left to goal-right centre (LSR).
-    v_lr: [f64; 2],
-    /// Start-right to goal-left centre (RSL).
-    v_rl: [f64; 2],
-    /// Tangent lengths of LSL, RSR, LSR, RSL (`None`: the word does not exist).
-    p_csc: [Option<f64>; 4],
-    /// `cos` of the middle arc's supplement for RLR and LRL (`1 - |v|^2 / 8`).
-    c_ccc: [f64; 2],
+    /// Total turn of each side: `[delta, wrap(-delta)]`, with `delta = psi_goal - psi_start`
+    /// in `[0, 2 pi)`, both snapped as [`mod2pi_snap`].
+    turn: [f64; 2],
+    /// `cos` of the turn (the same for both sides).
+    cos_turn: f64,
+    /// `sin` of each side's turn.
+    sin_turn: [f64; 2],
+    /// Centre vectors: start-left to goal-left, start-right to goal-right (mirrored),
+    /// start-left to goal-right, start-right to goal-left (mirrored).
+    v: [[f64; 2]; 4],
+    /// Squared norms of [`Query::v`].
+    n2: [f64; 4],
+    /// Tangent lengths of LSL, RSR (the norms of their vectors), LSR, RSL (`sqrt(|v|^2 - 4)`,
+    /// a squared length in `[-P2_SNAP, 0)` taken as 0; 0 when the word does not exist).
+    p: [f64; 4],
+    /// The words that join the poses.
+    exist: WordSet,
 }
 
 impl Query {
     /// Prepares a query; `None` when the distance in radii overflows.
-    #[inline]
+    ///
+    /// The sines and cosines come from the `libm` crate (the Rust port of musl's libm): its
+    /// `sincos` is within an ulp like the platform's, faster than glibc's (13.7 ns against
+    /// 20.4 ns per call on the development machine) and gives the same bits on every
+    /// platform.
+    #[inline(always)]
     fn new(from: &Pose, to: &Pose, radius_m: f64) -> Option<Query> {
         let gx = (to.x - from.x) / radius_m;
         let gy = (to.y - from.y) / radius_m;
         if !(gx.is_finite() && gy.is_finite()) {
             return None;
         }
-        let (s0, c0) = from.heading.sin_cos();
-        let (s1, c1) = to.heading.sin_cos();
-        let v_ll = [gx - s1 + s0, gy + c1 - c0];
-        let v_rr = [gx + s1 - s0, gy - c1 + c0];
-        let v_lr = [gx + s1 + s0, gy - c1 - c0];
-        let v_rl = [gx - s1 - s0, gy + c1 + c0];
-        let n2 = |v: [f64; 2]| v[0] * v[0] + v[1] * v[1];
-        let (n_ll, n_rr) = (n2(v_ll), n2(v_rr));
+        let delta = mod2pi_snap(to.heading - from.heading);
+        let (s0, c0) = libm::sincos(from.heading);
+        let (sd, cd) = libm::sincos(delta);
+        // The goal in the start's body frame.
+        let x = gx * c0 + gy * s0;
+        let y = gy * c0 - gx * s0;
+        let v = [
+            [x - sd, y + cd - 1.0],
+            [x + sd, -(y - cd + 1.0)],
+            [x + sd, y - cd - 1.0],
+            [x - sd, -(y + cd + 1.0)],
+        ];
+        let n2 = v.map(|[a, b]| a * a + b * b);
+        let inner = [n2[2] - 4.0, n2[3] - 4.0];
+        // Bits of the words in the order of `DubinsWord::ALL`: the outer words always exist.
+        let exist = 0b11
+            | u8::from(inner[0] >= -P2_SNAP) << 2
+            | u8::from(inner[1] >= -P2_SNAP) << 3
+            | u8::from(triple_exists(n2[1])) << 4
+            | u8::from(triple_exists(n2[0])) << 5;
         Some(Query {
-            cos0: c0,
-            sin0: s0,
-            delta: mod2pi_snap(to.heading - from.heading),
-            cos_delta: c1 * c0 + s1 * s0,
-            sin_delta: s1 * c0 - c1 * s0,
-            v_ll,
-            v_rr,
-            v_lr,
-            v_rl,
-            p_csc: [
-                Some(n_ll.sqrt()),
-                Some(n_rr.sqrt()),
-                snap_sqrt(n2(v_lr) - 4.0),
-                snap_sqrt(n2(v_rl) - 4.0),
+            turn: [delta, wrap_snap(-delta)],
+            cos_turn: cd,
+            sin_turn: [sd, -sd],
+            v,
+            n2,
+            p: [
+                n2[0].sqrt(),
+                n2[1].sqrt(),
+                inner[0].max(0.0).sqrt(),
+                inner[1].max(0.0).sqrt(),
             ],
-            c_ccc: [1.0 - n_rr / 8.0, 1.0 - n_ll / 8.0],
+            exist: WordSet(exist),
         })
     }
 
-    /// `v` rotated by `-psi_start`: the vector in the start's body frame.
+    /// The middle arc `m = 2 pi - acos(1 - |v|^2 / 8)` of a three-arc word on centre vector
+    /// `i`, MODEL.md (12) (the word must exist).
     #[inline]
-    fn body(&self, v: [f64; 2]) -> [f64; 2] {
-        [
-            v[0] * self.cos0 + v[1] * self.sin0,
-            v[1] * self.cos0 - v[0] * self.sin0,
-        ]
+    fn middle_arc(&self, i: usize) -> f64 {
+        TAU - clamped_acos(1.0 - self.n2[i] / 8.0)
     }
 
-    /// Lower bound of a CCC word with `acos` argument `c`: its middle arc `m = 2 pi - acos(c)`
-    /// plus the least outer arcs, which add up to `m - turn` modulo `2 pi` (`turn` is `delta`
-    /// for RLR, `-delta` for LRL); `None` when the word does not exist.
-    #[inline]
-    fn ccc_bound(&self, c: f64, turn: f64) -> Option<f64> {
-        let m = TAU - snap_acos(c)?;
-        let outer = normalize(m - turn);
-        Some(
-            m + if outer < TAU - SECTOR_MARGIN {
-                (outer - SECTOR_MARGIN).max(0.0)
-            } else {
-                0.0
-            },
+    /// What the selection needs of each word, with the cheap lower bounds of the words of
+    /// `words` (infinity for the others and for words that do not exist). The bounds need
+    /// neither `atan2` nor `acos`:
+    ///
+    /// - Outer (LSL, RSR): the arcs add up to the side's turn, or a full turn more when the
+    ///   first arc surely exceeds it ([`surely_beyond`]); away from that test's margin this
+    ///   is the exact length.
+    /// - Inner (LSR, RSL): at least [`mixed_turn_bound`] of the octant of the tangent.
+    /// - Triple: [`Query::triple_cheap_bound`].
+    #[inline(always)]
+    fn candidates(&self, words: WordSet) -> Candidates {
+        let [d, dr] = self.turn;
+        let [[x0, y0], [x1, y1], [x2, y2], [x3, y3]] = self.v;
+        let [p0, p1, p2, p3] = self.p;
+        let outer = |p: f64, x: f64, y: f64, side: usize| {
+            // Coincident circles: the exact evaluation takes the single arc.
+            let loops = (p >= COINCIDENT_CIRCLES)
+                & surely_beyond([x, y], self.cos_turn, self.sin_turn[side], self.turn[side]);
+            p + self.turn[side] + select(loops, TAU, 0.0)
+        };
+        // The tangent directions of the inner words: the centre line turned by (p + 2i).
+        let (zx2, zy2) = (x2 * p2 - 2.0 * y2, y2 * p2 + 2.0 * x2);
+        let (zx3, zy3) = (x3 * p3 - 2.0 * y3, y3 * p3 + 2.0 * x3);
+        let present = self.exist.0 & words.0;
+        let only = |k: usize, b: f64| select(present & (1 << k) != 0, b, f64::INFINITY);
+        let mut bound = [
+            outer(p0, x0, y0, 0),
+            outer(p1, x1, y1, 1),
+            only(2, p2 + mixed_turn_bound([zx2, zy2], d)),
+            only(3, p3 + mixed_turn_bound([zx3, zy3], dr)),
+            only(4, self.triple_cheap_bound(p1, 1)),
+            only(5, self.triple_cheap_bound(p0, 0)),
+            f64::INFINITY,
+            f64::INFINITY,
+        ];
+        if present & 0b11 != 0b11 {
+            // A word set without an outer word (rare: the branch is predictable).
+            bound[0] = only(0, bound[0]);
+            bound[1] = only(1, bound[1]);
+        }
+        Candidates {
+            bound,
+            dir_y: [y0, y1, zy2, zy3, y1, y0, 0.0, 0.0],
+            dir_x: [x0, x1, zx2, zx3, x1, x0, 1.0, 1.0],
+            turn: [d, dr, d, dr, dr, d, 0.0, 0.0],
+            tangent: [p0, p1, p2, p3, 0.0, 0.0, 0.0, 0.0],
+        }
+    }
+
+    /// Normalised segment angles of `word`, or `None` when it does not exist.
+    fn angles(&self, word: DubinsWord) -> Option<[f64; 3]> {
+        let k = index_of(word);
+        self.exist.contains(word).then(|| {
+            let m = if k >= 4 { self.middle_arc(5 - k) } else { 0.0 };
+            self.candidates(WordSet::ALL).exact(k, m)
+        })
+    }
+
+    /// A lower bound of a three-arc word with centres `p = 4 s` radii apart, without `acos`.
+    /// Its middle arc is `m = 2 pi - acos(1 - 2 s^2) = 2 pi - 2 asin(s)`, and the series of
+    /// `asin` has positive coefficients summing to `pi / 2` at `s = 1`, so for `s` in `[0, 1]`
+    /// `s + s^3 / 6 <= asin(s) <= s + (pi / 2 - 1) s^3`: `m` lies in `[m_lo, m_hi]`, an
+    /// interval of width at most `0.81 s^3`. The outer arcs add up to `wrap(m + turn)`, which
+    /// over that interval is at least `wrap(m_lo + turn)` unless the interval reaches a full
+    /// turn. (Beyond `s = 1`, where the word exists only by [`ACOS_SNAP`], `m_lo` is below the
+    /// clamped `m = pi`, so the bound stays below the length.)
+    #[inline(always)]
+    fn triple_cheap_bound(&self, p: f64, side: usize) -> f64 {
+        const ASIN_CUBIC_HI: f64 = PI / 2.0 - 1.0;
+        let s = p / 4.0;
+        let s3 = s * s * s;
+        let m_lo = TAU - 2.0 * (s + ASIN_CUBIC_HI * s3);
+        let m_hi = TAU - 2.0 * (s + s3 / 6.0);
+        let outer = wrap_snap(m_lo + self.turn[side]);
+        m_lo + select(
+            outer + (m_hi - m_lo) < TAU - SECTOR_MARGIN,
+            (outer - SECTOR_MARGIN).max(0.0),
+            0.0,
         )
     }
 
-    /// A cheap lower bound on the normalised length of `word` (no `atan2`), or `None` when the
-    /// word does not exist. LSL turns by `delta` in total, or by `delta + 2 pi` when its first
-    /// arc surely exceeds `delta` ([`surely_beyond`]); RSR the same mirrored; LSR and RSL by
-    /// at least [`mixed_turn_bound`] of the octant of their tangent direction; a CCC word as
-    /// [`Query::ccc_bound`].
+    /// The lower bound of a three-arc word of side `side` once its middle arc `m` is known:
+    /// `m` plus the least outer arcs, which add up to `m + turn` modulo `2 pi`.
     #[inline]
-    fn lower_bound(&self, word: DubinsWord) -> Option<f64> {
-        match word {
-            DubinsWord::Lsl => self.p_csc[0].map(|p| {
-                // Coincident circles: the exact evaluation takes the single arc.
-                let loops = p >= COINCIDENT_CIRCLES
-                    && surely_beyond(self.body(self.v_ll), self.cos_delta, self.sin_delta, self.delta);
-                p + self.delta + if loops { TAU } else { 0.0 }
-            }),
-            DubinsWord::Rsr => self.p_csc[1].map(|p| {
-                let [x, y] = self.body(self.v_rr);
-                let turn = mod2pi_snap(-self.delta);
-                let loops =
-                    p >= COINCIDENT_CIRCLES && surely_beyond([x, -y], self.cos_delta, -self.sin_delta, turn);
-                p + turn + if loops { TAU } else { 0.0 }
-            }),
-            DubinsWord::Lsr => self.p_csc[2].map(|p| {
-                let [x, y] = self.body(self.v_lr);
-                p + mixed_turn_bound([x * p - 2.0 * y, y * p + 2.0 * x], self.delta)
-            }),
-            DubinsWord::Rsl => self.p_csc[3].map(|p| {
-                let [x, y] = self.body(self.v_rl);
-                let z = [x * p + 2.0 * y, -(y * p - 2.0 * x)];
-                p + mixed_turn_bound(z, mod2pi_snap(-self.delta))
-            }),
-            DubinsWord::Rlr => self.ccc_bound(self.c_ccc[0], self.delta),
-            DubinsWord::Lrl => self.ccc_bound(self.c_ccc[1], mod2pi_snap(-self.delta)),
+    fn triple_bound(&self, m: f64, side: usize) -> f64 {
+        let outer = wrap_snap(m + self.turn[side]);
+        m + if outer < TAU - SECTOR_MARGIN {
+            (outer - SECTOR_MARGIN).max(0.0)
+        } else {
+            0.0
         }
     }
+}
 
-    /// Normalised segment angles `(t, p, q)` of `word`, or `None` when it does not exist.
+/// Whether a three-arc word exists for centres `sqrt(n2)` radii apart: the `acos` argument
+/// `1 - n2 / 8` is at least -1, within [`ACOS_SNAP`].
+#[inline]
+fn triple_exists(n2: f64) -> bool {
+    1.0 - n2 / 8.0 >= -1.0 - ACOS_SNAP
+}
+
+/// What the selection needs of each word, in the order of [`DubinsWord::ALL`] (two spare
+/// slots, so that an index masked with 7 needs no bounds check): its lower bound, the
+/// direction whose angle is its first arc (as `atan2` arguments), its side's turn and its
+/// tangent length (0 for the three-arc words).
+#[derive(Debug, Clone, Copy)]
+struct Candidates {
+    bound: [f64; 8],
+    dir_y: [f64; 8],
+    dir_x: [f64; 8],
+    turn: [f64; 8],
+    tangent: [f64; 8],
+}
+
+impl Candidates {
+    /// Normalised segment angles `(t, p, q)` of the existing word `k` (index in
+    /// [`DubinsWord::ALL`]); `m` is its middle arc if it has three arcs, and must be 0
+    /// otherwise.
+    ///
     /// These are the closed forms of Shkel and Lumelsky (2001), rewritten on the centre
-    /// vectors (MODEL.md (11)-(12)).
-    #[inline]
-    fn angles(&self, word: DubinsWord) -> Option<[f64; 3]> {
-        let delta = self.delta;
-        match word {
-            DubinsWord::Lsl => {
-                let p = self.p_csc[0]?;
-                if p < COINCIDENT_CIRCLES {
-                    return Some([delta, p, 0.0]);
-                }
-                let [x, y] = self.body(self.v_ll);
-                let t = mod2pi_snap(y.atan2(x));
-                Some([t, p, mod2pi_snap(delta - t)])
-            }
-            DubinsWord::Rsr => {
-                let p = self.p_csc[1]?;
-                if p < COINCIDENT_CIRCLES {
-                    return Some([mod2pi_snap(-delta), p, 0.0]);
-                }
-                let [x, y] = self.body(self.v_rr);
-                let t = mod2pi_snap(-y.atan2(x));
-                Some([t, p, mod2pi_snap(-delta - t)])
-            }
-            DubinsWord::Lsr => {
-                let p = self.p_csc[2]?;
-                // The tangent leaves the centre line turned left by atan2(2, p): multiply by
-                // (p + 2i).
-                let [x, y] = self.body(self.v_lr);
-                let t = mod2pi_snap((y * p + 2.0 * x).atan2(x * p - 2.0 * y));
-                Some([t, p, mod2pi_snap(t - delta)])
-            }
-            DubinsWord::Rsl => {
-                let p = self.p_csc[3]?;
-                // Mirror of LSR: multiply by (p - 2i).
-                let [x, y] = self.body(self.v_rl);
-                let t = mod2pi_snap(-(y * p - 2.0 * x).atan2(x * p + 2.0 * y));
-                Some([t, p, mod2pi_snap(delta + t)])
-            }
-            DubinsWord::Rlr => {
-                let m = TAU - snap_acos(self.c_ccc[0])?;
-                let [x, y] = self.body(self.v_rr);
-                let t = mod2pi_snap(-y.atan2(x) + m / 2.0);
-                Some([t, m, mod2pi_snap(m - delta - t)])
-            }
-            DubinsWord::Lrl => {
-                let m = TAU - snap_acos(self.c_ccc[1])?;
-                let [x, y] = self.body(self.v_ll);
-                let t = mod2pi_snap(y.atan2(x) + m / 2.0);
-                Some([t, m, mod2pi_snap(delta - t + m)])
-            }
+    /// vectors (MODEL.md (11)-(12)) and in one expression for the three forms, so that the
+    /// word chosen at run time costs no branch (multiplying by 0, 1 or -1 and adding 0 are
+    /// exact, so each form gets exactly its own closed form):
+    /// - outer: `t = dir(v)`, `q = wrap(turn - t)`;
+    /// - inner: the tangent leaves the centre line turned left by `atan2(2, p)`, so
+    ///   `t = dir(v (p + 2i))`, `q = wrap(t - turn)`;
+    /// - triple: `t = wrap(dir(v) + m / 2)`, `q = wrap(turn - t + m)`.
+    #[inline(always)]
+    fn exact(&self, k: usize, m: f64) -> [f64; 3] {
+        /// The sign of `turn - t` in `q`.
+        const Q_SIGN: [f64; 8] = [1.0, 1.0, -1.0, -1.0, 1.0, 1.0, 1.0, 1.0];
+        let k = k & 7;
+        let (turn, tangent) = (self.turn[k], self.tangent[k]);
+        if tangent < COINCIDENT_CIRCLES && k < 2 {
+            // Coincident circles of an outer word: the single arc of the turn.
+            return [turn, tangent, 0.0];
         }
+        let t = wrap_snap(self.dir_y[k].atan2(self.dir_x[k]) + m / 2.0);
+        let q = wrap_snap(Q_SIGN[k] * (turn - t) + m);
+        [t, tangent + m, q]
     }
 }
 
@@ -563,11 +616,9 @@ fn surely_beyond(w: [f64; 2], cos_turn: f64, sin_turn: f64, turn: f64) -> bool {
     let cross = w[0] * sin_turn - w[1] * cos_turn;
     let below_axis = w[1] < -m;
     let past_turn = cross < -m;
-    if turn <= PI {
-        below_axis || past_turn
-    } else {
-        below_axis && past_turn
-    }
+    // Without branches: the data decide at random.
+    let small_turn = turn <= PI;
+    (small_turn & (below_axis | past_turn)) | (!small_turn & below_axis & past_turn)
 }
 
 /// Least total turn `t + q` of an LSR word with `q = wrap(t - turn)`, `t` the direction of
@@ -592,21 +643,15 @@ fn mixed_turn_bound(z: [f64; 2], turn: f64) -> f64 {
     let octant = 2 * quadrant + second_half;
     let lo = octant as f64 * FRAC_PI_4;
     // Directions just below 2 pi may be snapped to 0 by the exact evaluation.
-    let near_full_turn = y < 0.0 && x >= 0.0 && -y < SECTOR_MARGIN * (ax + ay);
+    let near_full_turn = (y < 0.0) & (x >= 0.0) & (-y < SECTOR_MARGIN * (ax + ay));
     let hi = lo + FRAC_PI_4;
     let below_turn = 2.0 * lo - turn + TAU;
-    let bound = if turn <= lo {
-        2.0 * lo - turn
-    } else if turn > hi + SECTOR_MARGIN {
-        below_turn
-    } else {
-        turn.min(below_turn)
-    };
-    if near_full_turn {
-        turn.min(TAU - turn)
-    } else {
-        bound
-    }
+    let bound = select(
+        turn <= lo,
+        2.0 * lo - turn,
+        select(turn > hi + SECTOR_MARGIN, below_turn, turn.min(below_turn)),
+    );
+    select(near_full_turn, turn.min(TAU - turn), bound)
 }
 
 /// The best word so far: word, normalised angles, normalised cost.
@@ -622,51 +667,90 @@ fn beats(cost: f64, word: DubinsWord, best: &Best) -> bool {
     }
 }
 
-/// Chooses the shortest word of `words`, evaluating words in increasing order of their cheap
-/// lower bound and stopping as soon as the next bound exceeds the best length found: words
-/// that cannot win are never computed. Returns exactly what [`select_exhaustive`] returns.
+/// Offers the word `k` with angles `seg` to `best`.
+#[inline]
+fn offer(k: usize, seg: [f64; 3], best: &mut Best) {
+    let w = DubinsWord::ALL[k];
+    let cost = seg[0] + seg[1] + seg[2];
+    if beats(cost, w, best) {
+        *best = Some((w, seg, cost));
+    }
+}
+
+/// Whether a word of lower bound `lb` could still win (or tie) against the best cost.
+#[inline]
+fn may_win(lb: f64, best_cost: f64) -> bool {
+    lb - LOWER_BOUND_SLACK * (1.0 + lb) <= best_cost
+}
+
+/// Chooses the shortest word of `words`: the word of least cheap lower bound is evaluated
+/// first, then only the words whose bound does not exceed the best length found, so words
+/// that cannot win are never computed. Returns exactly what [`select_exhaustive`] returns
+/// (`beats` is a total order, so the evaluation order does not matter).
+///
+/// Three-arc words are bounded in two stages: first without `acos` ([`Query::candidates`]),
+/// then, only when that bound does not rule them out, with their middle arc
+/// ([`Query::triple_bound`]); when their centres are more than 4 radii apart they do not
+/// exist and cost nothing.
 #[inline]
 fn select_pruned(q: &Query, words: WordSet) -> Best {
-    let mut bounds = [f64::INFINITY; 6];
-    for w in DubinsWord::ALL {
-        if words.contains(w) {
-            if let Some(lb) = q.lower_bound(w) {
-                bounds[index_of(w)] = lb;
-            }
+    let mut c = q.candidates(words);
+    let b = &mut c.bound;
+    // Middle arcs of RLR and LRL (centre vectors 1 and 0, sides 1 and 0), once computed; a
+    // middle arc is at least pi, so 0 marks one not computed yet.
+    let mut middle = [0.0; 2];
+    let least_csc = min_of(min_of(b[0], b[1]), min_of(b[2], b[3]));
+    for j in 0..2 {
+        // Sharpen a three-arc bound that would otherwise be taken first (rare: the cheap
+        // bound is within a fraction of a radian of the length).
+        if b[4 + j] < least_csc {
+            middle[j] = q.middle_arc(1 - j);
+            b[4 + j] = q.triple_bound(middle[j], 1 - j);
         }
     }
     let mut k0 = 0;
     for k in 1..6 {
-        if bounds[k] < bounds[k0] {
+        if b[k] < b[k0] {
             k0 = k;
         }
     }
-    if bounds[k0] == f64::INFINITY {
+    if b[k0] == f64::INFINITY {
         return None;
     }
+    let bounds = *b;
+    // The middle arc of word `k` (0 for the words without one), or `None` when its
+    // sharpened bound rules it out against `best_cost`.
+    let mut middle_of = |k: usize, best_cost: f64| -> Option<f64> {
+        if k < 4 {
+            return Some(0.0);
+        }
+        let j = (k - 4) & 1;
+        if middle[j] == 0.0 {
+            middle[j] = q.middle_arc(1 - j);
+        }
+        may_win(q.triple_bound(middle[j], 1 - j), best_cost).then_some(middle[j])
+    };
     // The word of least bound first (usually the winner), then only the words whose bound
     // does not exceed the best length found.
     let mut best: Best = None;
-    let consider = |k: usize, best: &mut Best| {
-        let w = DubinsWord::ALL[k];
-        if let Some(seg) = q.angles(w) {
-            let cost = seg[0] + seg[1] + seg[2];
-            if beats(cost, w, best) {
-                *best = Some((w, seg, cost));
+    if let Some(m) = middle_of(k0, f64::INFINITY) {
+        offer(k0, c.exact(k0, m), &mut best);
+    }
+    for (k, &lb) in bounds[..6].iter().enumerate() {
+        let best_cost = best.map_or(f64::INFINITY, |(_, _, c)| c);
+        if k != k0 && may_win(lb, best_cost) && lb != f64::INFINITY {
+            if let Some(m) = middle_of(k, best_cost) {
+                offer(k, c.exact(k, m), &mut best);
             }
-        }
-    };
-    consider(k0, &mut best);
-    for (k, &lb) in bounds.iter().enumerate() {
-        if k == k0 || lb == f64::INFINITY {
-            continue;
-        }
-        let cutoff = best.map_or(f64::INFINITY, |(_, _, c)| c);
-        if lb - LOWER_BOUND_SLACK * (1.0 + lb) <= cutoff {
-            consider(k, &mut best);
         }
     }
     best
+}
+
+/// The smaller of two bounds (which are never NaN), without `f64::min`'s NaN handling.
+#[inline(always)]
+fn min_of(a: f64, b: f64) -> f64 {
+    select(a < b, a, b)
 }
 
 /// Chooses the shortest word of `words` by computing every one of them.
@@ -674,17 +758,16 @@ fn select_exhaustive(q: &Query, words: WordSet) -> Best {
     let mut best: Best = None;
     for w in words.words() {
         if let Some(seg) = q.angles(w) {
-            let cost = seg[0] + seg[1] + seg[2];
-            if beats(cost, w, &best) {
-                best = Some((w, seg, cost));
-            }
+            offer(index_of(w), seg, &mut best);
         }
     }
     best
 }
 
-/// Checks the inputs of a query and prepares it. The common case (all finite, radius > 0) is
-/// decided without building any error text.
+/// Checks the inputs of a query and prepares it. The common case (all finite, radius > 0, a
+/// word set) is decided inline without building any error text; [`query_error`] explains
+/// the others.
+#[inline(always)]
 fn prepare(from: &Pose, to: &Pose, radius_m: f64, words: WordSet) -> Result<Query, CoreError> {
     let all_finite = from.x.is_finite()
         && from.y.is_finite()
@@ -692,40 +775,63 @@ fn prepare(from: &Pose, to: &Pose, radius_m: f64, words: WordSet) -> Result<Quer
         && to.x.is_finite()
         && to.y.is_finite()
         && to.heading.is_finite();
-    if !(all_finite && radius_m.is_finite() && radius_m > 0.0) {
-        from.validated("from")?;
-        to.validated("to")?;
-        CoreError::check_positive("radius", radius_m)?;
+    let query = if all_finite && radius_m.is_finite() && radius_m > 0.0 && !words.is_empty() {
+        Query::new(from, to, radius_m)
+    } else {
+        None
+    };
+    match query {
+        Some(q) => Ok(q),
+        None => Err(query_error(from, to, radius_m, words)),
+    }
+}
+
+/// The error of a query that [`prepare`] rejects: the first bad value, by name.
+#[cold]
+#[inline(never)]
+fn query_error(from: &Pose, to: &Pose, radius_m: f64, words: WordSet) -> CoreError {
+    let checked = from
+        .validated("from")
+        .and_then(|_| to.validated("to"))
+        .and_then(|_| CoreError::check_positive("radius", radius_m));
+    if let Err(e) = checked {
+        return e;
     }
     if words.is_empty() {
-        return Err(CoreError::invalid("words", "[]", "the word set is empty"));
+        return CoreError::invalid("words", "[]", "the word set is empty");
     }
-    Query::new(from, to, radius_m).ok_or_else(|| {
-        CoreError::invalid(
-            "radius",
-            radius_m,
-            format!(
-                "is too small for the distance {} m: the distance in radii overflows",
-                from.distance_to(to)
-            ),
-        )
-    })
+    CoreError::invalid(
+        "radius",
+        radius_m,
+        format!(
+            "is too small for the distance {} m: the distance in radii overflows",
+            from.distance_to(to)
+        ),
+    )
 }
 
 /// Turns a selection into a path, or the error of an empty choice.
+#[inline(always)]
 fn build(from: Pose, to: Pose, radius_m: f64, words: WordSet, best: Best) -> Result<DubinsPath, CoreError> {
-    let (word, seg, _) = best.ok_or_else(|| {
-        CoreError::Infeasible(format!(
-            "no word of the set {:?} joins {from:?} to {to:?}",
-            words.words().collect::<Vec<_>>()
-        ))
-    })?;
+    let Some((word, seg, _)) = best else {
+        return Err(no_word_error(from, to, words));
+    };
     Ok(DubinsPath {
         start: from,
         radius_m,
         word,
         segment_lengths_m: [seg[0] * radius_m, seg[1] * radius_m, seg[2] * radius_m],
     })
+}
+
+/// The error of a word set none of whose words joins the poses.
+#[cold]
+#[inline(never)]
+fn no_word_error(from: Pose, to: Pose, words: WordSet) -> CoreError {
+    CoreError::Infeasible(format!(
+        "no word of the set {:?} joins {from:?} to {to:?}",
+        words.words().collect::<Vec<_>>()
+    ))
 }
 
 /// The shortest Dubins path from `from` to `to` with turning radius `radius_m`, over all six
