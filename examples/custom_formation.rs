@@ -186,3 +186,62 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    //! `cargo test` runs the example's scenario (`test = true` in the root manifest) and checks
+    //! the plan against the geometry of the V, independently of the formation's code.
+    use super::*;
+
+    #[test]
+    fn the_embedded_scenario_plans_a_v_whose_angle_is_in_range() {
+        let scenario = Scenario::from_toml_str(SCENARIO).expect("the embedded scenario parses");
+        let budget = scenario.budget.unwrap_or(DEFAULT_BUDGET);
+        let seed = scenario.seed;
+        // The decision vector holds the free placement variables (the angle last), then radii.
+        let free = scenario
+            .problem
+            .target
+            .variables()
+            .iter()
+            .filter(|v| v.pinned.is_none())
+            .count();
+        let planner = Planner::new(scenario.problem).expect("valid problem");
+        let plan = planner
+            .plan(&reform_optimizers::Pso::default(), budget, seed)
+            .expect("plans");
+        assert!(plan.success, "{:?}", plan.reason);
+        assert!(plan.min_separation_m >= 40.0 - 1e-9, "{}", plan.min_separation_m);
+        // The searched angle, within the configured range.
+        let angle = plan.optimizer.best_x[free - 1];
+        assert!(
+            (40f64.to_radians()..=140f64.to_radians()).contains(&angle),
+            "{angle}"
+        );
+        // Three slots of a V: two at the spacing from the leader, the wing tips 2 s sin(a/2)
+        // apart (law of cosines), whichever vehicle took which slot.
+        let p: Vec<_> = plan.vehicles.iter().map(|v| v.slot_pose).collect();
+        let mut d = [
+            p[0].distance_to(&p[1]),
+            p[0].distance_to(&p[2]),
+            p[1].distance_to(&p[2]),
+        ];
+        d.sort_by(f64::total_cmp);
+        let mut want = [120.0, 120.0, 2.0 * 120.0 * (angle / 2.0).sin()];
+        want.sort_by(f64::total_cmp);
+        for (got, want) in d.iter().zip(want) {
+            assert!((got - want).abs() < 1e-6, "slot distances {d:?}, want {want}");
+        }
+        // Every path ends on its slot pose, all with the heading pinned at 0.
+        for v in &plan.vehicles {
+            let end = v.path.end();
+            assert!(
+                end.distance_to(&v.slot_pose) < 1e-6,
+                "{}: {end:?} vs {:?}",
+                v.id,
+                v.slot_pose
+            );
+            assert!(reform_core::angle::signed_difference(v.slot_pose.heading, 0.0).abs() < 1e-12);
+        }
+    }
+}
