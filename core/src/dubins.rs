@@ -6,7 +6,8 @@
 //! the turning-circle centres (MODEL.md (10)) in the start's body frame and in units of the
 //! radius: no bearing to the goal is needed, and the words that start with a right turn are
 //! the mirror images of LSL, LSR and LRL, so three closed forms serve the six words. A query
-//! costs two `sincos`, four square roots and one `atan2` per word evaluated (plus one `acos`
+//! costs two `sincos`, four square roots and one `atan2` ([`crate::atan2`], branch-free) per
+//! word evaluated (plus one `acos`
 //! for a three-arc word). Instead of Shkel and Lumelsky's case table (with the corrections OMPL
 //! adopted), the words are pruned with cheap lower bounds that need neither `atan2` nor `acos`:
 //! LSL turns by exactly the heading change `delta`, or `delta + 2 pi` when two cross products
@@ -25,6 +26,7 @@
 //! direction rounding gives the (vanishing) tangent.
 
 use crate::angle::normalize;
+use crate::atan2;
 use crate::error::CoreError;
 use crate::path::{Path, Segment};
 use crate::pose::Pose;
@@ -594,7 +596,7 @@ impl Candidates {
             // Coincident circles of an outer word: the single arc of the turn.
             return [turn, tangent, 0.0];
         }
-        let t = wrap_snap(self.dir_y[k].atan2(self.dir_x[k]) + m / 2.0);
+        let t = wrap_snap(atan2::atan2(self.dir_y[k], self.dir_x[k]) + m / 2.0);
         let q = wrap_snap(Q_SIGN[k] * (turn - t) + m);
         [t, tangent + m, q]
     }
@@ -692,7 +694,7 @@ fn may_win(lb: f64, best_cost: f64) -> bool {
 /// then, only when that bound does not rule them out, with their middle arc
 /// ([`Query::triple_bound`]); when their centres are more than 4 radii apart they do not
 /// exist and cost nothing.
-#[inline]
+#[inline(always)]
 fn select_pruned(q: &Query, words: WordSet) -> Best {
     let mut c = q.candidates(words);
     let b = &mut c.bound;

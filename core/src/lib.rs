@@ -15,6 +15,7 @@
 pub mod angle;
 pub mod arrival;
 pub mod assignment;
+mod atan2;
 pub mod dubins;
 pub mod error;
 pub mod formation;
