@@ -5,18 +5,18 @@
 //! The closed forms are those of Shkel and Lumelsky (2001), rewritten on the vectors that join
 //! the turning-circle centres (MODEL.md (10)) in the start's body frame and in units of the
 //! radius: no bearing to the goal is needed, and the words that start with a right turn are
-//! the mirror images of LSL, LSR and LRL, so three closed forms serve the six words. A query
-//! costs two `sincos`, four square roots and one `atan2` ([`crate::atan2`], branch-free) per
-//! word evaluated (plus one `acos`
-//! for a three-arc word). Instead of Shkel and Lumelsky's case table (with the corrections OMPL
-//! adopted), the words are pruned with cheap lower bounds that need neither `atan2` nor `acos`:
-//! LSL turns by exactly the heading change `delta`, or `delta + 2 pi` when two cross products
-//! show its first arc exceeds `delta`; RSR the same mirrored; LSR and RSL by at least the
-//! least turn over the octant of their tangent direction; a three-arc word by bounds of
-//! `asin` on its middle arc plus the least outer arcs. The word of least bound is evaluated
-//! first, then only the words whose bound does not exceed the best length found, so the
-//! result is identical, bit for bit, to evaluating every word ([`shortest_in_exhaustive`]);
-//! on random queries about 1.24 words (and 0.26 `acos`) are evaluated per query instead of 6.
+//! the mirror images of LSL, LSR and LRL, so three closed forms serve the six words.
+//!
+//! Instead of Shkel and Lumelsky's case table (with the corrections OMPL adopted), a query
+//! computes the four two-arc words exactly, side by side and without a branch: two
+//! sine-cosine pairs and four arctangents ([`crate::trig`], branch-free fdlibm kernels), four
+//! square roots. On random queries the word that wins is random, so the branches of any case
+//! table or of evaluating words one by one are mispredicted often, and each costs more than
+//! an arctangent computed alongside the others. The three-arc words, which exist only when
+//! the centres are at most 4 radii apart, are computed only when an `acos`-free bound of
+//! their middle arc (from bounds of `asin`) and then the bound with the middle arc do not
+//! exceed the best length: on random queries 0.25 `acos` per query. The result is identical,
+//! bit for bit, to evaluating every word ([`shortest_in_exhaustive`]).
 //!
 //! Robustness (where Dubins code usually breaks: a needless full loop of `2 pi rho`): segment
 //! angles within [`ANGLE_SNAP_RAD`] of `2 pi` are taken as 0; a squared tangent a rounding
@@ -26,11 +26,11 @@
 //! direction rounding gives the (vanishing) tangent.
 
 use crate::angle::normalize;
-use crate::atan2;
 use crate::error::CoreError;
 use crate::path::{Path, Segment};
 use crate::pose::Pose;
 use crate::steering::Steering;
+use crate::trig;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
 use std::fmt;
@@ -65,11 +65,11 @@ pub const ACOS_SNAP: f64 = 1e-10;
 /// accuracy the tests demand.
 pub const COINCIDENT_CIRCLES: f64 = 1e-10;
 
-/// Relative slack of the lower bounds used for pruning. A bound and the length it bounds are
-/// computed along different rounding paths, and snapping ([`ANGLE_SNAP_RAD`], twice per word)
-/// can make a length fall below its bound by up to 2e-9; a word is skipped only when its bound
-/// exceeds the best length by more than `1e-8 (1 + bound)`, so no word that could win (or tie)
-/// is ever skipped, while words longer by more than that are never computed.
+/// Relative slack of the lower bounds of the three-arc words. A bound and the length it bounds
+/// are computed along different rounding paths, and snapping ([`ANGLE_SNAP_RAD`], twice per
+/// word) can make a length fall below its bound by up to 2e-9; a word is skipped only when its
+/// bound exceeds the best length by more than `1e-8 (1 + bound)`, so no word that could win
+/// (or tie) is ever skipped, while words longer by more than that are never computed.
 pub const LOWER_BOUND_SLACK: f64 = 1e-8;
 
 /// One of the six Dubins words; L = left (counter-clockwise), R = right, S = straight.
@@ -236,6 +236,7 @@ pub struct DubinsPath {
 
 impl DubinsPath {
     /// Total length, metres.
+    #[inline]
     pub fn length(&self) -> f64 {
         self.segment_lengths_m.iter().sum()
     }
@@ -380,16 +381,13 @@ fn index_of(word: DubinsWord) -> usize {
 /// equals the start. The four vectors join turning-circle centres, MODEL.md (10): the start's
 /// left (right) centre is `(0, 1)` (`(0, -1)`), the goal's `g + (-sin delta, cos delta)`
 /// (`g + (sin delta, -cos delta)`). The vectors of words that start with a right turn are
-/// stored mirrored (`y -> -y`), so that their closed forms are those of the left-handed twin.
+/// stored mirrored (`y -> -y`), so that their closed forms are those of the left-handed twin:
+/// RSR is a mirrored LSL, RSL a mirrored LSR, RLR a mirrored LRL.
 #[derive(Debug, Clone, Copy)]
 struct Query {
     /// Total turn of each side: `[delta, wrap(-delta)]`, with `delta = psi_goal - psi_start`
     /// in `[0, 2 pi)`, both snapped as [`mod2pi_snap`].
     turn: [f64; 2],
-    /// `cos` of the turn (the same for both sides).
-    cos_turn: f64,
-    /// `sin` of each side's turn.
-    sin_turn: [f64; 2],
     /// Centre vectors: start-left to goal-left, start-right to goal-right (mirrored),
     /// start-left to goal-right, start-right to goal-left (mirrored).
     v: [[f64; 2]; 4],
@@ -404,11 +402,6 @@ struct Query {
 
 impl Query {
     /// Prepares a query; `None` when the distance in radii overflows.
-    ///
-    /// The sines and cosines come from the `libm` crate (the Rust port of musl's libm): its
-    /// `sincos` is within an ulp like the platform's, faster than glibc's (13.7 ns against
-    /// 20.4 ns per call on the development machine) and gives the same bits on every
-    /// platform.
     #[inline(always)]
     fn new(from: &Pose, to: &Pose, radius_m: f64) -> Option<Query> {
         let gx = (to.x - from.x) / radius_m;
@@ -417,8 +410,7 @@ impl Query {
             return None;
         }
         let delta = mod2pi_snap(to.heading - from.heading);
-        let (s0, c0) = libm::sincos(from.heading);
-        let (sd, cd) = libm::sincos(delta);
+        let [(s0, c0), (sd, cd)] = trig::sin_cos_pair([from.heading, delta]);
         // The goal in the start's body frame.
         let x = gx * c0 + gy * s0;
         let y = gy * c0 - gx * s0;
@@ -428,7 +420,8 @@ impl Query {
             [x + sd, y - cd - 1.0],
             [x - sd, -(y + cd + 1.0)],
         ];
-        let n2 = v.map(|[a, b]| a * a + b * b);
+        let norm2 = |[a, b]: [f64; 2]| a * a + b * b;
+        let n2 = [norm2(v[0]), norm2(v[1]), norm2(v[2]), norm2(v[3])];
         let inner = [n2[2] - 4.0, n2[3] - 4.0];
         // Bits of the words in the order of `DubinsWord::ALL`: the outer words always exist.
         let exist = 0b11
@@ -438,8 +431,6 @@ impl Query {
             | u8::from(triple_exists(n2[0])) << 5;
         Some(Query {
             turn: [delta, wrap_snap(-delta)],
-            cos_turn: cd,
-            sin_turn: [sd, -sd],
             v,
             n2,
             p: [
@@ -452,6 +443,40 @@ impl Query {
         })
     }
 
+    /// Per word, in the order of [`DubinsWord::ALL`]: the direction whose angle is its first
+    /// arc (as `atan2` arguments), its side's turn and its tangent length (0 for the
+    /// three-arc words).
+    ///
+    /// - Outer (LSL, RSR): the direction of the centre vector.
+    /// - Inner (LSR, RSL): the tangent leaves the centre line turned left by `atan2(2, p)`:
+    ///   the centre vector times `(p + 2i)`.
+    /// - Triple (RLR, LRL): the direction of the centre vector (the first arc adds `m / 2`).
+    #[inline(always)]
+    fn words(&self) -> Words {
+        let [d, dr] = self.turn;
+        let [[x0, y0], [x1, y1], [x2, y2], [x3, y3]] = self.v;
+        let [p0, p1, p2, p3] = self.p;
+        Words {
+            dir_y: [y0, y1, y2 * p2 + 2.0 * x2, y3 * p3 + 2.0 * x3, y1, y0],
+            dir_x: [x0, x1, x2 * p2 - 2.0 * y2, x3 * p3 - 2.0 * y3, x1, x0],
+            turn: [d, dr, d, dr, dr, d],
+            tangent: [p0, p1, p2, p3, 0.0, 0.0],
+        }
+    }
+
+    /// Normalised segment angles of `word`, or `None` when it does not exist.
+    fn angles(&self, word: DubinsWord) -> Option<[f64; 3]> {
+        let k = index_of(word);
+        let w = self.words();
+        self.exist.contains(word).then(|| {
+            if k < 4 {
+                w.two_arc(k, w.first_arc(k))
+            } else {
+                w.three_arc(k, self.middle_arc(5 - k))
+            }
+        })
+    }
+
     /// The middle arc `m = 2 pi - acos(1 - |v|^2 / 8)` of a three-arc word on centre vector
     /// `i`, MODEL.md (12) (the word must exist).
     #[inline]
@@ -459,66 +484,9 @@ impl Query {
         TAU - clamped_acos(1.0 - self.n2[i] / 8.0)
     }
 
-    /// What the selection needs of each word, with the cheap lower bounds of the words of
-    /// `words` (infinity for the others and for words that do not exist). The bounds need
-    /// neither `atan2` nor `acos`:
-    ///
-    /// - Outer (LSL, RSR): the arcs add up to the side's turn, or a full turn more when the
-    ///   first arc surely exceeds it ([`surely_beyond`]); away from that test's margin this
-    ///   is the exact length.
-    /// - Inner (LSR, RSL): at least [`mixed_turn_bound`] of the octant of the tangent.
-    /// - Triple: [`Query::triple_cheap_bound`].
-    #[inline(always)]
-    fn candidates(&self, words: WordSet) -> Candidates {
-        let [d, dr] = self.turn;
-        let [[x0, y0], [x1, y1], [x2, y2], [x3, y3]] = self.v;
-        let [p0, p1, p2, p3] = self.p;
-        let outer = |p: f64, x: f64, y: f64, side: usize| {
-            // Coincident circles: the exact evaluation takes the single arc.
-            let loops = (p >= COINCIDENT_CIRCLES)
-                & surely_beyond([x, y], self.cos_turn, self.sin_turn[side], self.turn[side]);
-            p + self.turn[side] + select(loops, TAU, 0.0)
-        };
-        // The tangent directions of the inner words: the centre line turned by (p + 2i).
-        let (zx2, zy2) = (x2 * p2 - 2.0 * y2, y2 * p2 + 2.0 * x2);
-        let (zx3, zy3) = (x3 * p3 - 2.0 * y3, y3 * p3 + 2.0 * x3);
-        let present = self.exist.0 & words.0;
-        let only = |k: usize, b: f64| select(present & (1 << k) != 0, b, f64::INFINITY);
-        let mut bound = [
-            outer(p0, x0, y0, 0),
-            outer(p1, x1, y1, 1),
-            only(2, p2 + mixed_turn_bound([zx2, zy2], d)),
-            only(3, p3 + mixed_turn_bound([zx3, zy3], dr)),
-            only(4, self.triple_cheap_bound(p1, 1)),
-            only(5, self.triple_cheap_bound(p0, 0)),
-            f64::INFINITY,
-            f64::INFINITY,
-        ];
-        if present & 0b11 != 0b11 {
-            // A word set without an outer word (rare: the branch is predictable).
-            bound[0] = only(0, bound[0]);
-            bound[1] = only(1, bound[1]);
-        }
-        Candidates {
-            bound,
-            dir_y: [y0, y1, zy2, zy3, y1, y0, 0.0, 0.0],
-            dir_x: [x0, x1, zx2, zx3, x1, x0, 1.0, 1.0],
-            turn: [d, dr, d, dr, dr, d, 0.0, 0.0],
-            tangent: [p0, p1, p2, p3, 0.0, 0.0, 0.0, 0.0],
-        }
-    }
-
-    /// Normalised segment angles of `word`, or `None` when it does not exist.
-    fn angles(&self, word: DubinsWord) -> Option<[f64; 3]> {
-        let k = index_of(word);
-        self.exist.contains(word).then(|| {
-            let m = if k >= 4 { self.middle_arc(5 - k) } else { 0.0 };
-            self.candidates(WordSet::ALL).exact(k, m)
-        })
-    }
-
-    /// A lower bound of a three-arc word with centres `p = 4 s` radii apart, without `acos`.
-    /// Its middle arc is `m = 2 pi - acos(1 - 2 s^2) = 2 pi - 2 asin(s)`, and the series of
+    /// A lower bound of the three-arc word on side `side` (RLR: 1, LRL: 0; centre vector the
+    /// same index) without `acos`. Its middle arc is
+    /// `m = 2 pi - acos(1 - 2 s^2) = 2 pi - 2 asin(s)` with `s = |v| / 4`, and the series of
     /// `asin` has positive coefficients summing to `pi / 2` at `s = 1`, so for `s` in `[0, 1]`
     /// `s + s^3 / 6 <= asin(s) <= s + (pi / 2 - 1) s^3`: `m` lies in `[m_lo, m_hi]`, an
     /// interval of width at most `0.81 s^3`. The outer arcs add up to `wrap(m + turn)`, which
@@ -526,32 +494,38 @@ impl Query {
     /// turn. (Beyond `s = 1`, where the word exists only by [`ACOS_SNAP`], `m_lo` is below the
     /// clamped `m = pi`, so the bound stays below the length.)
     #[inline(always)]
-    fn triple_cheap_bound(&self, p: f64, side: usize) -> f64 {
+    fn triple_cheap_bound(&self, side: usize) -> f64 {
         const ASIN_CUBIC_HI: f64 = PI / 2.0 - 1.0;
-        let s = p / 4.0;
+        let s = self.p[side] / 4.0;
         let s3 = s * s * s;
         let m_lo = TAU - 2.0 * (s + ASIN_CUBIC_HI * s3);
         let m_hi = TAU - 2.0 * (s + s3 / 6.0);
         let outer = wrap_snap(m_lo + self.turn[side]);
         m_lo + select(
-            outer + (m_hi - m_lo) < TAU - SECTOR_MARGIN,
-            (outer - SECTOR_MARGIN).max(0.0),
+            outer + (m_hi - m_lo) < TAU - ARC_MARGIN,
+            (outer - ARC_MARGIN).max(0.0),
             0.0,
         )
     }
 
-    /// The lower bound of a three-arc word of side `side` once its middle arc `m` is known:
+    /// The lower bound of the three-arc word on side `side` once its middle arc `m` is known:
     /// `m` plus the least outer arcs, which add up to `m + turn` modulo `2 pi`.
     #[inline]
     fn triple_bound(&self, m: f64, side: usize) -> f64 {
         let outer = wrap_snap(m + self.turn[side]);
-        m + if outer < TAU - SECTOR_MARGIN {
-            (outer - SECTOR_MARGIN).max(0.0)
+        m + if outer < TAU - ARC_MARGIN {
+            (outer - ARC_MARGIN).max(0.0)
         } else {
             0.0
         }
     }
 }
+
+/// Margin of the three-arc bounds, radians: larger than [`ANGLE_SNAP_RAD`] (the exact
+/// evaluation may snap an outer arc of nearly `2 pi` to 0, so the outer arcs may add up to
+/// up to that much less than `wrap(m + turn)`) and than the rounding of the sums (a few
+/// ulps of `4 pi`).
+const ARC_MARGIN: f64 = 1e-8;
 
 /// Whether a three-arc word exists for centres `sqrt(n2)` radii apart: the `acos` argument
 /// `1 - n2 / 8` is at least -1, within [`ACOS_SNAP`].
@@ -560,100 +534,44 @@ fn triple_exists(n2: f64) -> bool {
     1.0 - n2 / 8.0 >= -1.0 - ACOS_SNAP
 }
 
-/// What the selection needs of each word, in the order of [`DubinsWord::ALL`] (two spare
-/// slots, so that an index masked with 7 needs no bounds check): its lower bound, the
-/// direction whose angle is its first arc (as `atan2` arguments), its side's turn and its
-/// tangent length (0 for the three-arc words).
+/// What the closed forms need of each word, in the order of [`DubinsWord::ALL`]
+/// ([`Query::words`]).
 #[derive(Debug, Clone, Copy)]
-struct Candidates {
-    bound: [f64; 8],
-    dir_y: [f64; 8],
-    dir_x: [f64; 8],
-    turn: [f64; 8],
-    tangent: [f64; 8],
+struct Words {
+    dir_y: [f64; 6],
+    dir_x: [f64; 6],
+    turn: [f64; 6],
+    tangent: [f64; 6],
 }
 
-impl Candidates {
-    /// Normalised segment angles `(t, p, q)` of the existing word `k` (index in
-    /// [`DubinsWord::ALL`]); `m` is its middle arc if it has three arcs, and must be 0
-    /// otherwise.
-    ///
-    /// These are the closed forms of Shkel and Lumelsky (2001), rewritten on the centre
-    /// vectors (MODEL.md (11)-(12)) and in one expression for the three forms, so that the
-    /// word chosen at run time costs no branch (multiplying by 0, 1 or -1 and adding 0 are
-    /// exact, so each form gets exactly its own closed form):
-    /// - outer: `t = dir(v)`, `q = wrap(turn - t)`;
-    /// - inner: the tangent leaves the centre line turned left by `atan2(2, p)`, so
-    ///   `t = dir(v (p + 2i))`, `q = wrap(t - turn)`;
-    /// - triple: `t = wrap(dir(v) + m / 2)`, `q = wrap(turn - t + m)`.
+impl Words {
+    /// The first arc of a two-arc word `k` (LSL, RSR, LSR, RSL): the angle of its direction,
+    /// MODEL.md (11).
     #[inline(always)]
-    fn exact(&self, k: usize, m: f64) -> [f64; 3] {
-        /// The sign of `turn - t` in `q`.
-        const Q_SIGN: [f64; 8] = [1.0, 1.0, -1.0, -1.0, 1.0, 1.0, 1.0, 1.0];
-        let k = k & 7;
-        let (turn, tangent) = (self.turn[k], self.tangent[k]);
-        if tangent < COINCIDENT_CIRCLES && k < 2 {
-            // Coincident circles of an outer word: the single arc of the turn.
-            return [turn, tangent, 0.0];
-        }
-        let t = wrap_snap(atan2::atan2(self.dir_y[k], self.dir_x[k]) + m / 2.0);
-        let q = wrap_snap(Q_SIGN[k] * (turn - t) + m);
-        [t, tangent + m, q]
+    fn first_arc(&self, k: usize) -> f64 {
+        wrap_snap(trig::atan2(self.dir_y[k], self.dir_x[k]))
     }
-}
 
-/// Margin of [`surely_beyond`], as a sine (radians): larger than [`ANGLE_SNAP_RAD`] and than
-/// the rounding of the products (a few ulps), so that a direction it calls beyond really is,
-/// even after the exact computation snaps its angles.
-const SECTOR_MARGIN: f64 = 1e-8;
+    /// Normalised segment angles `(t, p, q)` of the two-arc word `k` with first arc `t`:
+    /// outer words end with `q = wrap(turn - t)`, inner ones with `q = wrap(t - turn)`; when
+    /// the circles of an outer word coincide ([`COINCIDENT_CIRCLES`]) the path is the single
+    /// arc of the turn, whatever direction rounding gives the vanishing tangent.
+    #[inline(always)]
+    fn two_arc(&self, k: usize, t: f64) -> [f64; 3] {
+        let (turn, p) = (self.turn[k], self.tangent[k]);
+        let outer = k < 2;
+        let q = wrap_snap(select(outer, turn - t, t - turn));
+        let coincident = (p < COINCIDENT_CIRCLES) & outer;
+        [select(coincident, turn, t), p, select(coincident, 0.0, q)]
+    }
 
-/// Whether the direction of `w`, as an angle in `[0, 2 pi)`, is surely greater than the angle
-/// `turn` in `[0, 2 pi)` whose cosine and sine are `cos_turn`, `sin_turn` (by more than
-/// [`SECTOR_MARGIN`]), decided with two cross products instead of an `atan2`. Then the first
-/// arc of LSL (of RSR, mirrored) exceeds the total turn, and the word makes a full loop more.
-#[inline]
-fn surely_beyond(w: [f64; 2], cos_turn: f64, sin_turn: f64, turn: f64) -> bool {
-    let m = SECTOR_MARGIN * (w[0].abs() + w[1].abs());
-    // sin of (turn - angle of w), times |w|: negative when w lies beyond `turn` (within pi).
-    let cross = w[0] * sin_turn - w[1] * cos_turn;
-    let below_axis = w[1] < -m;
-    let past_turn = cross < -m;
-    // Without branches: the data decide at random.
-    let small_turn = turn <= PI;
-    (small_turn & (below_axis | past_turn)) | (!small_turn & below_axis & past_turn)
-}
-
-/// Least total turn `t + q` of an LSR word with `q = wrap(t - turn)`, `t` the direction of
-/// `z` in `[0, 2 pi)` (RSL: the same with `z` mirrored and `turn = wrap(-delta)`), knowing only
-/// the octant of `z` (sign and magnitude comparisons, no `atan2`). On `t >= turn` the total is
-/// `2 t - turn`, below it `2 t - turn + 2 pi`; the bound is the least of these over the octant.
-/// Directions within [`SECTOR_MARGIN`] below `2 pi`, which the exact evaluation may snap to 0,
-/// and turns within it above the octant, whose `q` may snap to 0, are bounded as if anywhere.
-#[inline]
-fn mixed_turn_bound(z: [f64; 2], turn: f64) -> f64 {
-    use std::f64::consts::FRAC_PI_4;
-    // Octant of z from its signs and which component is larger, without branches (the data
-    // pick the octant at random, so branches would be mispredicted half of the time).
-    let [x, y] = z;
-    let (ax, ay) = (x.abs(), y.abs());
-    let below = usize::from(y < 0.0);
-    let left = usize::from(x < 0.0);
-    let steep = usize::from(ay > ax);
-    // Quadrant 0..4 counter-clockwise, then the half within it.
-    let quadrant = (below << 1) | (below ^ left);
-    let second_half = steep ^ (quadrant & 1);
-    let octant = 2 * quadrant + second_half;
-    let lo = octant as f64 * FRAC_PI_4;
-    // Directions just below 2 pi may be snapped to 0 by the exact evaluation.
-    let near_full_turn = (y < 0.0) & (x >= 0.0) & (-y < SECTOR_MARGIN * (ax + ay));
-    let hi = lo + FRAC_PI_4;
-    let below_turn = 2.0 * lo - turn + TAU;
-    let bound = select(
-        turn <= lo,
-        2.0 * lo - turn,
-        select(turn > hi + SECTOR_MARGIN, below_turn, turn.min(below_turn)),
-    );
-    select(near_full_turn, turn.min(TAU - turn), bound)
+    /// Normalised segment angles `(t, m, q)` of the three-arc word `k` (RLR, LRL) with middle
+    /// arc `m`: `t = wrap(dir(v) + m / 2)`, `q = wrap(turn - t + m)`, MODEL.md (12).
+    #[inline]
+    fn three_arc(&self, k: usize, m: f64) -> [f64; 3] {
+        let t = wrap_snap(trig::atan2(self.dir_y[k], self.dir_x[k]) + m / 2.0);
+        [t, m, wrap_snap(self.turn[k] - t + m)]
+    }
 }
 
 /// The best word so far: word, normalised angles, normalised cost.
@@ -685,74 +603,49 @@ fn may_win(lb: f64, best_cost: f64) -> bool {
     lb - LOWER_BOUND_SLACK * (1.0 + lb) <= best_cost
 }
 
-/// Chooses the shortest word of `words`: the word of least cheap lower bound is evaluated
-/// first, then only the words whose bound does not exceed the best length found, so words
-/// that cannot win are never computed. Returns exactly what [`select_exhaustive`] returns
-/// (`beats` is a total order, so the evaluation order does not matter).
+/// Chooses the shortest word of `words`; returns exactly what [`select_exhaustive`]
+/// returns.
 ///
-/// Three-arc words are bounded in two stages: first without `acos` ([`Query::candidates`]),
-/// then, only when that bound does not rule them out, with their middle arc
-/// ([`Query::triple_bound`]); when their centres are more than 4 radii apart they do not
-/// exist and cost nothing.
+/// The four two-arc words are computed exactly, side by side and without branches (four
+/// independent arctangents cost less than the mispredicted branches of choosing among
+/// them). A three-arc word is computed only when its cheap bound
+/// ([`Query::triple_cheap_bound`]) and then its bound with the middle arc
+/// ([`Query::triple_bound`]) do not exceed the best length found; when its centres are more
+/// than 4 radii apart it does not exist and costs nothing.
 #[inline(always)]
 fn select_pruned(q: &Query, words: WordSet) -> Best {
-    let mut c = q.candidates(words);
-    let b = &mut c.bound;
-    // Middle arcs of RLR and LRL (centre vectors 1 and 0, sides 1 and 0), once computed; a
-    // middle arc is at least pi, so 0 marks one not computed yet.
-    let mut middle = [0.0; 2];
-    let least_csc = min_of(min_of(b[0], b[1]), min_of(b[2], b[3]));
-    for j in 0..2 {
-        // Sharpen a three-arc bound that would otherwise be taken first (rare: the cheap
-        // bound is within a fraction of a radian of the length).
-        if b[4 + j] < least_csc {
-            middle[j] = q.middle_arc(1 - j);
-            b[4 + j] = q.triple_bound(middle[j], 1 - j);
-        }
-    }
-    let mut k0 = 0;
-    for k in 1..6 {
-        if b[k] < b[k0] {
-            k0 = k;
-        }
-    }
-    if b[k0] == f64::INFINITY {
-        return None;
-    }
-    let bounds = *b;
-    // The middle arc of word `k` (0 for the words without one), or `None` when its
-    // sharpened bound rules it out against `best_cost`.
-    let mut middle_of = |k: usize, best_cost: f64| -> Option<f64> {
-        if k < 4 {
-            return Some(0.0);
-        }
-        let j = (k - 4) & 1;
-        if middle[j] == 0.0 {
-            middle[j] = q.middle_arc(1 - j);
-        }
-        may_win(q.triple_bound(middle[j], 1 - j), best_cost).then_some(middle[j])
+    let w = q.words();
+    let present = q.exist.0 & words.0;
+    // Written out so that every index is a constant after inlining.
+    let dir = trig::atan2_x4(
+        [w.dir_y[0], w.dir_y[1], w.dir_y[2], w.dir_y[3]],
+        [w.dir_x[0], w.dir_x[1], w.dir_x[2], w.dir_x[3]],
+    );
+    let seg = |k: usize| w.two_arc(k, wrap_snap(dir[k]));
+    let segs = [seg(0), seg(1), seg(2), seg(3)];
+    let cost = |k: usize| {
+        let [t, p, q] = segs[k];
+        select(present & (1 << k) != 0, t + p + q, f64::INFINITY)
     };
-    // The word of least bound first (usually the winner), then only the words whose bound
-    // does not exceed the best length found.
-    let mut best: Best = None;
-    if let Some(m) = middle_of(k0, f64::INFINITY) {
-        offer(k0, c.exact(k0, m), &mut best);
+    let costs = [cost(0), cost(1), cost(2), cost(3)];
+    // The first least cost (the order of `beats`), without branches.
+    let mut k0 = 0;
+    for k in 1..4 {
+        k0 = if costs[k] < costs[k0] { k } else { k0 };
     }
-    for (k, &lb) in bounds[..6].iter().enumerate() {
+    let mut best: Best = (costs[k0] != f64::INFINITY).then(|| (DubinsWord::ALL[k0], segs[k0], costs[k0]));
+    // The three-arc words only when their bounds do not rule them out (rarely).
+    for k in 4..6 {
         let best_cost = best.map_or(f64::INFINITY, |(_, _, c)| c);
-        if k != k0 && may_win(lb, best_cost) && lb != f64::INFINITY {
-            if let Some(m) = middle_of(k, best_cost) {
-                offer(k, c.exact(k, m), &mut best);
+        if present & (1 << k) != 0 && may_win(q.triple_cheap_bound(5 - k), best_cost) {
+            let side = 5 - k;
+            let m = q.middle_arc(side);
+            if may_win(q.triple_bound(m, side), best_cost) {
+                offer(k, w.three_arc(k, m), &mut best);
             }
         }
     }
     best
-}
-
-/// The smaller of two bounds (which are never NaN), without `f64::min`'s NaN handling.
-#[inline(always)]
-fn min_of(a: f64, b: f64) -> f64 {
-    select(a < b, a, b)
 }
 
 /// Chooses the shortest word of `words` by computing every one of them.
@@ -984,41 +877,36 @@ mod tests {
     }
 
     #[test]
-    fn mixed_turn_bound_never_exceeds_the_exact_turn() {
+    fn three_arc_bounds_never_exceed_the_length() {
         let mut r = unit_stream(11);
+        let mut checked = 0;
         for k in 0..200_000 {
-            // Include directions exactly on octant boundaries and turns equal to them.
-            let dir = if k % 4 == 0 {
-                (k % 32) as f64 * PI / 4.0
+            // Goals within about 5 radii, where three-arc words exist; every tenth goal on a
+            // heading a multiple of pi/2 away, where arcs of 0 and 2 pi meet.
+            let from = Pose::new(0.0, 0.0, r() * TAU);
+            let h = if k % 10 == 0 {
+                (k % 4) as f64 * PI / 2.0
             } else {
                 r() * TAU
             };
-            let turn = if k % 3 == 0 { normalize(dir) } else { r() * TAU };
-            let z = [dir.cos() * (1.0 + 10.0 * r()), dir.sin()];
-            let t = mod2pi_snap(z[1].atan2(z[0]));
-            let exact = t + mod2pi_snap(t - turn);
-            let bound = mixed_turn_bound(z, turn);
-            assert!(bound <= exact + 1e-12, "z {z:?} turn {turn}: {bound} > {exact}");
-        }
-    }
-
-    #[test]
-    fn surely_beyond_only_when_the_angle_is_beyond() {
-        let mut r = unit_stream(12);
-        let mut claimed = 0;
-        for _ in 0..200_000 {
-            let angle = r() * TAU;
-            let turn = if r() < 0.2 { angle } else { r() * TAU };
-            let w = [angle.cos() * 3.0, angle.sin() * 3.0];
-            if surely_beyond(w, turn.cos(), turn.sin(), turn) {
-                claimed += 1;
-                let t = mod2pi_snap(w[1].atan2(w[0]));
-                assert!(t > turn, "angle {t} claimed beyond {turn}");
+            let to = Pose::new((r() - 0.5) * 10.0, (r() - 0.5) * 10.0, from.heading + h);
+            let q = Query::new(&from, &to, 1.0).unwrap();
+            for word in [DubinsWord::Rlr, DubinsWord::Lrl] {
+                let Some(seg) = q.angles(word) else { continue };
+                let length = seg[0] + seg[1] + seg[2];
+                let side = 5 - index_of(word);
+                let cheap = q.triple_cheap_bound(side);
+                let sharp = q.triple_bound(q.middle_arc(side), side);
+                assert!(cheap <= sharp + 1e-12, "{word}: cheap {cheap} > sharp {sharp}");
+                assert!(sharp <= length + 1e-12, "{word}: bound {sharp} > length {length}");
+                // Never below the least middle arc, pi (less a rounding at 4 radii).
+                assert!(cheap >= PI - 1e-9, "{word}: cheap bound {cheap}");
+                checked += 1;
             }
         }
         assert!(
-            claimed > 50_000,
-            "{claimed}: the test would not see a wrong claim"
+            checked > 100_000,
+            "{checked}: the test would not see a wrong bound"
         );
     }
 

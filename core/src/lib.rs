@@ -15,7 +15,6 @@
 pub mod angle;
 pub mod arrival;
 pub mod assignment;
-mod atan2;
 pub mod dubins;
 pub mod error;
 pub mod formation;
@@ -34,6 +33,7 @@ pub mod speed_envelope;
 pub mod speed_profile;
 pub mod speed_qp;
 pub mod steering;
+mod trig;
 pub mod vehicle;
 
 pub use error::CoreError;
