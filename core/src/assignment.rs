@@ -5,46 +5,125 @@
 //! (vehicle, slot) pair. Solved exactly by a threshold search over the sorted costs with a
 //! bipartite perfect matching (augmenting paths, Kuhn 1955) as the feasibility test.
 
-/// A perfect matching of `n` rows to `n` columns using only the edges for which
-/// `edge(row, col)` holds, or `None` when none exists. Returns the column of each row.
-/// Deterministic: rows and columns are tried in index order.
-pub fn perfect_matching(n: usize, edge: impl Fn(usize, usize) -> bool) -> Option<Vec<usize>> {
-    // col_owner[c] = row matched to column c.
-    let mut col_owner: Vec<Option<usize>> = vec![None; n];
-    let adjacency: Vec<Vec<usize>> = (0..n).map(|r| (0..n).filter(|&c| edge(r, c)).collect()).collect();
-    fn augment(
-        r: usize,
-        adjacency: &[Vec<usize>],
-        seen: &mut [bool],
-        col_owner: &mut [Option<usize>],
-    ) -> bool {
-        for &c in &adjacency[r] {
-            if seen[c] {
+/// Sentinel of [`Matching::col_owner`]: the column is not matched yet.
+const UNMATCHED: usize = usize::MAX;
+
+/// Bits per word of the adjacency and visited sets.
+const WORD_BITS: usize = u64::BITS as usize;
+
+/// Kuhn's augmenting-path matching on a bit-set adjacency, with its buffers reused over the
+/// threshold tests of [`bottleneck_assignment_row_major`] (no allocation per test).
+struct Matching {
+    /// Number of rows (and columns).
+    n: usize,
+    /// Words per row of `adjacency`.
+    words: usize,
+    /// Row `r`'s columns as bits: column `c` is bit `c % 64` of word `r * words + c / 64`.
+    adjacency: Vec<u64>,
+    /// Columns visited by the current augmenting-path search, as bits.
+    seen: Vec<u64>,
+    /// Row matched to each column, or [`UNMATCHED`].
+    col_owner: Vec<usize>,
+    /// Whether each row is matched (scratch of [`Matching::extend`]).
+    matched: Vec<bool>,
+}
+
+impl Matching {
+    fn new(n: usize) -> Self {
+        let words = n.div_ceil(WORD_BITS);
+        Matching {
+            n,
+            words,
+            adjacency: vec![0; n * words],
+            seen: vec![0; words],
+            col_owner: vec![UNMATCHED; n],
+            matched: vec![false; n],
+        }
+    }
+
+    /// Whether a perfect matching exists on the edges `edge(row, col)`; on success
+    /// `col_owner` holds it. Rows are matched in index order, each trying its free columns in
+    /// increasing order.
+    fn run(&mut self, edge: impl Fn(usize, usize) -> bool) -> bool {
+        self.set_edges(edge);
+        self.col_owner.fill(UNMATCHED);
+        self.extend()
+    }
+
+    /// Replaces the edges by those for which `edge(row, col)` holds.
+    fn set_edges(&mut self, edge: impl Fn(usize, usize) -> bool) {
+        self.adjacency.fill(0);
+        for r in 0..self.n {
+            for c in 0..self.n {
+                if edge(r, c) {
+                    self.adjacency[r * self.words + c / WORD_BITS] |= 1 << (c % WORD_BITS);
+                }
+            }
+        }
+    }
+
+    /// Extends the matching in `col_owner` (which must use edges of the current set only) by
+    /// augmenting paths from each unmatched row in index order; whether it became perfect.
+    /// Stops at the first row that cannot be matched: by Berge's theorem no perfect matching
+    /// exists then (a perfect matching would leave an augmenting path from that row).
+    fn extend(&mut self) -> bool {
+        self.matched.fill(false);
+        for &owner in &self.col_owner {
+            if owner != UNMATCHED {
+                self.matched[owner] = true;
+            }
+        }
+        for r in 0..self.n {
+            if self.matched[r] {
                 continue;
             }
-            seen[c] = true;
-            let free = match col_owner[c] {
-                None => true,
-                Some(other) => augment(other, adjacency, seen, col_owner),
-            };
-            if free {
-                col_owner[c] = Some(r);
-                return true;
+            self.seen.fill(0);
+            if !self.augment(r) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Looks for an augmenting path from row `r` through unvisited columns, in increasing
+    /// column order (the columns a recursive call visits are skipped afterwards, as in a scan
+    /// of an adjacency list that checks the visited flag of each column it reaches).
+    fn augment(&mut self, r: usize) -> bool {
+        for w in 0..self.words {
+            loop {
+                let free = self.adjacency[r * self.words + w] & !self.seen[w];
+                if free == 0 {
+                    break;
+                }
+                let bit = free.trailing_zeros() as usize;
+                self.seen[w] |= 1 << bit;
+                let c = w * WORD_BITS + bit;
+                let owner = self.col_owner[c];
+                if owner == UNMATCHED || self.augment(owner) {
+                    self.col_owner[c] = r;
+                    return true;
+                }
             }
         }
         false
     }
-    for r in 0..n {
-        let mut seen = vec![false; n];
-        if !augment(r, &adjacency, &mut seen, &mut col_owner) {
-            return None;
+
+    /// The column of each row of the last successful [`Matching::run`].
+    fn row_cols(&self) -> Vec<usize> {
+        let mut row_col = vec![0; self.n];
+        for (c, &owner) in self.col_owner.iter().enumerate() {
+            row_col[owner] = c;
         }
+        row_col
     }
-    let mut row_col = vec![0; n];
-    for (c, owner) in col_owner.iter().enumerate() {
-        row_col[owner.expect("a perfect matching covers every column")] = c;
-    }
-    Some(row_col)
+}
+
+/// A perfect matching of `n` rows to `n` columns using only the edges for which
+/// `edge(row, col)` holds, or `None` when none exists. Returns the column of each row.
+/// Deterministic: rows and columns are tried in index order.
+pub fn perfect_matching(n: usize, edge: impl Fn(usize, usize) -> bool) -> Option<Vec<usize>> {
+    let mut m = Matching::new(n);
+    m.run(edge).then(|| m.row_cols())
 }
 
 /// The bottleneck assignment of a square cost matrix (`cost[row][col]`, rows vehicles, columns
@@ -57,30 +136,88 @@ pub fn bottleneck_assignment(cost: &[Vec<f64>]) -> Option<(Vec<usize>, f64)> {
     if cost.iter().any(|row| row.len() != n) {
         return None;
     }
-    if n == 0 {
-        return Some((Vec::new(), f64::NEG_INFINITY));
+    let flat: Vec<f64> = cost.iter().flatten().copied().collect();
+    bottleneck_assignment_row_major(n, &flat)
+}
+
+/// [`bottleneck_assignment`] of the `n x n` matrix stored row after row in `cost`
+/// (`cost[row * n + col]`), the form the planner fills without a vector per row. Returns
+/// `None` when `cost` does not hold `n * n` entries or when no assignment avoids NaN costs.
+pub fn bottleneck_assignment_row_major(n: usize, cost: &[f64]) -> Option<(Vec<usize>, f64)> {
+    let threshold = bottleneck_threshold_row_major(n, cost)?;
+    perfect_matching(n, |r, c| cost[r * n + c] <= threshold).map(|m| (m, threshold))
+}
+
+/// The bottleneck value of the `n x n` matrix stored row after row in `cost`: the smallest
+/// cost `t` such that the entries `<= t` admit a perfect matching (the value of
+/// [`bottleneck_assignment_row_major`], without building its matching). `None` as there.
+///
+/// Every assignment takes one entry of each row and of each column, so no threshold below
+/// the largest row minimum or column minimum admits a matching: that bound is tried first,
+/// then a binary search over the sorted larger costs. Each test starts from the matching left
+/// by the last failed test (it uses only entries at or below every threshold still to test)
+/// and only augments it, so a test costs a few augmenting paths instead of a whole matching.
+pub fn bottleneck_threshold_row_major(n: usize, cost: &[f64]) -> Option<f64> {
+    if cost.len() != n * n {
+        return None;
     }
-    let mut values: Vec<f64> = cost.iter().flatten().copied().filter(|c| !c.is_nan()).collect();
-    values.sort_by(f64::total_cmp);
+    if n == 0 {
+        return Some(f64::NEG_INFINITY);
+    }
+    // The lower bound; a row or a column of NaN costs only leaves no assignment.
+    let mut lower = f64::NEG_INFINITY;
+    for r in 0..n {
+        for line_min in [
+            (0..n)
+                .map(|c| cost[r * n + c])
+                .filter(|c| !c.is_nan())
+                .reduce(f64::min),
+            (0..n)
+                .map(|c| cost[c * n + r])
+                .filter(|c| !c.is_nan())
+                .reduce(f64::min),
+        ] {
+            lower = lower.max(line_min?);
+        }
+    }
+    let mut m = Matching::new(n);
+    if m.run(|r, c| cost[r * n + c] <= lower) {
+        return Some(lower);
+    }
+    // The matching of the last failed test: valid for every larger threshold.
+    let mut base = m.col_owner.clone();
+    let mut admits = |threshold: f64| {
+        m.set_edges(|r, c| cost[r * n + c] <= threshold);
+        m.col_owner.clone_from(&base);
+        let ok = m.extend();
+        if !ok {
+            base.clone_from(&m.col_owner);
+        }
+        ok
+    };
+    let mut values: Vec<f64> = cost.iter().copied().filter(|&c| c > lower).collect();
+    values.sort_unstable_by(f64::total_cmp);
     values.dedup();
-    let admits = |threshold: f64| perfect_matching(n, |r, c| cost[r][c] <= threshold);
     if values.is_empty() {
         return None;
     }
     // Smallest index whose threshold admits a matching (admission is monotone in the
-    // threshold); the largest value admits unless NaN costs block every assignment.
+    // threshold); the largest value admits unless NaN costs block every assignment. Every
+    // test after a failure is at a larger threshold than the failure's, so `base` stays
+    // valid.
     let (mut lo, mut hi) = (0usize, values.len() - 1);
-    admits(values[hi])?;
+    if !admits(values[hi]) {
+        return None;
+    }
     while lo < hi {
         let mid = (lo + hi) / 2;
-        if admits(values[mid]).is_some() {
+        if admits(values[mid]) {
             hi = mid;
         } else {
             lo = mid + 1;
         }
     }
-    let threshold = values[lo];
-    admits(threshold).map(|m| (m, threshold))
+    Some(values[lo])
 }
 
 #[cfg(test)]
@@ -128,6 +265,51 @@ mod tests {
                 assert_eq!(achieved, value);
             }
         }
+    }
+
+    #[test]
+    fn row_major_with_nan_costs_matches_brute_force() {
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let mut none_seen = 0;
+        for n in 1..=6 {
+            for _ in 0..60 {
+                // Tied integer costs, a quarter of them NaN (pairs without a path).
+                let cost: Vec<f64> = (0..n * n)
+                    .map(|_| {
+                        if rng.random_range(0..4) == 0 {
+                            f64::NAN
+                        } else {
+                            f64::from(rng.random_range(0..20))
+                        }
+                    })
+                    .collect();
+                let brute = permutations(n)
+                    .iter()
+                    .filter(|p| (0..n).all(|r| !cost[r * n + p[r]].is_nan()))
+                    .map(|p| {
+                        (0..n)
+                            .map(|r| cost[r * n + p[r]])
+                            .fold(f64::NEG_INFINITY, f64::max)
+                    })
+                    .reduce(f64::min);
+                let threshold = bottleneck_threshold_row_major(n, &cost);
+                assert_eq!(threshold, brute, "n = {n}, cost = {cost:?}");
+                match bottleneck_assignment_row_major(n, &cost) {
+                    None => {
+                        assert!(brute.is_none());
+                        none_seen += 1;
+                    }
+                    Some((assign, value)) => {
+                        assert_eq!(Some(value), brute);
+                        let achieved = (0..n)
+                            .map(|r| cost[r * n + assign[r]])
+                            .fold(f64::NEG_INFINITY, f64::max);
+                        assert_eq!(achieved, value, "the matching reaches the bottleneck");
+                    }
+                }
+            }
+        }
+        assert!(none_seen > 0, "the NaN-blocked case must be exercised");
     }
 
     #[test]

@@ -34,7 +34,7 @@
 //! length.
 
 use crate::arrival::arrival_window_s;
-use crate::assignment::{bottleneck_assignment, perfect_matching};
+use crate::assignment::{bottleneck_threshold_row_major, perfect_matching};
 use crate::dubins::{self, DubinsPath, WordSet};
 use crate::error::CoreError;
 use crate::optimizer::{Fitness, Objective, SearchSpace};
@@ -107,8 +107,9 @@ pub struct Evaluation {
     pub fitness: Fitness,
 }
 
-/// Paths of every vehicle (row) to every slot (column), with whether the word set has one.
-type PathMatrix = Vec<Vec<(DubinsPath, bool)>>;
+/// Paths of every vehicle (row) to every slot (column), with whether the word set has one,
+/// row after row (vehicle `i` to slot `j` at `i * n + j`).
+type PathMatrix = Vec<(DubinsPath, bool)>;
 
 /// The objective of the reconfiguration problem, MODEL.md (13).
 #[derive(Debug)]
@@ -219,34 +220,31 @@ impl<'a> ReconfigurationObjective<'a> {
         match self.problem.options.assignment {
             SlotAssignment::Fixed => ((0..n).collect(), None),
             SlotAssignment::Optimal => {
-                let paths: PathMatrix = (0..n)
-                    .map(|i| (0..n).map(|j| self.path_to(i, slots[j], radii[i])).collect())
+                // Row-major matrices: vehicle i to slot j at i * n + j.
+                let paths: PathMatrix = (0..n * n)
+                    .map(|ij| self.path_to(ij / n, slots[ij % n], radii[ij / n]))
                     .collect();
-                let windows: Vec<Vec<[f64; 2]>> = paths
+                let windows: Vec<[f64; 2]> = paths
                     .iter()
                     .enumerate()
-                    .map(|(i, row)| {
-                        row.iter()
-                            .map(|(p, ok)| {
-                                if *ok {
-                                    arrival_window_s(self.problem, i, p)
-                                } else {
-                                    [f64::NAN, f64::NAN]
-                                }
-                            })
-                            .collect()
+                    .map(|(ij, (p, ok))| {
+                        if *ok {
+                            arrival_window_s(self.problem, ij / n, p)
+                        } else {
+                            [f64::NAN, f64::NAN]
+                        }
                     })
                     .collect();
-                let cost: Vec<Vec<f64>> = windows
-                    .iter()
-                    .map(|row| row.iter().map(|w| w[0]).collect())
-                    .collect();
-                let Some((bottleneck, t_star)) = bottleneck_assignment(&cost) else {
+                let cost: Vec<f64> = windows.iter().map(|w| w[0]).collect();
+                let Some(t_star) = bottleneck_threshold_row_major(n, &cost) else {
                     return ((0..n).collect(), Some(paths));
                 };
-                let assignment =
-                    perfect_matching(n, |i, j| windows[i][j][0] <= t_star && windows[i][j][1] >= t_star)
-                        .unwrap_or(bottleneck);
+                let assignment = perfect_matching(n, |i, j| {
+                    let w = windows[i * n + j];
+                    w[0] <= t_star && w[1] >= t_star
+                })
+                .or_else(|| perfect_matching(n, |i, j| cost[i * n + j] <= t_star))
+                .unwrap_or_else(|| (0..n).collect());
                 (assignment, Some(paths))
             }
         }
@@ -313,7 +311,7 @@ impl<'a> ReconfigurationObjective<'a> {
         let mut windows_s = Vec::with_capacity(n);
         for i in 0..n {
             let (p, ok) = match &matrix {
-                Some(m) => m[i][assignment[i]],
+                Some(m) => m[i * n + assignment[i]],
                 None => self.path_to(i, slots[assignment[i]], radii[i]),
             };
             windows_s.push(arrival_window_s(self.problem, i, &p));
