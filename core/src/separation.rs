@@ -8,8 +8,15 @@
 //! `r'' = r_hat . a_rel + (|v_rel|^2 - r'^2) / r >= -|a_rel| >= -(a_i + a_j)`, so
 //! `r(t + h) >= r + r' h - (a_i + a_j) h^2 / 2`; the step is the larger of the two safe steps.
 //! The target is the running minimum minus [`SEPARATION_GUARD_M`], so no sample skips a dip
-//! deeper than that guard; every sampled local minimum is then refined by golden-section search
-//! on its bracket, which gives the true minimum (to [`GOLDEN_TOL_S`]) on the smooth local piece.
+//! deeper than that guard; every sampled local minimum is then refined on its bracket, which
+//! gives the true minimum (to [`GOLDEN_TOL_S`]) on the smooth local piece: the zero of the
+//! distance rate by the Illinois method where the rates at the samples bracket one (a few
+//! evaluations), golden-section search otherwise.
+//!
+//! Before any pair is scanned, a coarse pass ([`COARSE_INTERVALS`] equally spaced times, one
+//! state per vehicle per time) gives an attained distance as the starting running minimum:
+//! the steps of every scan grow with the distance above the running minimum, so a low start
+//! keeps the scans of far-apart pairs short.
 
 use crate::dubins::DubinsPath;
 use crate::plan::MinSeparation;
@@ -21,7 +28,8 @@ use crate::pose::Pose;
 /// minimum is exact in practice and never more than this above the true minimum.
 pub const SEPARATION_GUARD_M: f64 = 0.5;
 
-/// Golden-section refinement stops when the bracket is shorter than this, seconds. At the
+/// Refinement of a local minimum (rate zero or golden section) stops when the bracket is
+/// shorter than this, seconds. At the
 /// closing speeds of small fixed-wing aircraft (below 100 m/s) the distance changes by less
 /// than a millimetre over such a bracket near its minimum (the change is second order there).
 pub const GOLDEN_TOL_S: f64 = 1e-5;
@@ -208,6 +216,7 @@ fn safe_step_s(gap: f64, rate: f64, v_sum: f64, a_sum: f64) -> f64 {
 }
 
 /// Golden-section search of the minimum distance on `[lo, hi]`; returns `(distance, time)`.
+/// The fallback of [`refine_minimum`] when the rates at the samples do not bracket a zero.
 fn golden_minimum<A: Track, B: Track>(a: &A, b: &B, mut lo: f64, mut hi: f64) -> (f64, f64) {
     const INV_PHI: f64 = 0.618_033_988_749_894_9;
     let dist = |t: f64| distance_and_rate(a, b, t).0;
@@ -236,6 +245,101 @@ fn golden_minimum<A: Track, B: Track>(a: &A, b: &B, mut lo: f64, mut hi: f64) ->
     }
 }
 
+/// One sample of a pair's distance: time (s), distance (m) and its rate of change (m/s). A
+/// virtual sample before the start or after the horizon has an infinite distance.
+#[derive(Debug, Clone, Copy)]
+struct Sample {
+    t: f64,
+    d: f64,
+    rate: f64,
+}
+
+/// Most iterations of [`rate_zero`]: the Illinois method converges superlinearly and takes
+/// well under ten steps to [`GOLDEN_TOL_S`] on the brackets of the scan; the cap only bounds
+/// a pathological bracket (the bracket still shrinks every step, so the result stays a
+/// distance actually attained inside it).
+const RATE_ZERO_MAX_ITERATIONS: usize = 64;
+
+/// The minimum distance in a bracket `[lo, hi]` whose rate goes from negative to positive:
+/// the zero of the rate by the Illinois (modified regula falsi) method, to [`GOLDEN_TOL_S`].
+/// Returns the least `(distance, time)` evaluated (the end samples included).
+fn rate_zero<A: Track, B: Track>(a: &A, b: &B, mut lo: Sample, mut hi: Sample) -> (f64, f64) {
+    let mut best = if lo.d <= hi.d { (lo.d, lo.t) } else { (hi.d, hi.t) };
+    // Which end moved last: the other end's rate is halved when the same end moves twice
+    // (the Illinois modification, which keeps the convergence superlinear).
+    let mut last_moved = 0i8;
+    let (mut r_lo, mut r_hi) = (lo.rate, hi.rate);
+    for _ in 0..RATE_ZERO_MAX_ITERATIONS {
+        if hi.t - lo.t <= GOLDEN_TOL_S {
+            break;
+        }
+        // Secant point, kept half a tolerance inside the bracket so that every step shrinks
+        // it and a step just past the zero closes it.
+        let margin = 0.5 * GOLDEN_TOL_S;
+        let t = ((lo.t * r_hi - hi.t * r_lo) / (r_hi - r_lo)).clamp(lo.t + margin, hi.t - margin);
+        let (d, rate) = distance_and_rate(a, b, t);
+        if d < best.0 {
+            best = (d, t);
+        }
+        if rate < 0.0 {
+            lo = Sample { t, d, rate };
+            r_lo = rate;
+            if last_moved < 0 {
+                r_hi *= 0.5;
+            }
+            last_moved = -1;
+        } else if rate > 0.0 {
+            hi = Sample { t, d, rate };
+            r_hi = rate;
+            if last_moved > 0 {
+                r_lo *= 0.5;
+            }
+            last_moved = 1;
+        } else {
+            break;
+        }
+    }
+    best
+}
+
+/// Refines a sampled local minimum `mid` (`mid.d <= lo.d`, `mid.d <= hi.d`) to the minimum
+/// distance on its bracket `[lo.t, hi.t]`; returns `(distance, time)`. The rates at the
+/// samples say on which side of `mid` the minimum lies: where the rate changes sign from
+/// negative to positive the zero of the rate is found by [`rate_zero`]; a minimum at the start
+/// or at the horizon (virtual neighbour) is `mid` itself when the rate points outwards. Other
+/// sign patterns (a wiggle between samples) fall back to golden-section search on the whole
+/// bracket.
+fn refine_minimum<A: Track, B: Track>(a: &A, b: &B, lo: Sample, mid: Sample, hi: Sample) -> (f64, f64) {
+    if mid.rate == 0.0 {
+        return (mid.d, mid.t);
+    }
+    if mid.rate < 0.0 {
+        if !hi.d.is_finite() {
+            // Still closing at the horizon: the minimum is at the end.
+            return (mid.d, mid.t);
+        }
+        if hi.rate > 0.0 {
+            return rate_zero(a, b, mid, hi);
+        }
+    } else {
+        if !lo.d.is_finite() {
+            // Already opening at the start: the minimum is at the start.
+            return (mid.d, mid.t);
+        }
+        if lo.rate < 0.0 {
+            return rate_zero(a, b, lo, mid);
+        }
+    }
+    let lo_t = if lo.d.is_finite() { lo.t } else { mid.t };
+    let hi_t = if hi.d.is_finite() { hi.t } else { mid.t };
+    let (d, t) = golden_minimum(a, b, lo_t, hi_t);
+    if d < mid.d {
+        (d, t)
+    } else {
+        (mid.d, mid.t)
+    }
+}
+
 /// Scans one pair over `[0, horizon_s]`, lowering `best` (value and time) when the pair comes
 /// closer. Stops early once `best` falls below `stop_below_m`.
 fn scan_pair<A: Track, B: Track>(
@@ -248,20 +352,26 @@ fn scan_pair<A: Track, B: Track>(
     let v_sum = a.speed_bound_mps() + b.speed_bound_mps();
     let a_sum = a.accel_bound_mps2() + b.accel_bound_mps2();
     let mut improved = false;
-    // The last two samples (time, distance); before t = 0 a virtual sample at +inf, so a
-    // minimum at the start is bracketed too.
-    let mut prev2 = (0.0, f64::INFINITY);
-    let mut prev1 = (0.0, f64::INFINITY);
+    // The last two samples; before t = 0 a virtual sample at +inf, so a minimum at the start
+    // is bracketed too.
+    let virtual_start = Sample {
+        t: 0.0,
+        d: f64::INFINITY,
+        rate: 0.0,
+    };
+    let mut prev2 = virtual_start;
+    let mut prev1 = virtual_start;
     let mut t = 0.0;
     loop {
         let (d, rate) = distance_and_rate(a, b, t);
+        let here = Sample { t, d, rate };
         if d < best.0 {
             *best = (d, t);
             improved = true;
         }
         // prev1 is a sampled local minimum: refine it on its bracket.
-        if prev1.1 <= prev2.1 && prev1.1 <= d && prev1.1 <= best.0 + REFINE_BAND_M {
-            let (dm, tm) = golden_minimum(a, b, prev2.0, t);
+        if prev1.d <= prev2.d && prev1.d <= d && prev1.d <= best.0 + REFINE_BAND_M {
+            let (dm, tm) = refine_minimum(a, b, prev2, prev1, here);
             if dm < best.0 {
                 *best = (dm, tm);
                 improved = true;
@@ -272,8 +382,13 @@ fn scan_pair<A: Track, B: Track>(
         }
         if t >= horizon_s {
             // A minimum at the end: bracket with a virtual sample at +inf after it.
-            if d <= prev1.1 && d <= best.0 + REFINE_BAND_M && prev1.0 < t {
-                let (dm, tm) = golden_minimum(a, b, prev1.0, t);
+            if d <= prev1.d && d <= best.0 + REFINE_BAND_M && prev1.t < t {
+                let virtual_end = Sample {
+                    t,
+                    d: f64::INFINITY,
+                    rate: 0.0,
+                };
+                let (dm, tm) = refine_minimum(a, b, prev1, here, virtual_end);
                 if dm < best.0 {
                     *best = (dm, tm);
                     improved = true;
@@ -284,15 +399,53 @@ fn scan_pair<A: Track, B: Track>(
         let gap = d - best.0 + SEPARATION_GUARD_M;
         let h = safe_step_s(gap, rate, v_sum, a_sum);
         prev2 = prev1;
-        prev1 = (t, d);
+        prev1 = here;
         t = (t + h).min(horizon_s);
     }
+}
+
+/// Intervals of the coarse pass of [`min_separation_until`]: every pair's distance at
+/// `COARSE_INTERVALS + 1` equally spaced times gives an attained distance, an upper bound of
+/// the minimum, before any pair is scanned. The scan's step grows with the distance above
+/// the running minimum, so a low bound from the start keeps every scan coarse where vehicles
+/// are far apart; 16 intervals (a few seconds each on a one-minute manoeuvre) cost one state
+/// per vehicle per time and find the closest pair's neighbourhood in practice.
+pub const COARSE_INTERVALS: usize = 16;
+
+/// The least distance of any pair at `COARSE_INTERVALS + 1` equally spaced times over
+/// `[0, horizon_s]`: `(distance, time, pair)`, an attained distance.
+fn coarse_minimum<T: Track>(tracks: &[T], horizon_s: f64) -> (f64, f64, [usize; 2]) {
+    let n = tracks.len();
+    let mut positions = vec![[0.0; 2]; n];
+    let mut best = (f64::INFINITY, 0.0, [0, 1]);
+    for k in 0..=COARSE_INTERVALS {
+        let t = horizon_s * (k as f64 / COARSE_INTERVALS as f64);
+        for (p, track) in positions.iter_mut().zip(tracks) {
+            *p = track.state_at(t).0;
+        }
+        for i in 0..n {
+            for j in i + 1..n {
+                let r = [
+                    positions[i][0] - positions[j][0],
+                    positions[i][1] - positions[j][1],
+                ];
+                let d = (r[0] * r[0] + r[1] * r[1]).sqrt();
+                if d < best.0 {
+                    best = (d, t, [i, j]);
+                }
+            }
+        }
+    }
+    best
 }
 
 /// The closest approach of any two of `tracks` over `[0, horizon_s]`, or `None` for fewer than
 /// two tracks. The scan of a pair stops as soon as the minimum falls below `stop_below_m`
 /// (pass `0.0` for the full minimum; a positive value answers "is the separation at least
 /// this?" faster, and the returned distance is then below it but not necessarily the minimum).
+///
+/// A coarse pass ([`COARSE_INTERVALS`]) first gives an attained distance; then each pair is
+/// scanned by exact stepping against the running minimum (module docs).
 pub fn min_separation_until<T: Track>(
     tracks: &[T],
     horizon_s: f64,
@@ -302,27 +455,27 @@ pub fn min_separation_until<T: Track>(
         return None;
     }
     let horizon_s = horizon_s.max(0.0);
-    let mut best = (f64::INFINITY, 0.0);
-    let mut pair = [0, 1];
+    let (d0, t0, mut pair) = coarse_minimum(tracks, horizon_s);
+    let mut best = (d0, t0);
+    let result = |best: (f64, f64), pair: [usize; 2]| MinSeparation {
+        distance_m: best.0,
+        pair,
+        time_s: best.1,
+    };
+    if best.0 < stop_below_m {
+        return Some(result(best, pair));
+    }
     for i in 0..tracks.len() {
         for j in i + 1..tracks.len() {
             if scan_pair(&tracks[i], &tracks[j], horizon_s, &mut best, stop_below_m) {
                 pair = [i, j];
             }
             if best.0 < stop_below_m {
-                return Some(MinSeparation {
-                    distance_m: best.0,
-                    pair,
-                    time_s: best.1,
-                });
+                return Some(result(best, pair));
             }
         }
     }
-    Some(MinSeparation {
-        distance_m: best.0,
-        pair,
-        time_s: best.1,
-    })
+    Some(result(best, pair))
 }
 
 /// The true closest approach of any two of `tracks` over `[0, horizon_s]` (value, pair, time),
@@ -421,6 +574,81 @@ mod tests {
             }
         }
         best
+    }
+
+    /// `n` random Dubins paths in a 600 m square, flown so that all end together.
+    fn random_paths(rng: &mut ChaCha8Rng, n: usize) -> (Vec<dubins::DubinsPath>, f64) {
+        let mut pose = || {
+            Pose::new(
+                rng.random_range(-300.0..300.0),
+                rng.random_range(-300.0..300.0),
+                rng.random_range(0.0..std::f64::consts::TAU),
+            )
+        };
+        let mut paths = Vec::new();
+        for _ in 0..n {
+            let (from, to) = (pose(), pose());
+            paths.push(dubins::shortest(from, to, 120.0).unwrap());
+        }
+        let horizon = paths.iter().map(|p| p.length()).fold(0.0, f64::max) / 20.0;
+        (paths, horizon)
+    }
+
+    #[test]
+    fn rate_refinement_matches_golden_section() {
+        // Every sampled local minimum of a 0.5 s grid, refined both ways: the same minimum
+        // (the rate method to within the distance change over the tolerance).
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let mut compared = 0;
+        for _case in 0..30 {
+            let (paths, horizon) = random_paths(&mut rng, 2);
+            let tracks: Vec<_> = paths
+                .iter()
+                .map(|p| PreparedTrack::new(p, p.length() / horizon))
+                .collect();
+            let sample = |t: f64| {
+                let (d, rate) = distance_and_rate(&tracks[0], &tracks[1], t);
+                Sample { t, d, rate }
+            };
+            let steps = (horizon / 0.5).ceil() as usize;
+            let grid: Vec<Sample> = (0..=steps)
+                .map(|k| sample((k as f64 * 0.5).min(horizon)))
+                .collect();
+            for w in grid.windows(3) {
+                if w[1].d <= w[0].d && w[1].d <= w[2].d {
+                    let (d_rate, t_rate) = refine_minimum(&tracks[0], &tracks[1], w[0], w[1], w[2]);
+                    let (d_golden, _) = golden_minimum(&tracks[0], &tracks[1], w[0].t, w[2].t);
+                    assert!((d_rate - d_golden).abs() < 1e-6, "{d_rate} vs golden {d_golden}");
+                    let at = distance_and_rate(&tracks[0], &tracks[1], t_rate).0;
+                    assert_eq!(at, d_rate, "an attained distance");
+                    compared += 1;
+                }
+            }
+        }
+        assert!(compared > 20, "{compared} minima compared");
+    }
+
+    #[test]
+    fn many_tracks_match_dense_sampling() {
+        // Six vehicles (fifteen pairs): the coarse pass and the scans against its bound find
+        // the dense minimum and report a pair and time that reproduce it.
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        for _case in 0..8 {
+            let (paths, horizon) = random_paths(&mut rng, 6);
+            let tracks: Vec<_> = paths
+                .iter()
+                .map(|p| ConstantSpeedTrack {
+                    path: p,
+                    speed_mps: p.length() / horizon,
+                })
+                .collect();
+            let m = min_separation(&tracks, horizon).unwrap();
+            let (dense, _) = dense_min(&tracks, horizon, 1e-3);
+            assert!(m.distance_m <= dense + 1e-6, "{} vs dense {dense}", m.distance_m);
+            assert!(m.distance_m >= dense - 0.05, "{} vs dense {dense}", m.distance_m);
+            let at = distance_and_rate(&tracks[m.pair[0]], &tracks[m.pair[1]], m.time_s).0;
+            assert!((at - m.distance_m).abs() < 1e-9);
+        }
     }
 
     #[test]
