@@ -40,7 +40,7 @@ use crate::error::CoreError;
 use crate::optimizer::{Fitness, Objective, SearchSpace};
 use crate::plan::MinSeparation;
 use crate::pose::Pose;
-use crate::problem::{Problem, SlotAssignment};
+use crate::problem::{Problem, SlotAssignment, SpeedModel};
 use crate::separation::{min_separation_until, PreparedTrack};
 
 /// Forming times closer than this are ties, seconds. A millisecond is 2 cm of flight at
@@ -52,6 +52,12 @@ pub const T_TIE_RESOLUTION_S: f64 = 1e-3;
 /// Separations closer than this are ties in the tie-break, metres (a centimetre: below any
 /// positioning accuracy of the vehicles).
 pub const SEPARATION_TIE_RESOLUTION_M: f64 = 0.01;
+
+/// How far below the bound's separation steps (in metres) the scan of a candidate as late as
+/// the bound may stop, metres: a separation that far below `k` steps of
+/// [`SEPARATION_TIE_RESOLUTION_M`] has fewer than `k` steps even after rounding (the rounding of
+/// distances of a few kilometres is below 1e-12 m), and a micrometre is far below one step.
+pub const TIE_STOP_MARGIN_M: f64 = 1e-6;
 
 /// Scale of the total-length term of the tie-break, metres: the fraction
 /// `L / (L + TIE_LENGTH_SCALE_M)` increases with the total length `L` and stays below 1, so it
@@ -78,6 +84,20 @@ pub const NO_PATH_VIOLATION: f64 = 1e6;
 /// paper's case); a path grows by at most about `2 pi` metres per metre of radius, so that
 /// set is some 50 m of radius wide, and 12 halvings of a 450 m range reach 0.1 m, far below it.
 pub const STRETCH_BISECTIONS: usize = 12;
+
+/// Assumed bound of the growth of a Dubins path's length with its turning radius where the
+/// length is continuous, metres per metre: the radius repair's early stop. A path of total
+/// turn `theta` and straight `d` has length `rho theta + d`; on most of the parameter space
+/// `|dl / d rho|` stays below about 15 (in 200,000 random queries, 99.6 % of the continuous
+/// slopes were below 15 and the largest 88, next to a tangency). Once a bracket `[lo, hi]` is
+/// so narrow that neither end's length can reach the band of lengths that arrive at T moving
+/// at this slope, the bracket holds the jump where the shortest path gains a loop (`2 pi rho`
+/// longer) and the bisection would converge on it without a hit; the repair stops there. Not
+/// a proof (a steeper piece could still reach the band): the repair is a heuristic either way
+/// (module docs), and on the paper's two cases no early stop changes a repair's outcome
+/// (checked by running the remaining bisection after each of the early stops of a whole plan:
+/// none found a radius). It saves six of the thirteen queries of a failing repair.
+pub const STRETCH_SLOPE_BOUND: f64 = 25.0;
 
 /// Everything the objective computes for one candidate: what a [`crate::plan::Plan`] reports.
 #[derive(Debug, Clone, PartialEq)]
@@ -252,14 +272,22 @@ impl<'a> ReconfigurationObjective<'a> {
 
     /// Radius repair of a vehicle whose path is too short to arrive as late as `t` (its window
     /// ends before `t`): a radius in `(rho, rho_max]` whose window contains `t`, with its path
-    /// and window, found by bisection between the too-short `rho` and `rho_max` (when the path
-    /// at `rho_max` is too long; at most [`STRETCH_BISECTIONS`] halvings). `None` when the
+    /// and window, found by bisection between the too-short `rho` (path length `length_m`)
+    /// and `rho_max` (when the path at `rho_max` is too long; at most [`STRETCH_BISECTIONS`]
+    /// halvings, fewer when [`STRETCH_SLOPE_BOUND`] says that the bracket holds only a jump). `None` when the
     /// path at `rho_max` is still too short or the bisection finds no such radius: the
     /// candidate then stays infeasible. Bisection assumes the length grows with the radius
     /// between the two ends, as it does for the stretched paths of a reconfiguration (loops of
     /// radius `rho`); where it does not, the repair may miss and the optimiser's own radii
     /// still cover the box.
-    fn stretch(&self, i: usize, slot: Pose, rho: f64, t: f64) -> Option<(DubinsPath, [f64; 2])> {
+    fn stretch(
+        &self,
+        i: usize,
+        slot: Pose,
+        rho: f64,
+        length_m: f64,
+        t: f64,
+    ) -> Option<(DubinsPath, [f64; 2])> {
         let k = self.free.len();
         let try_radius = |r: f64| {
             let (p, ok) = self.path_to(i, slot, r);
@@ -277,7 +305,19 @@ impl<'a> ReconfigurationObjective<'a> {
         if w[0] <= t {
             return Some((p, w));
         }
+        // The lengths that arrive at t at a constant speed (MODEL.md (4)); under the profile
+        // model the window is not a length band and the bisection runs in full.
+        let vehicle = &self.problem.vehicles[i];
+        let band_m = (self.problem.options.speed_model == SpeedModel::Constant)
+            .then_some([t * vehicle.v_min_mps, t * vehicle.v_max_mps]);
+        let (mut length_lo, mut length_hi) = (length_m, p.length());
         for _ in 0..STRETCH_BISECTIONS {
+            if let Some([band_lo, band_hi]) = band_m {
+                let reach = STRETCH_SLOPE_BOUND * (hi - lo);
+                if length_lo + reach < band_lo && length_hi - reach > band_hi {
+                    return None;
+                }
+            }
             let mid = 0.5 * (lo + hi);
             let (ok, p, w) = try_radius(mid);
             if !ok {
@@ -285,8 +325,10 @@ impl<'a> ReconfigurationObjective<'a> {
             }
             if w[1] < t {
                 lo = mid;
+                length_lo = p.length();
             } else if w[0] > t {
                 hi = mid;
+                length_hi = p.length();
             } else {
                 return Some((p, w));
             }
@@ -320,13 +362,25 @@ impl<'a> ReconfigurationObjective<'a> {
         }
         let t = windows_s.iter().map(|w| w[0]).fold(0.0, f64::max);
         let value = (t / T_TIE_RESOLUTION_S).round() * T_TIE_RESOLUTION_S;
-        // The repair cannot change T: skip it when T alone already loses.
-        let hopeless = bound.is_some_and(|b| b.is_feasible() && value > b.value);
+        // Against a feasible bound only a feasible candidate no later than the bound can win:
+        // the repair cannot change T or give a path to a vehicle without one, so it is
+        // skipped when either already loses, and it stops at the first vehicle it cannot
+        // repair (the candidate then stays infeasible whatever the others get).
+        let needs_feasible = bound.is_some_and(Fitness::is_feasible);
+        let hopeless =
+            needs_feasible && (bound.is_some_and(|b| value > b.value) || has_path.contains(&false));
         for i in 0..n {
-            if !hopeless && has_path[i] && windows_s[i][1] < t {
-                if let Some((p, w)) = self.stretch(i, slots[assignment[i]], radii[i], t) {
-                    paths[i] = p;
-                    windows_s[i] = w;
+            if hopeless {
+                break;
+            }
+            if has_path[i] && windows_s[i][1] < t {
+                match self.stretch(i, slots[assignment[i]], radii[i], paths[i].length(), t) {
+                    Some((p, w)) => {
+                        paths[i] = p;
+                        windows_s[i] = w;
+                    }
+                    None if needs_feasible => break,
+                    None => {}
                 }
             }
         }
@@ -450,7 +504,15 @@ impl Objective for ReconfigurationObjective<'_> {
             if e.speed_violation_s > 0.0 || e.fitness.value > b.value {
                 return None;
             }
-            self.problem.options.d_min_m
+            let d_min = self.problem.options.d_min_m;
+            if e.fitness.value == b.value {
+                // As late as the bound: only as many separation steps as the bound's can win
+                // the tie-break (module docs), so the scan may stop below them.
+                let bound_steps = -b.tie_break.floor();
+                d_min.max(bound_steps * SEPARATION_TIE_RESOLUTION_M - TIE_STOP_MARGIN_M)
+            } else {
+                d_min
+            }
         } else {
             // The separation shortfall only adds to the violation.
             if e.speed_violation_s > b.violation {
