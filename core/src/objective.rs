@@ -219,15 +219,7 @@ impl<'a> ReconfigurationObjective<'a> {
                 Ok(p) => (p, false),
                 // Unreachable for validated, finite inputs; a degenerate stand-in keeps the
                 // evaluation total (and the candidate infeasible).
-                Err(_) => (
-                    DubinsPath {
-                        start,
-                        radius_m: rho,
-                        word: dubins::DubinsWord::Lsl,
-                        segment_lengths_m: [f64::NAN; 3],
-                    },
-                    false,
-                ),
+                Err(_) => (unreachable_path(start, rho), false),
             },
         }
     }
@@ -235,26 +227,48 @@ impl<'a> ReconfigurationObjective<'a> {
     /// The assignment for these slots and radii (module docs of [`crate::assignment`]): for
     /// `optimal`, the bottleneck assignment of the earliest arrivals; among the assignments that
     /// reach that bottleneck, one where every vehicle's window contains it when one exists.
-    fn assign(&self, slots: &[Pose], radii: &[f64]) -> (Vec<usize>, Option<PathMatrix>) {
+    ///
+    /// With `late_cutoff_s`, a (vehicle, slot) pair that provably cannot arrive by then (the
+    /// straight-line distance at `v_max` already takes longer: no path is shorter than the
+    /// distance, no speed above `v_max`) gets no path: its earliest arrival counts as
+    /// infinite. That changes neither the bottleneck nor the assignment when the bottleneck
+    /// is at most the cutoff (such pairs are never used then); when it is later, the
+    /// assignment may use such a pair and the forming time is infinite (the caller only needs
+    /// to know that the candidate is later than the cutoff).
+    fn assign(
+        &self,
+        slots: &[Pose],
+        radii: &[f64],
+        late_cutoff_s: Option<f64>,
+    ) -> (Vec<usize>, Option<PathMatrix>) {
         let n = self.problem.vehicles.len();
         match self.problem.options.assignment {
             SlotAssignment::Fixed => ((0..n).collect(), None),
             SlotAssignment::Optimal => {
                 // Row-major matrices: vehicle i to slot j at i * n + j.
-                let paths: PathMatrix = (0..n * n)
-                    .map(|ij| self.path_to(ij / n, slots[ij % n], radii[ij / n]))
-                    .collect();
-                let windows: Vec<[f64; 2]> = paths
-                    .iter()
-                    .enumerate()
-                    .map(|(ij, (p, ok))| {
-                        if *ok {
-                            arrival_window_s(self.problem, ij / n, p)
-                        } else {
-                            [f64::NAN, f64::NAN]
-                        }
-                    })
-                    .collect();
+                let mut paths: PathMatrix = Vec::with_capacity(n * n);
+                let mut windows: Vec<[f64; 2]> = Vec::with_capacity(n * n);
+                for ij in 0..n * n {
+                    let (i, j) = (ij / n, ij % n);
+                    let vehicle = &self.problem.vehicles[i];
+                    let too_late = late_cutoff_s.is_some_and(|c| {
+                        let reach_m = c * vehicle.v_max_mps;
+                        let (dx, dy) = (slots[j].x - vehicle.start.x, slots[j].y - vehicle.start.y);
+                        dx * dx + dy * dy > reach_m * reach_m
+                    });
+                    if too_late {
+                        paths.push((unreachable_path(vehicle.start, radii[i]), true));
+                        windows.push([f64::INFINITY, f64::INFINITY]);
+                        continue;
+                    }
+                    let (p, ok) = self.path_to(i, slots[j], radii[i]);
+                    windows.push(if ok {
+                        arrival_window_s(self.problem, i, &p)
+                    } else {
+                        [f64::NAN, f64::NAN]
+                    });
+                    paths.push((p, ok));
+                }
                 let cost: Vec<f64> = windows.iter().map(|w| w[0]).collect();
                 let Some(t_star) = bottleneck_threshold_row_major(n, &cost) else {
                     return ((0..n).collect(), Some(paths));
@@ -347,7 +361,12 @@ impl<'a> ReconfigurationObjective<'a> {
             Ok(s) => s,
             Err(_) => vec![Pose::new(f64::NAN, f64::NAN, 0.0); n],
         };
-        let (assignment, matrix) = self.assign(&slots, radii);
+        // Against a feasible bound, a forming time above this is later than the bound even
+        // after rounding to T_TIE_RESOLUTION_S (which moves it by at most half a step).
+        let late_cutoff_s = bound
+            .filter(|b| b.is_feasible())
+            .map(|b| b.value + T_TIE_RESOLUTION_S);
+        let (assignment, matrix) = self.assign(&slots, radii, late_cutoff_s);
         let mut paths = Vec::with_capacity(n);
         let mut has_path = Vec::with_capacity(n);
         let mut windows_s = Vec::with_capacity(n);
@@ -459,6 +478,17 @@ impl<'a> ReconfigurationObjective<'a> {
             });
         }
         Ok(())
+    }
+}
+
+/// A degenerate stand-in path (NaN segment lengths) for a vehicle that has no usable path:
+/// keeps the evaluation total, and any candidate that uses it infeasible or infinitely late.
+fn unreachable_path(start: Pose, radius_m: f64) -> DubinsPath {
+    DubinsPath {
+        start,
+        radius_m,
+        word: dubins::DubinsWord::Lsl,
+        segment_lengths_m: [f64::NAN; 3],
     }
 }
 
