@@ -52,12 +52,14 @@ impl Matching {
 
     /// Replaces the edges by those for which `edge(row, col)` holds.
     fn set_edges(&mut self, edge: impl Fn(usize, usize) -> bool) {
-        self.adjacency.fill(0);
         for r in 0..self.n {
-            for c in 0..self.n {
-                if edge(r, c) {
-                    self.adjacency[r * self.words + c / WORD_BITS] |= 1 << (c % WORD_BITS);
+            for w in 0..self.words {
+                let first = w * WORD_BITS;
+                let mut mask = 0u64;
+                for bit in 0..(self.n - first).min(WORD_BITS) {
+                    mask |= u64::from(edge(r, first + bit)) << bit;
                 }
+                self.adjacency[r * self.words + w] = mask;
             }
         }
     }

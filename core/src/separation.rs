@@ -429,14 +429,16 @@ fn coarse_minimum<T: Track>(tracks: &[T], horizon_s: f64) -> (f64, f64, [usize; 
                     positions[i][0] - positions[j][0],
                     positions[i][1] - positions[j][1],
                 ];
-                let d = (r[0] * r[0] + r[1] * r[1]).sqrt();
-                if d < best.0 {
-                    best = (d, t, [i, j]);
+                // Squared distances: one root at the end.
+                let d2 = r[0] * r[0] + r[1] * r[1];
+                if d2 < best.0 {
+                    best = (d2, t, [i, j]);
                 }
             }
         }
     }
-    best
+    let (d2, t, pair) = best;
+    (d2.sqrt(), t, pair)
 }
 
 /// The closest approach of any two of `tracks` over `[0, horizon_s]`, or `None` for fewer than
