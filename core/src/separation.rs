@@ -412,25 +412,21 @@ fn scan_pair<A: Track, B: Track>(
 /// per vehicle per time and find the closest pair's neighbourhood in practice.
 pub const COARSE_INTERVALS: usize = 16;
 
-/// The least distance of any pair at `COARSE_INTERVALS + 1` equally spaced times over
-/// `[0, horizon_s]`: `(distance, time, pair)`, an attained distance.
-fn coarse_minimum<T: Track>(tracks: &[T], horizon_s: f64) -> (f64, f64, [usize; 2]) {
+/// The positions of every track at `COARSE_INTERVALS + 1` equally spaced times over
+/// `[0, horizon_s]` (time `k` at `k * n .. (k + 1) * n`), and the least distance among them:
+/// `(distance, time, pair)`, an attained distance.
+fn coarse_pass<T: Track>(tracks: &[T], horizon_s: f64) -> (Vec<[f64; 2]>, (f64, f64, [usize; 2])) {
     let n = tracks.len();
-    let mut positions = vec![[0.0; 2]; n];
+    let mut positions = Vec::with_capacity(n * (COARSE_INTERVALS + 1));
     let mut best = (f64::INFINITY, 0.0, [0, 1]);
     for k in 0..=COARSE_INTERVALS {
-        let t = horizon_s * (k as f64 / COARSE_INTERVALS as f64);
-        for (p, track) in positions.iter_mut().zip(tracks) {
-            *p = track.state_at(t).0;
-        }
+        let t = coarse_time(horizon_s, k);
+        positions.extend(tracks.iter().map(|track| track.state_at(t).0));
+        let at = &positions[k * n..];
         for i in 0..n {
             for j in i + 1..n {
-                let r = [
-                    positions[i][0] - positions[j][0],
-                    positions[i][1] - positions[j][1],
-                ];
                 // Squared distances: one root at the end.
-                let d2 = r[0] * r[0] + r[1] * r[1];
+                let d2 = squared_distance(at[i], at[j]);
                 if d2 < best.0 {
                     best = (d2, t, [i, j]);
                 }
@@ -438,7 +434,33 @@ fn coarse_minimum<T: Track>(tracks: &[T], horizon_s: f64) -> (f64, f64, [usize; 
         }
     }
     let (d2, t, pair) = best;
-    (d2.sqrt(), t, pair)
+    (positions, (d2.sqrt(), t, pair))
+}
+
+/// Time `k` of the coarse pass, seconds.
+fn coarse_time(horizon_s: f64, k: usize) -> f64 {
+    horizon_s * (k as f64 / COARSE_INTERVALS as f64)
+}
+
+fn squared_distance(a: [f64; 2], b: [f64; 2]) -> f64 {
+    let r = [a[0] - b[0], a[1] - b[1]];
+    r[0] * r[0] + r[1] * r[1]
+}
+
+/// A lower bound of the distance of tracks `i` and `j` over `[0, horizon_s]` from the coarse
+/// positions: between two coarse times `dt` apart, at distances `d0` and `d1`, the pair
+/// closes in at most at `v_sum`, so its distance stays above `(d0 + d1 - v_sum dt) / 2`.
+fn coarse_lower_bound(positions: &[[f64; 2]], n: usize, i: usize, j: usize, v_sum: f64, horizon_s: f64) -> f64 {
+    let dt = horizon_s / COARSE_INTERVALS as f64;
+    let distance = |k: usize| squared_distance(positions[k * n + i], positions[k * n + j]).sqrt();
+    let mut bound = f64::INFINITY;
+    let mut d0 = distance(0);
+    for k in 1..=COARSE_INTERVALS {
+        let d1 = distance(k);
+        bound = bound.min(0.5 * (d0 + d1 - v_sum * dt));
+        d0 = d1;
+    }
+    bound
 }
 
 /// The closest approach of any two of `tracks` over `[0, horizon_s]`, or `None` for fewer than
@@ -447,7 +469,8 @@ fn coarse_minimum<T: Track>(tracks: &[T], horizon_s: f64) -> (f64, f64, [usize; 
 /// this?" faster, and the returned distance is then below it but not necessarily the minimum).
 ///
 /// A coarse pass ([`COARSE_INTERVALS`]) first gives an attained distance; then each pair is
-/// scanned by exact stepping against the running minimum (module docs).
+/// scanned by exact stepping against the running minimum (module docs), except the pairs
+/// that the coarse positions and the closing speed bound keep at or above it all the time.
 pub fn min_separation_until<T: Track>(
     tracks: &[T],
     horizon_s: f64,
@@ -457,7 +480,7 @@ pub fn min_separation_until<T: Track>(
         return None;
     }
     let horizon_s = horizon_s.max(0.0);
-    let (d0, t0, mut pair) = coarse_minimum(tracks, horizon_s);
+    let (positions, (d0, t0, mut pair)) = coarse_pass(tracks, horizon_s);
     let mut best = (d0, t0);
     let result = |best: (f64, f64), pair: [usize; 2]| MinSeparation {
         distance_m: best.0,
@@ -467,8 +490,14 @@ pub fn min_separation_until<T: Track>(
     if best.0 < stop_below_m {
         return Some(result(best, pair));
     }
-    for i in 0..tracks.len() {
-        for j in i + 1..tracks.len() {
+    let n = tracks.len();
+    for i in 0..n {
+        for j in i + 1..n {
+            // A pair that never comes below the running minimum cannot lower it: no scan.
+            let v_sum = tracks[i].speed_bound_mps() + tracks[j].speed_bound_mps();
+            if coarse_lower_bound(&positions, n, i, j, v_sum, horizon_s) >= best.0 {
+                continue;
+            }
             if scan_pair(&tracks[i], &tracks[j], horizon_s, &mut best, stop_below_m) {
                 pair = [i, j];
             }
