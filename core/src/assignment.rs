@@ -120,6 +120,30 @@ impl Matching {
     }
 }
 
+/// The largest cost of the assignment that completes the partial matching `col_owner` (row
+/// of each column, or [`UNMATCHED`]) by giving each unmatched row, in order, its cheapest
+/// free column; `None` when a row finds only NaN costs among the free columns.
+fn greedy_completion_cost(n: usize, cost: &[f64], col_owner: &[usize]) -> Option<f64> {
+    let mut taken: Vec<bool> = col_owner.iter().map(|&o| o != UNMATCHED).collect();
+    let mut matched = vec![false; n];
+    let mut largest = f64::NEG_INFINITY;
+    for (c, &owner) in col_owner.iter().enumerate() {
+        if owner != UNMATCHED {
+            matched[owner] = true;
+            largest = largest.max(cost[owner * n + c]);
+        }
+    }
+    for r in (0..n).filter(|&r| !matched[r]) {
+        let (c, value) = (0..n)
+            .filter(|&c| !taken[c] && !cost[r * n + c].is_nan())
+            .map(|c| (c, cost[r * n + c]))
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        taken[c] = true;
+        largest = largest.max(value);
+    }
+    Some(largest)
+}
+
 /// A perfect matching of `n` rows to `n` columns using only the edges for which
 /// `edge(row, col)` holds, or `None` when none exists. Returns the column of each row.
 /// Deterministic: rows and columns are tried in index order.
@@ -188,6 +212,9 @@ pub fn bottleneck_threshold_row_major(n: usize, cost: &[f64]) -> Option<f64> {
     }
     // The matching of the last failed test: valid for every larger threshold.
     let mut base = m.col_owner.clone();
+    // An upper bound: the failed matching completed greedily (each unmatched row, in order,
+    // takes its cheapest free column) is an assignment, whose largest cost admits.
+    let upper = greedy_completion_cost(n, cost, &base);
     let mut admits = |threshold: f64| {
         m.set_edges(|r, c| cost[r * n + c] <= threshold);
         m.col_owner.clone_from(&base);
@@ -197,18 +224,22 @@ pub fn bottleneck_threshold_row_major(n: usize, cost: &[f64]) -> Option<f64> {
         }
         ok
     };
-    let mut values: Vec<f64> = cost.iter().copied().filter(|&c| c > lower).collect();
+    let mut values: Vec<f64> = cost
+        .iter()
+        .copied()
+        .filter(|&c| c > lower && upper.is_none_or(|u| c <= u))
+        .collect();
     values.sort_unstable_by(f64::total_cmp);
     values.dedup();
     if values.is_empty() {
         return None;
     }
     // Smallest index whose threshold admits a matching (admission is monotone in the
-    // threshold); the largest value admits unless NaN costs block every assignment. Every
-    // test after a failure is at a larger threshold than the failure's, so `base` stays
-    // valid.
+    // threshold); the largest value admits (it is the greedy assignment's cost, or without
+    // one the largest cost, which admits unless NaN costs block every assignment). Every test
+    // after a failure is at a larger threshold than the failure's, so `base` stays valid.
     let (mut lo, mut hi) = (0usize, values.len() - 1);
-    if !admits(values[hi]) {
+    if upper.is_none() && !admits(values[hi]) {
         return None;
     }
     while lo < hi {

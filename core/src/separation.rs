@@ -450,7 +450,14 @@ fn squared_distance(a: [f64; 2], b: [f64; 2]) -> f64 {
 /// A lower bound of the distance of tracks `i` and `j` over `[0, horizon_s]` from the coarse
 /// positions: between two coarse times `dt` apart, at distances `d0` and `d1`, the pair
 /// closes in at most at `v_sum`, so its distance stays above `(d0 + d1 - v_sum dt) / 2`.
-fn coarse_lower_bound(positions: &[[f64; 2]], n: usize, i: usize, j: usize, v_sum: f64, horizon_s: f64) -> f64 {
+fn coarse_lower_bound(
+    positions: &[[f64; 2]],
+    n: usize,
+    i: usize,
+    j: usize,
+    v_sum: f64,
+    horizon_s: f64,
+) -> f64 {
     let dt = horizon_s / COARSE_INTERVALS as f64;
     let distance = |k: usize| squared_distance(positions[k * n + i], positions[k * n + j]).sqrt();
     let mut bound = f64::INFINITY;
