@@ -9,7 +9,9 @@
 //! (rayon) against the global best of the previous iteration, then reduces the global best in
 //! particle order. Each particle draws from its own ChaCha8 stream derived from the seed
 //! (`set_stream(k)`), so the result is the same for the same seed whatever the number of
-//! threads.
+//! threads. The whole run executes on a worker of the current rayon pool (`rayon::scope`), so
+//! that an iteration's parallel step does not hand its work from outside the pool to sleeping
+//! workers and back (two thread wake-ups per iteration).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -167,6 +169,62 @@ impl Pso {
         }
     }
 
+    /// The swarm's run: initial evaluation, then `q_max` synchronous iterations; returns the
+    /// global best point, its fitness, the number of evaluations and the history.
+    fn run_swarm(
+        &self,
+        objective: &dyn Objective,
+        space: &SearchSpace,
+        q_max: usize,
+        clamp: &[f64],
+        seed: u64,
+    ) -> (Vec<f64>, Fitness, usize, Vec<HistoryPoint>) {
+        let mut swarm: Vec<Particle> = (0..self.particles)
+            .map(|k| self.initial(k, space, clamp, seed))
+            .collect();
+        swarm.par_iter_mut().for_each(|p| {
+            p.best = objective.evaluate(&p.x);
+        });
+        let mut evaluations = self.particles;
+        let mut g = global_best(&swarm);
+        let mut g_x = swarm[g].best_x.clone();
+        let mut g_f = swarm[g].best;
+        let mut history = vec![HistoryPoint {
+            iteration: 0,
+            evaluations,
+            best: g_f,
+        }];
+        for q in 1..=q_max {
+            let w = if q_max > 1 {
+                self.w_max - (self.w_max - self.w_min) * (q - 1) as f64 / (q_max - 1) as f64
+            } else {
+                self.w_max
+            };
+            let g_ref = &g_x;
+            swarm.par_iter_mut().for_each(|p| {
+                self.step(p, g_ref, w, space, clamp);
+                if let Some(f) = objective.evaluate_against(&p.x, Some(&p.best)) {
+                    if f.better_than(&p.best) {
+                        p.best = f;
+                        p.best_x.clone_from(&p.x);
+                    }
+                }
+            });
+            evaluations += self.particles;
+            g = global_best(&swarm);
+            if swarm[g].best.better_than(&g_f) {
+                g_f = swarm[g].best;
+                g_x.clone_from(&swarm[g].best_x);
+            }
+            history.push(HistoryPoint {
+                iteration: q,
+                evaluations,
+                best: g_f,
+            });
+        }
+        (g_x, g_f, evaluations, history)
+    }
+
     /// One move of a particle, (14) with inertia `w`, then clamping and wrapping.
     fn step(&self, p: &mut Particle, g: &[f64], w: f64, space: &SearchSpace, clamp: &[f64]) {
         for d in 0..p.x.len() {
@@ -220,49 +278,14 @@ impl Optimizer for Pso {
                 self.velocity_clamp * range
             })
             .collect();
-        let mut swarm: Vec<Particle> = (0..self.particles)
-            .map(|k| self.initial(k, space, &clamp, seed))
-            .collect();
-        swarm.par_iter_mut().for_each(|p| {
-            p.best = objective.evaluate(&p.x);
-        });
-        let mut evaluations = self.particles;
-        let mut g = global_best(&swarm);
-        let mut g_x = swarm[g].best_x.clone();
-        let mut g_f = swarm[g].best;
-        let mut history = vec![HistoryPoint {
-            iteration: 0,
-            evaluations,
-            best: g_f,
-        }];
-        for q in 1..=q_max {
-            let w = if q_max > 1 {
-                self.w_max - (self.w_max - self.w_min) * (q - 1) as f64 / (q_max - 1) as f64
-            } else {
-                self.w_max
-            };
-            let g_ref = &g_x;
-            swarm.par_iter_mut().for_each(|p| {
-                self.step(p, g_ref, w, space, &clamp);
-                if let Some(f) = objective.evaluate_against(&p.x, Some(&p.best)) {
-                    if f.better_than(&p.best) {
-                        p.best = f;
-                        p.best_x.clone_from(&p.x);
-                    }
-                }
-            });
-            evaluations += self.particles;
-            g = global_best(&swarm);
-            if swarm[g].best.better_than(&g_f) {
-                g_f = swarm[g].best;
-                g_x.clone_from(&swarm[g].best_x);
-            }
-            history.push(HistoryPoint {
-                iteration: q,
-                evaluations,
-                best: g_f,
-            });
-        }
+        // The whole run on a worker of the current rayon pool: each iteration's parallel
+        // evaluation then starts from a worker thread (its jobs are picked up by the other
+        // workers while they still look for work) instead of being injected from outside the
+        // pool, which costs two thread wake-ups per iteration (futex; about 4 ms of system
+        // time per three-vehicle plan, more than half of its wall time). The same work in the
+        // same order: the result does not depend on where it runs.
+        let (g_x, g_f, evaluations, history) =
+            rayon::scope(|_| self.run_swarm(objective, space, q_max, &clamp, seed));
         Ok(OptimizationResult {
             optimizer: self.name(),
             best_x: g_x,
