@@ -177,7 +177,9 @@ impl<'a> ReconfigurationObjective<'a> {
             upper.push(rho_max);
             periodic.push(false);
         }
-        let space = SearchSpace::new(lower, upper, periodic)?;
+        // The radii start at R_min (the shortest paths) for optimisers that start at a point.
+        let radii_start_low = (0..lower.len()).map(|d| d >= free.len()).collect();
+        let space = SearchSpace::new(lower, upper, periodic)?.with_start_at_lower(radii_start_low)?;
         Ok(ReconfigurationObjective {
             problem,
             template,

@@ -114,6 +114,12 @@ pub struct SearchSpace {
     pub upper: Vec<f64>,
     /// Whether each variable wraps from `upper` back to `lower` (an angle).
     pub periodic: Vec<bool>,
+    /// Variables whose lower bound is their natural start, for optimisers that start from a
+    /// point rather than spread over the box ([`SearchSpace::starts_at_lower`]); empty means
+    /// none. The planner marks the turning radii: at their lower bound, R_min, the paths are
+    /// the shortest, and the objective's repair stretches the short ones as needed.
+    #[serde(default)]
+    pub start_at_lower: Vec<bool>,
 }
 
 impl SearchSpace {
@@ -126,9 +132,25 @@ impl SearchSpace {
             lower,
             upper,
             periodic,
+            start_at_lower: Vec::new(),
         };
         s.validate()?;
         Ok(s)
+    }
+
+    /// The same space with the variables of `mask` marked as starting at their lower bound.
+    ///
+    /// # Errors
+    /// [`CoreError::Dimension`] when `mask` does not have one entry per variable.
+    pub fn with_start_at_lower(mut self, mask: Vec<bool>) -> Result<Self, CoreError> {
+        self.start_at_lower = mask;
+        self.validate()?;
+        Ok(self)
+    }
+
+    /// Whether variable `i` starts at its lower bound (see [`SearchSpace::start_at_lower`]).
+    pub fn starts_at_lower(&self, i: usize) -> bool {
+        self.start_at_lower.get(i).copied().unwrap_or(false)
     }
 
     /// Checks the space.
@@ -137,7 +159,16 @@ impl SearchSpace {
     /// As [`SearchSpace::new`].
     pub fn validate(&self) -> Result<(), CoreError> {
         let n = self.lower.len();
-        for (name, len) in [("upper", self.upper.len()), ("periodic", self.periodic.len())] {
+        let marks = if self.start_at_lower.is_empty() {
+            n
+        } else {
+            self.start_at_lower.len()
+        };
+        for (name, len) in [
+            ("upper", self.upper.len()),
+            ("periodic", self.periodic.len()),
+            ("start_at_lower", marks),
+        ] {
             if len != n {
                 return Err(CoreError::Dimension {
                     field: format!("search_space.{name}"),

@@ -57,12 +57,17 @@ pub struct Pso {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BoundedInit {
-    /// At the lower bound, with random initial velocities. For the planner these are the
-    /// minimum turning radii, the shortest paths, from which the objective's repair stretches
-    /// the short ones: every particle then starts at the forming time its slot angle allows.
-    /// With uniform radii a placement's time is mostly set by a needlessly long path, and on
-    /// the paper's case the swarm settles on a 66.0 s basin instead of the 59.4 s optimum,
-    /// whose slot angles span only 11 degrees.
+    /// The variables the space marks ([`SearchSpace::starts_at_lower`]) at their lower bound,
+    /// with random initial velocities; the other bounded variables uniform in their interval.
+    /// The planner marks the turning radii: at the minimum radii the paths are the shortest,
+    /// from which the objective's repair stretches the short ones, so every particle starts at
+    /// the forming time its placement allows. With uniform radii a placement's time is mostly
+    /// set by a needlessly long path, and on the paper's case the swarm settles on a 66.0 s
+    /// basin instead of the 59.4 s optimum, whose slot angles span only 11 degrees. (Placement
+    /// variables such as a formation's position are spread: all at one corner of their box,
+    /// the swarm never left the infeasible corner of the paper's circle-to-triangle case.)
+    /// When the swarm has found nothing feasible a tenth into the run, half of it starts again
+    /// once anywhere in the box ([`Pso`]'s feasibility restart).
     #[default]
     Lower,
     /// Uniform in the interval (the textbook initialisation).
@@ -82,6 +87,12 @@ impl Default for Pso {
         }
     }
 }
+
+/// The feasibility restart comes after `1 / RESTART_FRACTION` of the iterations (a tenth:
+/// on the paper's cases a swarm that becomes feasible at all does so within its first few
+/// iterations, while one stuck in an infeasible basin still has nine tenths of its budget to
+/// use the restarted particles).
+const RESTART_FRACTION: usize = 10;
 
 /// One particle: position, velocity, personal best and its own random stream.
 struct Particle {
@@ -135,7 +146,7 @@ impl Pso {
 
     /// The initial particle `k`: periodic variables stratified over their period (particle
     /// `k` in the `k`-th of `N` equal sectors, the paper's uniform spread of slot angles),
-    /// the others uniform in their interval; velocities uniform within the clamp.
+    /// the others as [`BoundedInit`] says; velocities uniform within the clamp.
     fn initial(&self, k: usize, space: &SearchSpace, clamp: &[f64], seed: u64) -> Particle {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(k as u64);
@@ -148,9 +159,10 @@ impl Pso {
             x.push(if space.periodic[d] {
                 lo + (hi - lo) * (k as f64 + u) / self.particles as f64
             } else {
-                match self.bounded_init {
-                    BoundedInit::Lower => lo,
-                    BoundedInit::Uniform => lo + (hi - lo) * u,
+                if self.bounded_init == BoundedInit::Lower && space.starts_at_lower(d) {
+                    lo
+                } else {
+                    lo + (hi - lo) * u
                 }
             });
             v.push(c * (2.0 * rng.random::<f64>() - 1.0));
@@ -194,6 +206,9 @@ impl Pso {
             evaluations,
             best: g_f,
         }];
+        // The iteration of the feasibility restart: a tenth into the run, so that a swarm that
+        // finds its way out of an infeasible start on its own is left alone.
+        let restart_at = (q_max / RESTART_FRACTION).max(1);
         for q in 1..=q_max {
             let w = if q_max > 1 {
                 self.w_max - (self.w_max - self.w_min) * (q - 1) as f64 / (q_max - 1) as f64
@@ -201,9 +216,27 @@ impl Pso {
                 self.w_max
             };
             let g_ref = &g_x;
-            swarm.par_iter_mut().for_each(|p| {
-                self.step(p, g_ref, w, space, clamp);
-                if let Some(f) = objective.evaluate_against(&p.x, Some(&p.best)) {
+            // Feasibility restart: a swarm that starts at the minimum radii can lie entirely
+            // in an infeasible basin (a vehicle that arrives too early even when slowest: the
+            // paper's circle-to-triangle case, where every seed ended at an infeasible 55.9 s
+            // instead of the feasible 66.5 s). If the swarm is still infeasible at
+            // `restart_at`, the odd particles start again, once, anywhere in the box (every
+            // variable uniform, personal best forgotten); within the budget, from their own
+            // random streams.
+            let restart = q == restart_at && !g_f.is_feasible() && self.bounded_init == BoundedInit::Lower;
+            swarm.par_iter_mut().enumerate().for_each(|(k, p)| {
+                let restarted = restart && k % 2 == 1;
+                if restarted {
+                    restart_particle(p, space);
+                } else {
+                    self.step(p, g_ref, w, space, clamp);
+                }
+                let f = if restarted {
+                    Some(objective.evaluate(&p.x))
+                } else {
+                    objective.evaluate_against(&p.x, Some(&p.best))
+                };
+                if let Some(f) = f {
                     if f.better_than(&p.best) {
                         p.best = f;
                         p.best_x.clone_from(&p.x);
@@ -245,6 +278,21 @@ impl Pso {
 }
 
 /// Index of the best personal best, the lowest index among equals.
+/// Starts a particle again anywhere in the box, every variable uniform and the personal best
+/// forgotten (the feasibility restart of [`Pso`]).
+fn restart_particle(p: &mut Particle, space: &SearchSpace) {
+    for d in 0..p.x.len() {
+        let u: f64 = p.rng.random();
+        p.x[d] = space.lower[d] + (space.upper[d] - space.lower[d]) * u;
+        p.v[d] = 0.0;
+    }
+    p.best = Fitness {
+        value: f64::NAN,
+        violation: f64::NAN,
+        tie_break: 0.0,
+    };
+}
+
 fn global_best(swarm: &[Particle]) -> usize {
     let mut g = 0;
     for (k, p) in swarm.iter().enumerate().skip(1) {
@@ -322,6 +370,51 @@ mod tests {
             vec![true, false, false],
         )
         .unwrap()
+    }
+
+    /// Infeasible below x = 0.5 with the least violation at x = 0, the lower bound where the
+    /// swarm starts: a trap that only the feasibility restart leaves.
+    struct TrapAtLower;
+    impl Objective for TrapAtLower {
+        fn dimension(&self) -> usize {
+            1
+        }
+        fn evaluate(&self, x: &[f64]) -> Fitness {
+            if x[0] >= 0.5 {
+                Fitness::feasible(x[0])
+            } else {
+                Fitness {
+                    value: x[0],
+                    violation: 0.1 + x[0],
+                    tie_break: 0.0,
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_swarm_trapped_at_its_start_restarts_and_finds_the_feasible_optimum() {
+        let space = SearchSpace::new(vec![0.0], vec![1.0], vec![false])
+            .unwrap()
+            .with_start_at_lower(vec![true])
+            .unwrap();
+        let pso = Pso::default();
+        let r = pso
+            .minimize(&TrapAtLower, &space, Budget::Iterations(100), 5)
+            .unwrap();
+        assert!(r.best.is_feasible(), "{:?}", r.best);
+        assert!((r.best_x[0] - 0.5).abs() < 1e-3, "{:?}", r.best_x);
+        // Infeasible until the restart a tenth into the run, feasible from it on: the restart,
+        // not the swarm's own moves, left the trap.
+        let restart_at = 100 / RESTART_FRACTION;
+        for h in &r.history {
+            assert_eq!(h.best.is_feasible(), h.iteration >= restart_at, "{h:?}");
+        }
+        assert_eq!(
+            r.evaluations,
+            101 * pso.particles,
+            "the restart stays within the budget"
+        );
     }
 
     #[test]
