@@ -830,6 +830,8 @@ impl Steering for Dubins {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
     use std::f64::consts::PI;
 
     fn assert_ends_at(p: &DubinsPath, goal: Pose) {
@@ -865,20 +867,10 @@ mod tests {
         assert!(p.length() < 1e-9, "{p:?}");
     }
 
-    /// A small seeded generator for the bound tests (core has no rand dependency).
-    fn unit_stream(seed: u64) -> impl FnMut() -> f64 {
-        let mut x = seed;
-        move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
-
     #[test]
     fn three_arc_bounds_never_exceed_the_length() {
-        let mut r = unit_stream(11);
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut r = || rng.random::<f64>();
         let mut checked = 0;
         for k in 0..200_000 {
             // Goals within about 5 radii, where three-arc words exist; every tenth goal on a

@@ -614,6 +614,29 @@ mod tests {
         best
     }
 
+    /// The scan of `paths` flown at constant speeds ending together at `horizon`, against dense
+    /// sampling: never above the dense minimum (up to its refinement tolerance) and, being a
+    /// value actually attained, never below the true minimum, which the 1 ms grid overestimates
+    /// by at most v_rel * dt / 2 (a few centimetres); the reported pair and time reproduce it.
+    fn assert_matches_dense_sampling(paths: &[dubins::DubinsPath], horizon: f64) {
+        let tracks: Vec<_> = paths
+            .iter()
+            .map(|p| ConstantSpeedTrack {
+                path: p,
+                speed_mps: p.length() / horizon,
+            })
+            .collect();
+        let m = min_separation(&tracks, horizon).unwrap();
+        let (dense, _) = dense_min(&tracks, horizon, 1e-3);
+        assert!(m.distance_m <= dense + 1e-6, "{} vs dense {dense}", m.distance_m);
+        assert!(m.distance_m >= dense - 0.05, "{} vs dense {dense}", m.distance_m);
+        let at = distance_and_rate(&tracks[m.pair[0]], &tracks[m.pair[1]], m.time_s).0;
+        assert!(
+            (at - m.distance_m).abs() < 1e-9,
+            "reported time and pair reproduce it"
+        );
+    }
+
     /// `n` random Dubins paths in a 600 m square, flown so that all end together.
     fn random_paths(rng: &mut ChaCha8Rng, n: usize) -> (Vec<dubins::DubinsPath>, f64) {
         let mut pose = || {
@@ -673,19 +696,7 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(17);
         for _case in 0..8 {
             let (paths, horizon) = random_paths(&mut rng, 6);
-            let tracks: Vec<_> = paths
-                .iter()
-                .map(|p| ConstantSpeedTrack {
-                    path: p,
-                    speed_mps: p.length() / horizon,
-                })
-                .collect();
-            let m = min_separation(&tracks, horizon).unwrap();
-            let (dense, _) = dense_min(&tracks, horizon, 1e-3);
-            assert!(m.distance_m <= dense + 1e-6, "{} vs dense {dense}", m.distance_m);
-            assert!(m.distance_m >= dense - 0.05, "{} vs dense {dense}", m.distance_m);
-            let at = distance_and_rate(&tracks[m.pair[0]], &tracks[m.pair[1]], m.time_s).0;
-            assert!((at - m.distance_m).abs() < 1e-9);
+            assert_matches_dense_sampling(&paths, horizon);
         }
     }
 
@@ -710,26 +721,7 @@ mod tests {
                 paths.push(dubins::shortest(from, to, rho).unwrap());
             }
             let horizon = paths.iter().map(|p| p.length()).fold(0.0, f64::max) / 20.0;
-            let tracks: Vec<_> = paths
-                .iter()
-                .map(|p| ConstantSpeedTrack {
-                    path: p,
-                    speed_mps: p.length() / horizon,
-                })
-                .collect();
-            let m = min_separation(&tracks, horizon).unwrap();
-            let (dense, _) = dense_min(&tracks, horizon, 1e-3);
-            // The scan is never above the dense minimum (up to its refinement tolerance) and,
-            // being a value actually attained, never below the true minimum; the dense grid is
-            // at most v_rel * dt / 2 (a few centimetres) above the true minimum.
-            assert!(m.distance_m <= dense + 1e-6, "{} vs dense {dense}", m.distance_m);
-            assert!(m.distance_m >= dense - 0.05, "{} vs dense {dense}", m.distance_m);
-            let (i, j) = (m.pair[0], m.pair[1]);
-            let at = distance_and_rate(&tracks[i], &tracks[j], m.time_s).0;
-            assert!(
-                (at - m.distance_m).abs() < 1e-9,
-                "reported time and pair reproduce it"
-            );
+            assert_matches_dense_sampling(&paths, horizon);
         }
     }
 

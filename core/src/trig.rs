@@ -180,22 +180,14 @@ pub(crate) fn sin_cos_pair(x: [f64; 2]) -> [(f64, f64); 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A seeded generator of uniform numbers in [0, 1) (core has no rand dependency).
-    fn unit_stream(seed: u64) -> impl FnMut() -> f64 {
-        let mut x = seed;
-        move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
 
     #[test]
     fn sin_cos_pair_is_within_two_ulps_of_one_absolute() {
         use std::f64::consts::{FRAC_PI_4, TAU};
-        let mut r = unit_stream(3);
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut r = || rng.random::<f64>();
         let mut angles: Vec<f64> = (0..400_000)
             .map(|k| match k % 4 {
                 0 => r() * TAU,
@@ -241,7 +233,8 @@ mod tests {
 
     #[test]
     fn within_about_an_ulp_of_the_platform() {
-        let mut r = unit_stream(4);
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let mut r = || rng.random::<f64>();
         let mut worst: f64 = 0.0;
         for k in 0..400_000 {
             let scale = [1.0, 1e-200, 1e200, 3.7][k % 4];
