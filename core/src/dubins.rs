@@ -903,6 +903,38 @@ mod tests {
     }
 
     #[test]
+    fn headings_many_turns_away_give_the_same_path() {
+        // Pose fields are public, so headings need not be normalised: beyond the fast range of
+        // the sine-cosine kernel (64 rad) the query falls back to libm, with the same result.
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        for _ in 0..2_000 {
+            let mut pose = || {
+                Pose::new(
+                    rng.random_range(-500.0..500.0),
+                    rng.random_range(-500.0..500.0),
+                    rng.random_range(0.0..TAU),
+                )
+            };
+            let (a, b) = (pose(), pose());
+            let rho = 120.0;
+            let want = shortest(a, b, rho).unwrap();
+            for turns in [11.0, -3.0, 1e4, -1e6] {
+                let far = |p: Pose| Pose {
+                    heading: p.heading + turns * TAU,
+                    ..p
+                };
+                let got = shortest(far(a), far(b), rho).unwrap();
+                assert_eq!(got.word, want.word, "{a:?} -> {b:?} at {turns} turns");
+                // The heading of 1e6 turns carries its own rounding (1e-9 rad at 6e6 rad).
+                assert!(
+                    (got.length() - want.length()).abs() < 1e-5 * rho,
+                    "{got:?} vs {want:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn bad_inputs_are_errors() {
         let a = Pose::new(0.0, 0.0, 0.0);
         assert!(shortest(a, a, 0.0).is_err());
