@@ -6,7 +6,7 @@
 
 use crate::dubins::DubinsPath;
 use crate::problem::{Problem, SpeedModel};
-use crate::profile_plan::{formation_speed_mps, profile_window_s};
+use crate::profile_plan::{problem_formation_speed_mps, profile_window_s};
 use crate::vehicle::Vehicle;
 
 /// The arrival window `[l / v_max, l / v_min]`, seconds, of a vehicle flying a path of
@@ -23,7 +23,7 @@ pub fn arrival_window_s(problem: &Problem, i: usize, path: &DubinsPath) -> [f64;
     let vehicle = &problem.vehicles[i];
     match problem.options.speed_model {
         SpeedModel::Constant => constant_speed_window_s(vehicle, path.length()),
-        SpeedModel::Profile => match formation_speed_mps(&problem.vehicles) {
+        SpeedModel::Profile => match problem_formation_speed_mps(problem) {
             Ok(v_f) => profile_window_s(vehicle, path, v_f),
             Err(_) => [path.length() / vehicle.v_max_mps, 0.0],
         },

@@ -44,6 +44,12 @@ pub struct PlannerOptions {
     pub rho_max_m: Option<f64>,
     /// Speed model.
     pub speed_model: SpeedModel,
+    /// Speed at which every vehicle joins its slot under the profile model, m/s; `None`: the
+    /// midpoint of the speed range common to all vehicles
+    /// ([`crate::profile_plan::formation_speed_mps`]). Must lie in every vehicle's
+    /// `[v_min, v_max]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub formation_speed_mps: Option<f64>,
 }
 
 impl Default for PlannerOptions {
@@ -54,6 +60,7 @@ impl Default for PlannerOptions {
             assignment: SlotAssignment::Fixed,
             rho_max_m: None,
             speed_model: SpeedModel::Constant,
+            formation_speed_mps: None,
         }
     }
 }
@@ -92,6 +99,22 @@ impl Problem {
         CoreError::check_positive("d_min_m", self.options.d_min_m)?;
         if let Some(r) = self.options.rho_max_m {
             CoreError::check_positive("rho_max_m", r)?;
+        }
+        if let Some(v) = self.options.formation_speed_mps {
+            CoreError::check_positive("formation_speed_mps", v)?;
+            let lo = self.vehicles.iter().map(|v| v.v_min_mps).fold(0.0, f64::max);
+            let hi = self
+                .vehicles
+                .iter()
+                .map(|v| v.v_max_mps)
+                .fold(f64::INFINITY, f64::min);
+            if !(lo..=hi).contains(&v) {
+                return Err(CoreError::invalid(
+                    "formation_speed_mps",
+                    v,
+                    format!("is outside the speed range common to all vehicles [{lo}, {hi}] m/s"),
+                ));
+            }
         }
         if self.options.words.is_empty() {
             return Err(CoreError::invalid("words", "[]", "the word set is empty"));

@@ -3,9 +3,10 @@
 //! vehicles flying their profiles.
 //!
 //! Each vehicle starts at its current speed (`Vehicle::speed_mps`, or the formation speed when
-//! not given) and joins at the formation speed: the midpoint of the speed range common to all
-//! vehicles, `[max_i v_min_i, min_i v_max_i]`, so that every vehicle can hold it with margin on
-//! both sides. The window of a path is [`crate::speed_envelope::arrival_window`] (Lipp and Boyd
+//! not given) and joins at the formation speed: the planner option `formation_speed_mps`, or
+//! by default the midpoint of the speed range common to all vehicles,
+//! `[max_i v_min_i, min_i v_max_i]`, so that every vehicle can hold it with margin on both
+//! sides. The window of a path is [`crate::speed_envelope::arrival_window`] (Lipp and Boyd
 //! 2014), the profile [`crate::speed_qp::SpeedQp`], and the separation (MODEL.md (5)) is scanned
 //! with [`crate::separation`] on [`ProfileTrack`]s.
 
@@ -33,6 +34,18 @@ pub fn formation_speed_mps(vehicles: &[Vehicle]) -> Result<f64, CoreError> {
         )));
     }
     Ok(0.5 * (lo + hi))
+}
+
+/// The formation speed of `problem`: its `formation_speed_mps` option, or
+/// [`formation_speed_mps`] of its vehicles.
+///
+/// # Errors
+/// As [`formation_speed_mps`] when the option is not set.
+pub fn problem_formation_speed_mps(problem: &Problem) -> Result<f64, CoreError> {
+    match problem.options.formation_speed_mps {
+        Some(v) => Ok(v),
+        None => formation_speed_mps(&problem.vehicles),
+    }
 }
 
 /// Start speed of `vehicle` under the profile model: its current speed, or the formation speed.
@@ -129,7 +142,7 @@ pub fn apply_profiles(problem: &Problem, plan: &mut crate::plan::Plan) {
         .take()
         .map(|r| r.split("; ").map(String::from).collect())
         .unwrap_or_default();
-    let v_f = match formation_speed_mps(&problem.vehicles) {
+    let v_f = match problem_formation_speed_mps(problem) {
         Ok(v) => v,
         Err(e) => {
             reasons.push(e.to_string());

@@ -16,6 +16,8 @@
 //! assignment = "fixed"       # "fixed" (default: vehicle i takes slot i) or "optimal"
 //! rho_max_m = 600.0          # default: none (the planner chooses)
 //! speed_model = "constant"   # "constant" (default) or "profile"
+//! formation_speed_mps = 17.5 # profile model: speed at the slots; default the midpoint of
+//!                            # the speed range common to all vehicles
 //! [optimizer]                # optional; default: none (the planner chooses). typetag:
 //! type = "pso"               # `type` names the optimiser, the other keys are its settings
 //! [budget]                   # optional; default: none (the planner chooses)
@@ -81,6 +83,9 @@ pub struct PlannerSection {
     /// Speed model.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed_model: Option<SpeedModel>,
+    /// Speed at the slots under the profile model, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub formation_speed_mps: Option<f64>,
 }
 
 impl PlannerSection {
@@ -94,6 +99,7 @@ impl PlannerSection {
             assignment: self.assignment.unwrap_or(d.assignment),
             rho_max_m: self.rho_max_m.or(d.rho_max_m),
             speed_model: self.speed_model.unwrap_or(d.speed_model),
+            formation_speed_mps: self.formation_speed_mps.or(d.formation_speed_mps),
         }
     }
 }
@@ -453,7 +459,7 @@ fn planner_field(e: CoreError) -> CoreError {
 }
 
 fn is_option(field: &str) -> bool {
-    matches!(field, "d_min_m" | "rho_max_m" | "words")
+    matches!(field, "d_min_m" | "rho_max_m" | "words" | "formation_speed_mps")
 }
 
 /// A validated scenario: the problem, the optimiser and its budget, the seed.
@@ -661,6 +667,26 @@ capacity = 3
             "{}",
             err_of(&bad)
         );
+    }
+
+    #[test]
+    fn formation_speed_reads_and_must_suit_every_vehicle() {
+        assert_eq!(
+            Scenario::from_toml_str(GOOD)
+                .unwrap()
+                .problem
+                .options
+                .formation_speed_mps,
+            None
+        );
+        let set = GOOD.replace("d_min_m = 20.0", "d_min_m = 20.0\nformation_speed_mps = 16.5");
+        let s = Scenario::from_toml_str(&set).unwrap();
+        assert_eq!(s.problem.options.formation_speed_mps, Some(16.5));
+        // Both vehicles fly [15, 20] m/s: 21 m/s is outside, and the error says so.
+        let bad = GOOD.replace("d_min_m = 20.0", "d_min_m = 20.0\nformation_speed_mps = 21.0");
+        let e = err_of(&bad);
+        assert!(e.starts_with("planner.formation_speed_mps: 21"), "{e}");
+        assert!(e.contains("[15, 20]"), "{e}");
     }
 
     #[test]

@@ -97,3 +97,24 @@ fn an_unreachable_start_speed_is_an_answer_not_a_crash() {
         "{reason}"
     );
 }
+
+#[test]
+fn a_chosen_formation_speed_is_the_speed_at_every_slot() {
+    let mut problem = paper_cases::triangle_to_circle();
+    problem.options.speed_model = SpeedModel::Profile;
+    problem.options.formation_speed_mps = Some(16.0);
+    let planner = Planner::new(problem).unwrap();
+    let plan = planner.plan(&Pso::default(), Budget::Iterations(40), 7).unwrap();
+    assert!(plan.success, "{:?}", plan.reason);
+    for vp in &plan.vehicles {
+        let p = vp.profile.as_ref().expect("a profile per vehicle");
+        let n = p.speed_mps.len();
+        assert!(
+            (p.speed_mps[n - 1] - 16.0).abs() < 1e-9,
+            "{} joins at {}",
+            vp.id,
+            p.speed_mps[n - 1]
+        );
+        assert!((p.arrival_time_s() - plan.formation_time_s).abs() < 1e-3);
+    }
+}
