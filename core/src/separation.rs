@@ -637,18 +637,20 @@ mod tests {
         );
     }
 
+    /// A pose uniform in the 600 m square about the origin, heading uniform.
+    fn random_pose(rng: &mut ChaCha8Rng) -> Pose {
+        Pose::new(
+            rng.random_range(-300.0..300.0),
+            rng.random_range(-300.0..300.0),
+            rng.random_range(0.0..std::f64::consts::TAU),
+        )
+    }
+
     /// `n` random Dubins paths in a 600 m square, flown so that all end together.
     fn random_paths(rng: &mut ChaCha8Rng, n: usize) -> (Vec<dubins::DubinsPath>, f64) {
-        let mut pose = || {
-            Pose::new(
-                rng.random_range(-300.0..300.0),
-                rng.random_range(-300.0..300.0),
-                rng.random_range(0.0..std::f64::consts::TAU),
-            )
-        };
         let mut paths = Vec::new();
         for _ in 0..n {
-            let (from, to) = (pose(), pose());
+            let (from, to) = (random_pose(rng), random_pose(rng));
             paths.push(dubins::shortest(from, to, 120.0).unwrap());
         }
         let horizon = paths.iter().map(|p| p.length()).fold(0.0, f64::max) / 20.0;
@@ -707,16 +709,8 @@ mod tests {
             let n = 3;
             let mut paths = Vec::new();
             for _ in 0..n {
-                let from = Pose::new(
-                    rng.random_range(-300.0..300.0),
-                    rng.random_range(-300.0..300.0),
-                    rng.random_range(0.0..std::f64::consts::TAU),
-                );
-                let to = Pose::new(
-                    rng.random_range(-300.0..300.0),
-                    rng.random_range(-300.0..300.0),
-                    rng.random_range(0.0..std::f64::consts::TAU),
-                );
+                let from = random_pose(&mut rng);
+                let to = random_pose(&mut rng);
                 let rho = rng.random_range(50.0..200.0);
                 paths.push(dubins::shortest(from, to, rho).unwrap());
             }
@@ -729,16 +723,8 @@ mod tests {
     fn prepared_tracks_match_constant_speed_tracks() {
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         for _case in 0..50 {
-            let from = Pose::new(
-                rng.random_range(-300.0..300.0),
-                rng.random_range(-300.0..300.0),
-                rng.random_range(0.0..std::f64::consts::TAU),
-            );
-            let to = Pose::new(
-                rng.random_range(-300.0..300.0),
-                rng.random_range(-300.0..300.0),
-                rng.random_range(0.0..std::f64::consts::TAU),
-            );
+            let from = random_pose(&mut rng);
+            let to = random_pose(&mut rng);
             let path = dubins::shortest(from, to, rng.random_range(50.0..200.0)).unwrap();
             let speed_mps = rng.random_range(15.0..20.0);
             let plain = ConstantSpeedTrack {
