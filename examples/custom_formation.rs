@@ -229,6 +229,8 @@ mod tests {
         d.sort_by(f64::total_cmp);
         let mut want = [120.0, 120.0, 2.0 * 120.0 * (angle / 2.0).sin()];
         want.sort_by(f64::total_cmp);
+        // 1e-6 m: the rounding of the slot transform is a few ulps of coordinates of about
+        // 1000 m (1e-13 m), while a wrong slot would be off by metres.
         for (got, want) in d.iter().zip(want) {
             assert!((got - want).abs() < 1e-6, "slot distances {d:?}, want {want}");
         }

@@ -30,7 +30,7 @@ use crate::error::CoreError;
 use crate::path::{Path, Segment};
 use crate::pose::Pose;
 use crate::steering::Steering;
-use crate::trig;
+use crate::trig::{self, select};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
 use std::fmt;
@@ -322,18 +322,6 @@ impl Path for DubinsPath {
             pose = advance(pose, dirs[k], self.radius_m, len);
         }
         out
-    }
-}
-
-/// `if condition { a } else { b }` without a branch (a bit mask), for conditions that the data
-/// decide at random (the sign of an angle, the side of a tangent): a mispredicted branch costs
-/// more than computing both sides.
-#[inline]
-fn select(condition: bool, a: f64, b: f64) -> f64 {
-    if condition {
-        a
-    } else {
-        b
     }
 }
 

@@ -102,12 +102,7 @@ impl Problem {
         }
         if let Some(v) = self.options.formation_speed_mps {
             CoreError::check_positive("formation_speed_mps", v)?;
-            let lo = self.vehicles.iter().map(|v| v.v_min_mps).fold(0.0, f64::max);
-            let hi = self
-                .vehicles
-                .iter()
-                .map(|v| v.v_max_mps)
-                .fold(f64::INFINITY, f64::min);
+            let [lo, hi] = crate::profile_plan::common_speed_range_mps(&self.vehicles);
             if !(lo..=hi).contains(&v) {
                 return Err(CoreError::invalid(
                     "formation_speed_mps",

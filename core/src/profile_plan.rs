@@ -20,13 +20,20 @@ use crate::speed_profile::SpeedProfile;
 use crate::speed_qp::{SpeedQp, DEFAULT_INTERVALS};
 use crate::vehicle::Vehicle;
 
+/// The speed range common to all vehicles, `[max_i v_min_i, min_i v_max_i]`, m/s (empty,
+/// `lo > hi`, when their ranges do not overlap).
+pub fn common_speed_range_mps(vehicles: &[Vehicle]) -> [f64; 2] {
+    let lo = vehicles.iter().map(|v| v.v_min_mps).fold(0.0, f64::max);
+    let hi = vehicles.iter().map(|v| v.v_max_mps).fold(f64::INFINITY, f64::min);
+    [lo, hi]
+}
+
 /// The formation speed of a problem: the midpoint of the speed range common to all vehicles.
 ///
 /// # Errors
 /// [`CoreError::Infeasible`] when the vehicles' speed ranges do not overlap.
 pub fn formation_speed_mps(vehicles: &[Vehicle]) -> Result<f64, CoreError> {
-    let lo = vehicles.iter().map(|v| v.v_min_mps).fold(0.0, f64::max);
-    let hi = vehicles.iter().map(|v| v.v_max_mps).fold(f64::INFINITY, f64::min);
+    let [lo, hi] = common_speed_range_mps(vehicles);
     if vehicles.is_empty() || lo > hi {
         return Err(CoreError::Infeasible(format!(
             "the vehicles have no common speed for the formation (largest v_min {lo} m/s is \

@@ -20,17 +20,20 @@
 //!   of `y`. Within 1.5 ulp of the platform's (measured 1.0). [`atan2_x4`] runs four of them
 //!   lane by lane, so that the compiler puts two lanes in each vector register.
 //!
-//! With them, and the four two-arc words computed side by side, a query takes about 114 ns
-//! instead of 148 ns with glibc's `atan2` and `libm::sincos` on the development machine.
+//! With them, and with the four two-arc words computed side by side, a query came down from
+//! 148 ns (glibc's `atan2`, `libm::sincos`, words evaluated one by one behind bounds) to
+//! 114 ns on the development machine (`docs/dubins.md` has the steps).
 //!
 //! No fused multiply-add and no libm call in the range the queries use, so the bits are the
 //! same on every platform.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// `if condition { a } else { b }`, for the compiler to make a blend, not a branch.
+/// `if condition { a } else { b }` for conditions that the data decide at random (the sign of
+/// an angle, the side of a tangent), written for the compiler to make a blend, not a branch: a
+/// mispredicted branch costs more than computing both sides. Shared with [`crate::dubins`].
 #[inline(always)]
-fn select(condition: bool, a: f64, b: f64) -> f64 {
+pub(crate) fn select(condition: bool, a: f64, b: f64) -> f64 {
     if condition {
         a
     } else {
