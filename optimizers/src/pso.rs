@@ -63,9 +63,8 @@ pub enum BoundedInit {
     /// from which the objective's repair stretches the short ones, so every particle starts at
     /// the forming time its placement allows. With uniform radii a placement's time is mostly
     /// set by a needlessly long path, and on the paper's case the swarm settles on a 66.0 s
-    /// basin instead of the 59.4 s optimum, whose slot angles span only 11 degrees. (Placement
-    /// variables such as a formation's position are spread: all at one corner of their box,
-    /// the swarm never left the infeasible corner of the paper's circle-to-triangle case.)
+    /// basin instead of the 59.4 s optimum, whose slot angles span only 11 degrees. Placement
+    /// variables such as a formation's position are spread over their box.
     /// When the swarm has found nothing feasible a tenth into the run, half of it starts again
     /// once anywhere in the box ([`Pso`]'s feasibility restart).
     #[default]
