@@ -7,16 +7,17 @@
 //! radius: no bearing to the goal is needed, and the words that start with a right turn are
 //! the mirror images of LSL, LSR and LRL, so three closed forms serve the six words.
 //!
-//! Instead of Shkel and Lumelsky's case table (with the corrections OMPL adopted), a query
-//! computes the four two-arc words exactly, side by side and without a branch: two
-//! sine-cosine pairs and four arctangents ([`crate::trig`], branch-free fdlibm kernels), four
-//! square roots. On random queries the word that wins is random, so the branches of any case
-//! table or of evaluating words one by one are mispredicted often, and each costs more than
-//! an arctangent computed alongside the others. The three-arc words, which exist only when
-//! the centres are at most 4 radii apart, are computed only when an `acos`-free bound of
-//! their middle arc (from bounds of `asin`) and then the bound with the middle arc do not
-//! exceed the best length: on random queries 0.25 `acos` per query. The result is identical,
-//! bit for bit, to evaluating every word ([`shortest_in_exhaustive`]).
+//! Instead of Shkel and Lumelsky's case table (with the corrections OMPL adopted), or lower
+//! bounds that skip words, a query computes all six words, side by side and without a branch,
+//! in three pairs of lanes ([`wide::f64x2`]): the outer pair LSL, RSR, the inner pair LSR,
+//! RSL and the three-arc pair LRL, RLR (which share the outer pair's centre vectors and
+//! directions). That is one sine-cosine pair, two pairs of arctangents, one pair of arcsines
+//! (`trig.rs`: branch-free fdlibm kernels) and three pairs of square roots; words that
+//! do not exist cost `+inf`, and the least cost is taken with conditional moves. On random
+//! queries the word that wins is random, so the branches of a case table, of bounds or of
+//! evaluating words one by one are mispredicted often, and each costs more than a kernel
+//! computed alongside another: the bounds version (four two-arc words side by side, three-arc
+//! words behind two bounds) took 113 ns per query here, this one 85 ns (`docs/dubins.md`).
 //!
 //! Robustness (where Dubins code usually breaks: a needless full loop of `2 pi rho`): segment
 //! angles within [`ANGLE_SNAP_RAD`] of `2 pi` are taken as 0; a squared tangent a rounding
@@ -34,6 +35,7 @@ use crate::trig::{self, select};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
 use std::fmt;
+use wide::{f64x2, CmpGe, CmpLt};
 
 /// A normalised segment angle within this of `2 pi` is taken as `0`: such values arise from
 /// rounding of angles that are mathematically zero (goal straight ahead, goal on the start
@@ -325,13 +327,20 @@ impl Path for DubinsPath {
     }
 }
 
+/// [`wrap_snap`] of two angles, lane by lane.
+#[inline(always)]
+fn wrap_snap_x2(a: f64x2) -> f64x2 {
+    let tau = f64x2::splat(TAU);
+    let r = a + (a.cmp_lt(f64x2::ZERO) & tau) - (a.cmp_ge(tau) & tau);
+    r & !(tau - r).cmp_lt(f64x2::splat(ANGLE_SNAP_RAD))
+}
+
 /// Wraps an angle in `[-2 pi, 4 pi)` into `[0, 2 pi)` by one exact addition or subtraction,
 /// without a branch, and snaps values within [`ANGLE_SNAP_RAD`] of `2 pi` to 0. On that range
 /// the result is, bit for bit, [`normalize`] followed by the snap (see its note on exactness).
 #[inline]
 fn wrap_snap(a: f64) -> f64 {
-    let r = a + select(a < 0.0, TAU, 0.0) - select(a >= TAU, TAU, 0.0);
-    select(TAU - r < ANGLE_SNAP_RAD, 0.0, r)
+    wrap_snap_x2(f64x2::splat(a)).to_array()[0]
 }
 
 /// Normalises any finite angle to `[0, 2 pi)` and snaps values within [`ANGLE_SNAP_RAD`] of
@@ -346,302 +355,148 @@ fn mod2pi_snap(a: f64) -> f64 {
     }
 }
 
-/// `acos(c)` with `c` clamped to `[-1, 1]`: a three-arc word exists up to [`ACOS_SNAP`]
-/// beyond -1 ([`triple_exists`]). `libm`'s acos: within an ulp like the platform's, faster
-/// than glibc's (10 ns against 18 ns here) and the same on every platform (see
-/// [`Query::new`]).
-#[inline]
-fn clamped_acos(c: f64) -> f64 {
-    libm::acos(c.clamp(-1.0, 1.0))
-}
-
-/// Index of a word in [`DubinsWord::ALL`] (the tie-break order: among equally long words the
-/// first in that order wins, in the pruned and in the exhaustive evaluation alike).
-#[inline]
-fn index_of(word: DubinsWord) -> usize {
-    word as usize
-}
+/// Where each word of [`DubinsWord::ALL`] sits in the lanes of [`Query`]: LSL, RSR in the
+/// outer pair, LSR, RSL in the inner pair, and in the three-arc pair LRL (left side, lane 0)
+/// before RLR (right side, lane 1).
+const LANE_OF_WORD: [usize; 6] = [0, 1, 2, 3, 5, 4];
 
 /// One query in units of the radius, in the start's body frame (origin at the start, x along
-/// the start heading), with everything the six words share computed once.
+/// the start heading): the normalised segment angles of all six words and which of them
+/// exist, computed side by side in three pairs of lanes (outer, inner, three-arc; left side
+/// in lane 0, right side in lane 1) without a branch.
 ///
 /// The frame needs no bearing to the goal (no `atan2` for it) and is exact when the goal
-/// equals the start. The four vectors join turning-circle centres, MODEL.md (10): the start's
+/// equals the start. The vectors join turning-circle centres, MODEL.md (10): the start's
 /// left (right) centre is `(0, 1)` (`(0, -1)`), the goal's `g + (-sin delta, cos delta)`
 /// (`g + (sin delta, -cos delta)`). The vectors of words that start with a right turn are
 /// stored mirrored (`y -> -y`), so that their closed forms are those of the left-handed twin:
 /// RSR is a mirrored LSL, RSL a mirrored LSR, RLR a mirrored LRL.
 #[derive(Debug, Clone, Copy)]
 struct Query {
-    /// Total turn of each side: `[delta, wrap(-delta)]`, with `delta = psi_goal - psi_start`
-    /// in `[0, 2 pi)`, both snapped as [`mod2pi_snap`].
-    turn: [f64; 2],
-    /// Centre vectors: start-left to goal-left, start-right to goal-right (mirrored),
-    /// start-left to goal-right, start-right to goal-left (mirrored).
-    v: [[f64; 2]; 4],
-    /// Squared norms of [`Query::v`].
-    n2: [f64; 4],
-    /// Tangent lengths of LSL, RSR (the norms of their vectors), LSR, RSL (`sqrt(|v|^2 - 4)`,
-    /// a squared length in `[-P2_SNAP, 0)` taken as 0; 0 when the word does not exist).
-    p: [f64; 4],
-    /// The words that join the poses.
-    exist: WordSet,
+    /// First arcs, per lane ([`LANE_OF_WORD`]).
+    t: [f64; 6],
+    /// Middle segments: the tangent of a two-arc word, the middle arc of a three-arc word.
+    p: [f64; 6],
+    /// Last arcs.
+    q: [f64; 6],
+    /// Total normalised lengths, `+inf` for words that do not join the poses.
+    cost: [f64; 6],
 }
 
 impl Query {
     /// Prepares a query; `None` when the distance in radii overflows.
     #[inline(always)]
     fn new(from: &Pose, to: &Pose, radius_m: f64) -> Option<Query> {
-        let gx = (to.x - from.x) / radius_m;
-        let gy = (to.y - from.y) / radius_m;
-        if !(gx.is_finite() && gy.is_finite()) {
+        let sp = f64x2::splat;
+        let g = (f64x2::new([to.x, to.y]) - f64x2::new([from.x, from.y])) / sp(radius_m);
+        if !g.is_finite().all() {
             return None;
         }
         let delta = mod2pi_snap(to.heading - from.heading);
-        let [(s0, c0), (sd, cd)] = trig::sin_cos_pair([from.heading, delta]);
+        let (sin, cos) = trig::sin_cos_pair([from.heading, delta]);
+        let ([s0, sd], [c0, cd]) = (sin.to_array(), cos.to_array());
         // The goal in the start's body frame.
-        let x = gx * c0 + gy * s0;
-        let y = gy * c0 - gx * s0;
-        let v = [
-            [x - sd, y + cd - 1.0],
-            [x + sd, -(y - cd + 1.0)],
-            [x + sd, y - cd - 1.0],
-            [x - sd, -(y + cd + 1.0)],
-        ];
-        let norm2 = |[a, b]: [f64; 2]| a * a + b * b;
-        let n2 = [norm2(v[0]), norm2(v[1]), norm2(v[2]), norm2(v[3])];
-        let inner = [n2[2] - 4.0, n2[3] - 4.0];
-        // Bits of the words in the order of `DubinsWord::ALL`: the outer words always exist.
-        let exist = 0b11
-            | u8::from(inner[0] >= -P2_SNAP) << 2
-            | u8::from(inner[1] >= -P2_SNAP) << 3
-            | u8::from(triple_exists(n2[1])) << 4
-            | u8::from(triple_exists(n2[0])) << 5;
+        let [gx, gy] = g.to_array();
+        let [x, y] = (g * sp(c0) + f64x2::new([gy, -gx]) * sp(s0)).to_array();
+        let xx = sp(x);
+        let yy = f64x2::new([y, -y]);
+        // Outer words: start-left to goal-left, start-right to goal-right (mirrored); inner
+        // words: start-left to goal-right, start-right to goal-left (mirrored).
+        let (outer_x, outer_y) = (xx + f64x2::new([-sd, sd]), (yy + sp(cd)) - sp(1.0));
+        let (inner_x, inner_y) = (xx + f64x2::new([sd, -sd]), (yy - sp(cd)) - sp(1.0));
+        let outer_n2 = outer_x * outer_x + outer_y * outer_y;
+        let inner_p2 = (inner_x * inner_x + inner_y * inner_y) - sp(4.0);
+        // Tangent lengths: the centre distance (outer), `sqrt(|v|^2 - 4)` (inner, a squared
+        // length in `[-P2_SNAP, 0)` taken as 0).
+        let outer_p = outer_n2.sqrt();
+        let inner_p = inner_p2.fast_max(f64x2::ZERO).sqrt();
+        // Directions of the first arcs: the centre vector (outer, and three-arc before its
+        // half middle arc), the centre vector turned left by `atan2(2, p)` (inner): the vector
+        // times `(p + 2i)`.
+        let outer_dir = trig::atan2_x2(outer_y, outer_x);
+        let inner_dir = trig::atan2_x2(
+            inner_y * inner_p + sp(2.0) * inner_x,
+            inner_x * inner_p - sp(2.0) * inner_y,
+        );
+        let turn = wrap_snap_x2(f64x2::new([delta, -delta]));
+        // Two-arc words, MODEL.md (11): outer words end with `q = wrap(turn - t)`, inner ones
+        // with `q = wrap(t - turn)`; when the circles of an outer word coincide
+        // ([`COINCIDENT_CIRCLES`]) the path is the single arc of the turn, whatever direction
+        // rounding gives the vanishing tangent.
+        let coincident = outer_p.cmp_lt(sp(COINCIDENT_CIRCLES));
+        let outer_t = wrap_snap_x2(outer_dir);
+        let outer_q = wrap_snap_x2(turn - outer_t);
+        let outer_t = coincident.blend(turn, outer_t);
+        let outer_q = outer_q & !coincident;
+        let inner_t = wrap_snap_x2(inner_dir);
+        let inner_q = wrap_snap_x2(inner_t - turn);
+        // Three-arc words, MODEL.md (12), on the outer centre vectors `|v| = 4 s` radii apart:
+        // middle arc `m = 2 pi - acos(1 - |v|^2 / 8) = 2 pi - 2 asin(s)`, for `s >= 1/2` as
+        // `pi + 4 asin(sqrt((1 - s) / 2))` (`1 - s` exact), so that one `asin` kernel on
+        // `[0, 1/2]` serves both; `s` up to [`ACOS_SNAP`] beyond 1 is taken as 1 (`m = pi`).
+        // Then `t = wrap(dir(v) + m / 2)`, `q = wrap(turn - t + m)`.
+        let s = (outer_p * sp(0.25)).fast_min(sp(1.0));
+        let near = s.cmp_lt(sp(0.5));
+        let half_chord = ((sp(1.0) - s) * sp(0.5)).sqrt();
+        let asin = trig::asin_small_x2(near.blend(s, half_chord));
+        let m = near.blend(sp(TAU) - sp(2.0) * asin, sp(PI) + sp(4.0) * asin);
+        let triple_t = wrap_snap_x2(outer_dir + m * sp(0.5));
+        let triple_q = wrap_snap_x2((turn - triple_t) + m);
+        // Which words exist: the outer always, the inner when the circles do not overlap, the
+        // three-arc when the centres are at most 4 radii apart (within the snaps).
+        let inner_exist = inner_p2.cmp_ge(sp(-P2_SNAP));
+        let triple_exist = (sp(1.0) - outer_n2 / sp(8.0)).cmp_ge(sp(-1.0 - ACOS_SNAP));
+        let inf = sp(f64::INFINITY);
+        let outer_cost = (outer_t + outer_p) + outer_q;
+        let inner_cost = inner_exist.blend((inner_t + inner_p) + inner_q, inf);
+        let triple_cost = triple_exist.blend((triple_t + m) + triple_q, inf);
+        let cat = |a: f64x2, b: f64x2, c: f64x2| {
+            let ([a0, a1], [b0, b1], [c0, c1]) = (a.to_array(), b.to_array(), c.to_array());
+            [a0, a1, b0, b1, c0, c1]
+        };
         Some(Query {
-            turn: [delta, wrap_snap(-delta)],
-            v,
-            n2,
-            p: [
-                n2[0].sqrt(),
-                n2[1].sqrt(),
-                inner[0].max(0.0).sqrt(),
-                inner[1].max(0.0).sqrt(),
-            ],
-            exist: WordSet(exist),
+            t: cat(outer_t, inner_t, triple_t),
+            p: cat(outer_p, inner_p, m),
+            q: cat(outer_q, inner_q, triple_q),
+            cost: cat(outer_cost, inner_cost, triple_cost),
         })
-    }
-
-    /// Per word, in the order of [`DubinsWord::ALL`]: the direction whose angle is its first
-    /// arc (as `atan2` arguments), its side's turn and its tangent length (0 for the
-    /// three-arc words).
-    ///
-    /// - Outer (LSL, RSR): the direction of the centre vector.
-    /// - Inner (LSR, RSL): the tangent leaves the centre line turned left by `atan2(2, p)`:
-    ///   the centre vector times `(p + 2i)`.
-    /// - Triple (RLR, LRL): the direction of the centre vector (the first arc adds `m / 2`).
-    #[inline(always)]
-    fn words(&self) -> Words {
-        let [d, dr] = self.turn;
-        let [[x0, y0], [x1, y1], [x2, y2], [x3, y3]] = self.v;
-        let [p0, p1, p2, p3] = self.p;
-        Words {
-            dir_y: [y0, y1, y2 * p2 + 2.0 * x2, y3 * p3 + 2.0 * x3, y1, y0],
-            dir_x: [x0, x1, x2 * p2 - 2.0 * y2, x3 * p3 - 2.0 * y3, x1, x0],
-            turn: [d, dr, d, dr, dr, d],
-            tangent: [p0, p1, p2, p3, 0.0, 0.0],
-        }
     }
 
     /// Normalised segment angles of `word`, or `None` when it does not exist.
+    #[inline]
     fn angles(&self, word: DubinsWord) -> Option<[f64; 3]> {
-        let k = index_of(word);
-        let w = self.words();
-        self.exist.contains(word).then(|| {
-            if k < 4 {
-                w.two_arc(k, w.first_arc(k))
-            } else {
-                w.three_arc(k, self.middle_arc(5 - k))
-            }
-        })
-    }
-
-    /// The middle arc `m = 2 pi - acos(1 - |v|^2 / 8)` of a three-arc word on centre vector
-    /// `i`, MODEL.md (12) (the word must exist).
-    #[inline]
-    fn middle_arc(&self, i: usize) -> f64 {
-        TAU - clamped_acos(1.0 - self.n2[i] / 8.0)
-    }
-
-    /// A lower bound of the three-arc word on side `side` (RLR: 1, LRL: 0; centre vector the
-    /// same index) without `acos`. Its middle arc is
-    /// `m = 2 pi - acos(1 - 2 s^2) = 2 pi - 2 asin(s)` with `s = |v| / 4`, and the series of
-    /// `asin` has positive coefficients summing to `pi / 2` at `s = 1`, so for `s` in `[0, 1]`
-    /// `s + s^3 / 6 <= asin(s) <= s + (pi / 2 - 1) s^3`: `m` lies in `[m_lo, m_hi]`, an
-    /// interval of width at most `0.81 s^3`. The outer arcs add up to `wrap(m + turn)`, which
-    /// over that interval is at least `wrap(m_lo + turn)` unless the interval reaches a full
-    /// turn. (Beyond `s = 1`, where the word exists only by [`ACOS_SNAP`], `m_lo` is below the
-    /// clamped `m = pi`, so the bound stays below the length.)
-    #[inline(always)]
-    fn triple_cheap_bound(&self, side: usize) -> f64 {
-        const ASIN_CUBIC_HI: f64 = PI / 2.0 - 1.0;
-        let s = self.p[side] / 4.0;
-        let s3 = s * s * s;
-        let m_lo = TAU - 2.0 * (s + ASIN_CUBIC_HI * s3);
-        let m_hi = TAU - 2.0 * (s + s3 / 6.0);
-        let outer = wrap_snap(m_lo + self.turn[side]);
-        m_lo + select(
-            outer + (m_hi - m_lo) < TAU - ARC_MARGIN,
-            (outer - ARC_MARGIN).max(0.0),
-            0.0,
-        )
-    }
-
-    /// The lower bound of the three-arc word on side `side` once its middle arc `m` is known:
-    /// `m` plus the least outer arcs, which add up to `m + turn` modulo `2 pi`.
-    #[inline]
-    fn triple_bound(&self, m: f64, side: usize) -> f64 {
-        let outer = wrap_snap(m + self.turn[side]);
-        m + if outer < TAU - ARC_MARGIN {
-            (outer - ARC_MARGIN).max(0.0)
-        } else {
-            0.0
-        }
+        let j = LANE_OF_WORD[word as usize];
+        (self.cost[j] != f64::INFINITY).then(|| [self.t[j], self.p[j], self.q[j]])
     }
 }
 
-/// Margin of the three-arc bounds, radians: larger than [`ANGLE_SNAP_RAD`] (the exact
-/// evaluation may snap an outer arc of nearly `2 pi` to 0, so the outer arcs may add up to
-/// up to that much less than `wrap(m + turn)`) and than the rounding of the sums (a few
-/// ulps of `4 pi`).
-const ARC_MARGIN: f64 = 1e-8;
-
-/// Whether a three-arc word exists for centres `sqrt(n2)` radii apart: the `acos` argument
-/// `1 - n2 / 8` is at least -1, within [`ACOS_SNAP`].
-#[inline]
-fn triple_exists(n2: f64) -> bool {
-    1.0 - n2 / 8.0 >= -1.0 - ACOS_SNAP
-}
-
-/// What the closed forms need of each word, in the order of [`DubinsWord::ALL`]
-/// ([`Query::words`]).
-#[derive(Debug, Clone, Copy)]
-struct Words {
-    dir_y: [f64; 6],
-    dir_x: [f64; 6],
-    turn: [f64; 6],
-    tangent: [f64; 6],
-}
-
-impl Words {
-    /// The first arc of a two-arc word `k` (LSL, RSR, LSR, RSL): the angle of its direction,
-    /// MODEL.md (11).
-    #[inline(always)]
-    fn first_arc(&self, k: usize) -> f64 {
-        wrap_snap(trig::atan2(self.dir_y[k], self.dir_x[k]))
-    }
-
-    /// Normalised segment angles `(t, p, q)` of the two-arc word `k` with first arc `t`:
-    /// outer words end with `q = wrap(turn - t)`, inner ones with `q = wrap(t - turn)`; when
-    /// the circles of an outer word coincide ([`COINCIDENT_CIRCLES`]) the path is the single
-    /// arc of the turn, whatever direction rounding gives the vanishing tangent.
-    #[inline(always)]
-    fn two_arc(&self, k: usize, t: f64) -> [f64; 3] {
-        let (turn, p) = (self.turn[k], self.tangent[k]);
-        let outer = k < 2;
-        let q = wrap_snap(select(outer, turn - t, t - turn));
-        let coincident = (p < COINCIDENT_CIRCLES) & outer;
-        [select(coincident, turn, t), p, select(coincident, 0.0, q)]
-    }
-
-    /// Normalised segment angles `(t, m, q)` of the three-arc word `k` (RLR, LRL) with middle
-    /// arc `m`: `t = wrap(dir(v) + m / 2)`, `q = wrap(turn - t + m)`, MODEL.md (12).
-    #[inline]
-    fn three_arc(&self, k: usize, m: f64) -> [f64; 3] {
-        let t = wrap_snap(trig::atan2(self.dir_y[k], self.dir_x[k]) + m / 2.0);
-        [t, m, wrap_snap(self.turn[k] - t + m)]
-    }
-}
-
-/// The best word so far: word, normalised angles, normalised cost.
+/// The best word: word, normalised angles, normalised cost.
 type Best = Option<(DubinsWord, [f64; 3], f64)>;
 
-/// Whether `(cost, word)` beats `best`: shorter, or as long and earlier in
-/// [`DubinsWord::ALL`]. A total order, so the result does not depend on evaluation order.
-#[inline]
-fn beats(cost: f64, word: DubinsWord, best: &Best) -> bool {
-    match best {
-        None => true,
-        Some((w, _, c)) => cost < *c || (cost == *c && index_of(word) < index_of(*w)),
-    }
-}
-
-/// Offers the word `k` with angles `seg` to `best`.
-#[inline]
-fn offer(k: usize, seg: [f64; 3], best: &mut Best) {
-    let w = DubinsWord::ALL[k];
-    let cost = seg[0] + seg[1] + seg[2];
-    if beats(cost, w, best) {
-        *best = Some((w, seg, cost));
-    }
-}
-
-/// Whether a word of lower bound `lb` could still win (or tie) against the best cost.
-#[inline]
-fn may_win(lb: f64, best_cost: f64) -> bool {
-    lb - LOWER_BOUND_SLACK * (1.0 + lb) <= best_cost
-}
-
-/// Chooses the shortest word of `words`; returns exactly what [`select_exhaustive`]
-/// returns.
-///
-/// The four two-arc words are computed exactly, side by side and without branches (four
-/// independent arctangents cost less than the mispredicted branches of choosing among
-/// them). A three-arc word is computed only when its cheap bound
-/// ([`Query::triple_cheap_bound`]) and then its bound with the middle arc
-/// ([`Query::triple_bound`]) do not exceed the best length found; when its centres are more
-/// than 4 radii apart it does not exist and costs nothing.
+/// Chooses the shortest word of `words`: the first least cost in the order of
+/// [`DubinsWord::ALL`] (the tie-break), without branches.
 #[inline(always)]
-fn select_pruned(q: &Query, words: WordSet) -> Best {
-    let w = q.words();
-    let present = q.exist.0 & words.0;
-    // Written out so that every index is a constant after inlining.
-    let dir = trig::atan2_x4(
-        [w.dir_y[0], w.dir_y[1], w.dir_y[2], w.dir_y[3]],
-        [w.dir_x[0], w.dir_x[1], w.dir_x[2], w.dir_x[3]],
-    );
-    let seg = |k: usize| w.two_arc(k, wrap_snap(dir[k]));
-    let segs = [seg(0), seg(1), seg(2), seg(3)];
-    let cost = |k: usize| {
-        let [t, p, q] = segs[k];
-        select(present & (1 << k) != 0, t + p + q, f64::INFINITY)
-    };
-    let costs = [cost(0), cost(1), cost(2), cost(3)];
-    // The first least cost (the order of `beats`), without branches.
+fn select_shortest(q: &Query, words: WordSet) -> Best {
+    let cost = |k: usize| select(words.0 & (1 << k) != 0, q.cost[LANE_OF_WORD[k]], f64::INFINITY);
+    let costs = [cost(0), cost(1), cost(2), cost(3), cost(4), cost(5)];
     let mut k0 = 0;
-    for k in 1..4 {
+    for k in 1..6 {
         k0 = if costs[k] < costs[k0] { k } else { k0 };
     }
-    let mut best: Best = (costs[k0] != f64::INFINITY).then(|| (DubinsWord::ALL[k0], segs[k0], costs[k0]));
-    // The three-arc words only when their bounds do not rule them out (rarely).
-    for k in 4..6 {
-        let best_cost = best.map_or(f64::INFINITY, |(_, _, c)| c);
-        if present & (1 << k) != 0 && may_win(q.triple_cheap_bound(5 - k), best_cost) {
-            let side = 5 - k;
-            let m = q.middle_arc(side);
-            if may_win(q.triple_bound(m, side), best_cost) {
-                offer(k, w.three_arc(k, m), &mut best);
-            }
-        }
-    }
-    best
+    let j = LANE_OF_WORD[k0];
+    (costs[k0] != f64::INFINITY).then(|| (DubinsWord::ALL[k0], [q.t[j], q.p[j], q.q[j]], costs[k0]))
 }
 
-/// Chooses the shortest word of `words` by computing every one of them.
+/// Chooses the shortest word of `words` by taking each word's path in turn, in the order of
+/// [`DubinsWord::ALL`], keeping the first of equally long ones.
 fn select_exhaustive(q: &Query, words: WordSet) -> Best {
     let mut best: Best = None;
     for w in words.words() {
         if let Some(seg) = q.angles(w) {
-            offer(index_of(w), seg, &mut best);
+            let cost = seg[0] + seg[1] + seg[2];
+            if best.is_none_or(|(_, _, c)| cost < c) {
+                best = Some((w, seg, cost));
+            }
         }
     }
     best
@@ -727,8 +582,9 @@ pub fn shortest(from: Pose, to: Pose, radius_m: f64) -> Result<DubinsPath, CoreE
     shortest_in(from, to, radius_m, WordSet::ALL)
 }
 
-/// The shortest Dubins path among the words of `words`. Words that cannot win (their cheap
-/// lower bound exceeds a length already found) are not computed; the result is identical to
+/// The shortest Dubins path among the words of `words`. All six words are computed side by
+/// side (see the module notes); the least cost among those of the set wins, ties going to the
+/// word first in [`DubinsWord::ALL`]. The result is identical to
 /// [`shortest_in_exhaustive`].
 ///
 /// # Errors
@@ -737,11 +593,12 @@ pub fn shortest(from: Pose, to: Pose, radius_m: f64) -> Result<DubinsPath, CoreE
 /// without all four CSC words).
 pub fn shortest_in(from: Pose, to: Pose, radius_m: f64, words: WordSet) -> Result<DubinsPath, CoreError> {
     let q = prepare(&from, &to, radius_m, words)?;
-    build(from, to, radius_m, words, select_pruned(&q, words))
+    build(from, to, radius_m, words, select_shortest(&q, words))
 }
 
-/// As [`shortest_in`], but computing every word of the set (no pruning): the reference that
-/// the tests compare the pruned evaluation with.
+/// As [`shortest_in`], but choosing word by word: each word's path in turn (as
+/// [`path_of_word`] gives it), kept when strictly shorter than the best so far. The reference
+/// that the tests compare the branch-free selection with.
 ///
 /// # Errors
 /// As [`shortest_in`].
@@ -762,7 +619,7 @@ pub fn shortest_in_exhaustive(
 /// As [`shortest_in`].
 pub fn shortest_length_in(from: Pose, to: Pose, radius_m: f64, words: WordSet) -> Result<f64, CoreError> {
     let q = prepare(&from, &to, radius_m, words)?;
-    match select_pruned(&q, words) {
+    match select_shortest(&q, words) {
         Some((_, seg, _)) => Ok(seg[0] * radius_m + seg[1] * radius_m + seg[2] * radius_m),
         None => build(from, to, radius_m, words, None).map(|p| p.length()),
     }
@@ -856,37 +713,59 @@ mod tests {
     }
 
     #[test]
-    fn three_arc_bounds_never_exceed_the_length() {
-        let mut rng = ChaCha8Rng::seed_from_u64(11);
+    fn three_arc_middle_arcs_obey_the_law_of_cosines() {
+        // The middle arc of RLR (LRL) joins two circles of radius rho whose centres are d apart
+        // through a third circle tangent to both: by the law of cosines in the triangle of the
+        // centres (sides 2 rho, 2 rho, d), cos(m) = 1 - d^2 / (8 rho^2), independent of the
+        // asin route the query takes. cos is well conditioned at m = pi, where acos is not.
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
         let mut r = || rng.random::<f64>();
         let mut checked = 0;
         for k in 0..200_000 {
-            // Goals within about 5 radii, where three-arc words exist; every tenth goal on a
-            // heading a multiple of pi/2 away, where arcs of 0 and 2 pi meet.
+            let rho = 10.0 + 200.0 * r();
             let from = Pose::new(0.0, 0.0, r() * TAU);
+            // Goals within about 5 radii; every tenth one a multiple of pi/2 away in heading.
             let h = if k % 10 == 0 {
                 (k % 4) as f64 * PI / 2.0
             } else {
                 r() * TAU
             };
-            let to = Pose::new((r() - 0.5) * 10.0, (r() - 0.5) * 10.0, from.heading + h);
-            let q = Query::new(&from, &to, 1.0).unwrap();
-            for word in [DubinsWord::Rlr, DubinsWord::Lrl] {
-                let Some(seg) = q.angles(word) else { continue };
-                let length = seg[0] + seg[1] + seg[2];
-                let side = 5 - index_of(word);
-                let cheap = q.triple_cheap_bound(side);
-                let sharp = q.triple_bound(q.middle_arc(side), side);
-                assert!(cheap <= sharp + 1e-12, "{word}: cheap {cheap} > sharp {sharp}");
-                assert!(sharp <= length + 1e-12, "{word}: bound {sharp} > length {length}");
-                // Never below the least middle arc, pi (less a rounding at 4 radii).
-                assert!(cheap >= PI - 1e-9, "{word}: cheap bound {cheap}");
+            let to = Pose::new(
+                (r() - 0.5) * 10.0 * rho,
+                (r() - 0.5) * 10.0 * rho,
+                from.heading + h,
+            );
+            for (word, dir) in [(DubinsWord::Rlr, -1.0), (DubinsWord::Lrl, 1.0)] {
+                // World-frame centres: pose + dir * rho * (-sin, cos), MODEL.md (10).
+                let centre = |p: &Pose| {
+                    (
+                        p.x - dir * rho * p.heading.sin(),
+                        p.y + dir * rho * p.heading.cos(),
+                    )
+                };
+                let (c0, c1) = (centre(&from), centre(&to));
+                let d = (c1.0 - c0.0).hypot(c1.1 - c0.1) / rho;
+                let path = path_of_word(from, to, rho, word).unwrap();
+                // Exists up to 4 radii (within the snap), not beyond.
+                if (d - 4.0).abs() > 1e-9 {
+                    assert_eq!(path.is_some(), d < 4.0, "{word} at {d} radii");
+                }
+                let Some(path) = path else { continue };
+                let m = path.segment_lengths_m[1] / rho;
+                assert!((PI - 1e-12..=TAU + 1e-12).contains(&m), "{word}: middle arc {m}");
+                // The rounding of d (a few ulps of 4) moves cos(m) by about 1e-15.
+                let want = (1.0 - d * d / 8.0).max(-1.0);
+                assert!(
+                    (m.cos() - want).abs() < 1e-13,
+                    "{word} at {d} radii: cos {} vs {want}",
+                    m.cos()
+                );
                 checked += 1;
             }
         }
         assert!(
-            checked > 100_000,
-            "{checked}: the test would not see a wrong bound"
+            checked > 50_000,
+            "{checked}: the test would not see a wrong middle arc"
         );
     }
 

@@ -1,33 +1,36 @@
-//! Branch-free trigonometric kernels for the Dubins hot path ([`crate::dubins`]): the sines
-//! and cosines of two angles at once ([`sin_cos_pair`]) and `atan2`.
+//! Branch-free trigonometric kernels of the Dubins hot path ([`crate::dubins`]), two lanes at
+//! a time ([`wide::f64x2`]: one SSE2 register on x86-64, NEON on aarch64, plain arrays
+//! elsewhere): the sines and cosines of two angles ([`sin_cos_pair`]), two arctangents
+//! ([`atan2_x2`]) and two arcsines on `[0, 1/2]` ([`asin_small_x2`]).
 //!
-//! A Dubins query needs the sine and cosine of two headings and the arctangents of four
-//! tangent directions. The platform's functions (and the `libm` crate's) branch on the
-//! quadrant of a heading and the octant of a direction, which random queries pick at random,
-//! so those branches are mispredicted about half of the time; in a query of about 100 ns
-//! each misprediction costs several percent. These kernels are fdlibm's polynomials (Sun
-//! Microsystems 1993: k_sin.c, k_cos.c, s_atan.c, as in musl and the `libm` crate) with the
-//! branches replaced by arithmetic and table lookups:
+//! A Dubins query needs the sine and cosine of two headings, the arctangents of four tangent
+//! directions and the middle arcs of two three-arc words. The platform's functions (and the
+//! `libm` crate's) branch on the quadrant of a heading, the octant of a direction or the range
+//! of an argument, which random queries pick at random, so those branches are mispredicted
+//! about half of the time, and each misprediction costs as much as a whole kernel computed
+//! alongside another. These kernels are fdlibm's polynomials (Sun Microsystems 1993: k_sin.c,
+//! k_cos.c, s_atan.c, e_asin.c, as in musl and the `libm` crate) with the branches replaced by
+//! lane masks:
 //!
 //! - [`sin_cos_pair`]: argument reduction by `pi / 2` in two parts (Cody and Waite), exact for
 //!   `|x| <= 64` (the product of the quadrant and the 33-bit first part is exact, the
 //!   subtraction exact by Sterbenz's lemma, the tail carries the rounding of the second
-//!   part), then `__kernel_sin` and `__kernel_cos` on `[-pi/4, pi/4]`; larger arguments go to
+//!   part), then `__kernel_sin` and `__kernel_cos` on `[-pi/4, pi/4]`, and the quadrant's swap
+//!   and signs from the low bits of the rounded quadrant; larger arguments go to
 //!   `libm::sincos`. Within 2^-52 absolute of the platform's values ([`tests`]).
-//! - [`atan2`]: the ratio of the smaller to the larger coordinate, reduced once more around
+//! - [`atan2_x2`]: the ratio of the smaller to the larger coordinate, reduced once more around
 //!   `tan(pi/8)` by `(a - b) / (a + b)` (one division in all, landing inside the polynomial's
 //!   `|x| < 7/16`), then `pi/2 - a`, `pi - a` (each constant with its low part) and the sign
-//!   of `y`. Within 1.5 ulp of the platform's (measured 1.0). [`atan2_x4`] runs four of them
-//!   lane by lane, so that the compiler puts two lanes in each vector register.
-//!
-//! With them, and with the four two-arc words computed side by side, a query came down from
-//! 148 ns (glibc's `atan2`, `libm::sincos`, words evaluated one by one behind bounds) to
-//! 114 ns on the development machine (`docs/dubins.md` has the steps).
+//!   of `y`. Within 1.5 ulp of the platform's (measured 1.0).
+//! - [`asin_small_x2`]: fdlibm's rational approximation `x + x R(x^2)` of its range
+//!   `|x| <= 1/2`, within an ulp; [`crate::dubins`] reaches the rest of `[0, 1]` by
+//!   `asin(s) = pi/2 - 2 asin(sqrt((1 - s) / 2))`.
 //!
 //! No fused multiply-add and no libm call in the range the queries use, so the bits are the
-//! same on every platform.
+//! same on every platform. `docs/dubins.md` has the measured steps.
 
 use std::f64::consts::{FRAC_PI_2, PI};
+use wide::{f64x2, u64x2, CmpEq, CmpGt};
 
 /// `if condition { a } else { b }` for conditions that the data decide at random (the sign of
 /// an angle, the side of a tangent), written for the compiler to make a blend, not a branch: a
@@ -66,40 +69,32 @@ const TAN_PI_8: f64 = 0.41421356237309503;
 const FRAC_PI_2_LO: f64 = 6.123233995736766e-17;
 const PI_LO: f64 = 1.2246467991473532e-16;
 
-/// `atan2(y, x)` in `[-pi, pi]` for finite `y` and `x`, without branches, within about one
-/// ulp of the correctly rounded value; signed zeros as IEEE 754 (`atan2(0, 0) = 0`,
-/// `atan2(0, -0) = pi`).
+/// `atan2(y, x)` in `[-pi, pi]` of two directions, one per lane, for finite `y` and `x`,
+/// without branches, within about one ulp of the correctly rounded value; signed zeros as
+/// IEEE 754 (`atan2(0, 0) = 0`, `atan2(0, -0) = pi`).
 #[inline(always)]
-pub(crate) fn atan2(y: f64, x: f64) -> f64 {
+pub(crate) fn atan2_x2(y: f64x2, x: f64x2) -> f64x2 {
+    let sp = f64x2::splat;
     let (ax, ay) = (x.abs(), y.abs());
-    let steep = ay > ax;
-    let small = select(steep, ax, ay);
-    let large = select(steep, ay, ax);
-    let reduce = small > TAN_PI_8 * large;
-    let ratio = select(reduce, small - large, small) / select(reduce, small + large, large);
-    let ratio = select(large == 0.0, 0.0, ratio);
+    let steep = ay.cmp_gt(ax);
+    let small = ax.fast_min(ay);
+    let large = ay.fast_max(ax);
+    let reduce = small.cmp_gt(sp(TAN_PI_8) * large);
+    let ratio = reduce.blend(small - large, small) / reduce.blend(small + large, large);
+    let ratio = ratio & !large.cmp_eq(f64x2::ZERO);
     let z = ratio * ratio;
     let w = z * z;
     let c = &ATAN_COEFFS;
-    let s1 = z * (c[0] + w * (c[2] + w * (c[4] + w * (c[6] + w * (c[8] + w * c[10])))));
-    let s2 = w * (c[1] + w * (c[3] + w * (c[5] + w * (c[7] + w * c[9]))));
+    let s1 =
+        z * (sp(c[0]) + w * (sp(c[2]) + w * (sp(c[4]) + w * (sp(c[6]) + w * (sp(c[8]) + w * sp(c[10]))))));
+    let s2 = w * (sp(c[1]) + w * (sp(c[3]) + w * (sp(c[5]) + w * (sp(c[7]) + w * sp(c[9])))));
     // atan(small / large), in [0, pi/4].
-    let a =
-        select(reduce, ATAN_ONE_HI, 0.0) - ((ratio * (s1 + s2) - select(reduce, ATAN_ONE_LO, 0.0)) - ratio);
-    let a = select(steep, FRAC_PI_2 - (a - FRAC_PI_2_LO), a);
-    let a = select(x.is_sign_negative(), PI - (a - PI_LO), a);
+    let a = (reduce & sp(ATAN_ONE_HI)) - ((ratio * (s1 + s2) - (reduce & sp(ATAN_ONE_LO))) - ratio);
+    let a = steep.blend(sp(FRAC_PI_2) - (a - sp(FRAC_PI_2_LO)), a);
+    let bits: u64x2 = bytemuck::cast(x);
+    let x_negative: f64x2 = bytemuck::cast(u64x2::ZERO - (bits >> 63u32));
+    let a = x_negative.blend(sp(PI) - (a - sp(PI_LO)), a);
     a.copysign(y)
-}
-
-/// [`atan2`] of four directions at once, lane by lane (the same operations, so the same
-/// bits), written so that the compiler can put two lanes in each vector register.
-#[inline(always)]
-pub(crate) fn atan2_x4(y: [f64; 4], x: [f64; 4]) -> [f64; 4] {
-    let mut out = [0.0; 4];
-    for lane in 0..4 {
-        out[lane] = atan2(y[lane], x[lane]);
-    }
-    out
 }
 
 /// fdlibm's `__kernel_sin` coefficients (k_sin.c).
@@ -133,51 +128,71 @@ const FAST_RANGE: f64 = 64.0;
 /// to even, as `round_ties_even`, which is a libm call on baseline x86-64), held in the low
 /// bits of the sum.
 const ROUNDING_SHIFT: f64 = 6_755_399_441_055_744.0;
-/// Signs of `(sin, cos)` per quadrant, applied after swapping sine and cosine in odd ones.
-const QUADRANT_SIGNS: [[f64; 2]; 4] = [[1.0, 1.0], [1.0, -1.0], [-1.0, -1.0], [-1.0, 1.0]];
-
 /// `(sin x, cos x)` of two angles at once (the start heading and the heading change of a
-/// query), each within 2^-52 absolute of the true value; arguments beyond 64 rad in absolute
-/// value (or non-finite) go to `libm::sincos`.
+/// query), as two vectors whose lane `k` belongs to `x[k]`, each within 2^-52 absolute of the
+/// true value; arguments beyond 64 rad in absolute value (or non-finite) go to
+/// `libm::sincos`.
 #[inline(always)]
-pub(crate) fn sin_cos_pair(x: [f64; 2]) -> [(f64, f64); 2] {
+pub(crate) fn sin_cos_pair(x: [f64; 2]) -> (f64x2, f64x2) {
     if !(x[0].abs() <= FAST_RANGE && x[1].abs() <= FAST_RANGE) {
-        return [libm::sincos(x[0]), libm::sincos(x[1])];
+        let [(s0, c0), (s1, c1)] = [libm::sincos(x[0]), libm::sincos(x[1])];
+        return (f64x2::new([s0, s1]), f64x2::new([c0, c1]));
     }
-    let shifted = [
-        x[0] * INV_FRAC_PI_2 + ROUNDING_SHIFT,
-        x[1] * INV_FRAC_PI_2 + ROUNDING_SHIFT,
-    ];
-    let quadrant = [shifted[0] - ROUNDING_SHIFT, shifted[1] - ROUNDING_SHIFT];
-    let r = [
-        x[0] - quadrant[0] * FRAC_PI_2_HI33,
-        x[1] - quadrant[1] * FRAC_PI_2_HI33,
-    ];
-    let w = [quadrant[0] * FRAC_PI_2_TAIL, quadrant[1] * FRAC_PI_2_TAIL];
-    // The reduced argument as head + tail.
-    let head = [r[0] - w[0], r[1] - w[1]];
-    let tail = [(r[0] - head[0]) - w[0], (r[1] - head[1]) - w[1]];
-    let mut out = [(0.0, 0.0); 2];
-    for lane in 0..2 {
-        let (h, t) = (head[lane], tail[lane]);
-        let z = h * h;
-        let v = z * h;
-        let s = &SIN_COEFFS;
-        let rs = s[1] + z * (s[2] + z * (s[3] + z * (s[4] + z * s[5])));
-        let sin = h - ((z * (0.5 * t - v * rs) - t) - v * s[0]);
-        let c = &COS_COEFFS;
-        let z2 = z * z;
-        let rc = z * (c[0] + z * (c[1] + z * c[2])) + z2 * z2 * (c[3] + z * (c[4] + z * c[5]));
-        let half_z = 0.5 * z;
-        let one_minus = 1.0 - half_z;
-        let cos = one_minus + (((1.0 - one_minus) - half_z) + (z * rc - h * t));
-        // The quadrant modulo 4, from the low bits of the shifted sum.
-        let n = (shifted[lane].to_bits() & 3) as usize;
-        let sin_cos = [sin, cos];
-        let signs = QUADRANT_SIGNS[n];
-        out[lane] = (signs[0] * sin_cos[n & 1], signs[1] * sin_cos[(n & 1) ^ 1]);
-    }
-    out
+    let xv = f64x2::new(x);
+    let shift = f64x2::splat(ROUNDING_SHIFT);
+    let shifted = xv * f64x2::splat(INV_FRAC_PI_2) + shift;
+    let quadrant = shifted - shift;
+    let r = xv - quadrant * f64x2::splat(FRAC_PI_2_HI33);
+    let w = quadrant * f64x2::splat(FRAC_PI_2_TAIL);
+    let h = r - w;
+    let t = (r - h) - w;
+    let z = h * h;
+    let v = z * h;
+    let sp = |c: f64| f64x2::splat(c);
+    let s = &SIN_COEFFS;
+    let rs = sp(s[1]) + z * (sp(s[2]) + z * (sp(s[3]) + z * (sp(s[4]) + z * sp(s[5]))));
+    let sin = h - ((z * (sp(0.5) * t - v * rs) - t) - v * sp(s[0]));
+    let c = &COS_COEFFS;
+    let z2 = z * z;
+    let rc =
+        z * (sp(c[0]) + z * (sp(c[1]) + z * sp(c[2]))) + z2 * z2 * (sp(c[3]) + z * (sp(c[4]) + z * sp(c[5])));
+    let half_z = sp(0.5) * z;
+    let one_minus = sp(1.0) - half_z;
+    let cos = one_minus + (((sp(1.0) - one_minus) - half_z) + (z * rc - h * t));
+    let bits: u64x2 = bytemuck::cast(shifted);
+    let swap: f64x2 = bytemuck::cast((bits & u64x2::splat(1)).cmp_eq(u64x2::splat(1)));
+    let sin_sign: f64x2 = bytemuck::cast((bits & u64x2::splat(2)) << 62u32);
+    let cos_sign: f64x2 = bytemuck::cast(((bits + u64x2::splat(1)) & u64x2::splat(2)) << 62u32);
+    (swap.blend(cos, sin) ^ sin_sign, swap.blend(sin, cos) ^ cos_sign)
+}
+
+/// fdlibm's `asin` coefficients (e_asin.c): `asin(x) = x + x R(x^2)` for `|x| <= 0.5`, with
+/// `R(t) = t (pS0 + ... + pS5 t^5) / (1 + qS1 t + ... + qS4 t^4)`.
+const ASIN_P: [f64; 6] = [
+    0.16666666666666666,
+    -0.3255658186224009,
+    0.20121253213486293,
+    -0.04005553450067941,
+    0.0007915349942898145,
+    3.479331075960212e-05,
+];
+const ASIN_Q: [f64; 4] = [
+    -2.403394911734414,
+    2.0209457602335057,
+    -0.6882839716054533,
+    0.07703815055590194,
+];
+
+/// `asin(x)` of two arguments in `[0, 0.5]` (fdlibm's rational approximation, within an ulp).
+#[inline(always)]
+pub(crate) fn asin_small_x2(x: f64x2) -> f64x2 {
+    let sp = f64x2::splat;
+    let t = x * x;
+    let (p, q) = (&ASIN_P, &ASIN_Q);
+    let num =
+        t * (sp(p[0]) + t * (sp(p[1]) + t * (sp(p[2]) + t * (sp(p[3]) + t * (sp(p[4]) + t * sp(p[5]))))));
+    let den = sp(1.0) + t * (sp(q[0]) + t * (sp(q[1]) + t * (sp(q[2]) + t * sp(q[3]))));
+    x + x * (num / den)
 }
 
 #[cfg(test)]
@@ -204,7 +219,9 @@ mod tests {
             0.0, -0.0, 1e-300, PI, -PI, FRAC_PI_2, TAU, 64.0, -64.0, 64.000001, 1e300,
         ]);
         for pair in angles.chunks_exact(2) {
-            let got = sin_cos_pair([pair[0], pair[1]]);
+            let (sin, cos) = sin_cos_pair([pair[0], pair[1]]);
+            let got = [sin.to_array(), cos.to_array()];
+            let got = [(got[0][0], got[1][0]), (got[0][1], got[1][1])];
             for lane in 0..2 {
                 let (s, c) = pair[lane].sin_cos();
                 // Each side within an ulp of the true value (absolute, at magnitude 1).
@@ -223,6 +240,11 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// One lane of [`atan2_x2`].
+    fn atan2(y: f64, x: f64) -> f64 {
+        atan2_x2(f64x2::splat(y), f64x2::splat(x)).to_array()[0]
     }
 
     /// Error of `got` against the platform's `want`, in ulps of `want`.
@@ -270,5 +292,50 @@ mod tests {
             assert!(ulps(got, want) <= ULPS, "atan2({y}, {x}) = {got}, want {want}");
             assert_eq!(got.is_sign_negative(), want.is_sign_negative(), "atan2({y}, {x})");
         }
+    }
+
+    #[test]
+    fn the_lanes_are_independent() {
+        // Each lane of a two-lane call equals the same argument alone (splat) in lane 0.
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut r = || rng.random::<f64>() - 0.5;
+        for _ in 0..50_000 {
+            let (y, x) = (f64x2::new([r(), r()]), f64x2::new([r(), r()]));
+            let (ys, xs) = (y.to_array(), x.to_array());
+            for (lane, got) in atan2_x2(y, x).to_array().into_iter().enumerate() {
+                assert_eq!(got.to_bits(), atan2(ys[lane], xs[lane]).to_bits());
+            }
+            // |y| is in [0, 1/2], the range of the arcsine kernel.
+            let s = y.abs();
+            let ss = s.to_array();
+            for (lane, got) in asin_small_x2(s).to_array().into_iter().enumerate() {
+                let alone = asin_small_x2(f64x2::splat(ss[lane])).to_array()[0];
+                assert_eq!(got.to_bits(), alone.to_bits());
+            }
+        }
+    }
+
+    #[test]
+    fn asin_is_within_an_ulp_on_its_range() {
+        let mut rng = ChaCha8Rng::seed_from_u64(6);
+        let mut args: Vec<f64> = (0..400_000)
+            .map(|k| {
+                let u = rng.random::<f64>();
+                // Half of them near 0 over many binades, where the ratio carries the result.
+                if k % 2 == 0 {
+                    0.5 * u
+                } else {
+                    0.5 * u.powi(40)
+                }
+            })
+            .collect();
+        args.extend([0.0, 1e-300, f64::MIN_POSITIVE, 1e-8, 0.25, 0.5]);
+        let mut worst: f64 = 0.0;
+        for &a in &args {
+            let got = asin_small_x2(f64x2::splat(a)).to_array()[0];
+            worst = worst.max(ulps(got, libm::asin(a)));
+        }
+        // fdlibm documents its asin within an ulp; ours is the same expression.
+        assert!(worst <= 1.0, "worst error {worst} ulps");
     }
 }

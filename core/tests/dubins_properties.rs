@@ -1,8 +1,8 @@
 //! Property and closed-form tests of the Dubins primitive (`reform_core::dubins`), MODEL.md
 //! (10)-(12): end pose checked by independent numerical integration, optimality against every
 //! word and against the `dubins_paths` crate, invariances (translation, rotation, mirror,
-//! reversal), closed forms, the robustness cases of issue 2, and the pruned evaluation against
-//! the exhaustive one. Proptest runs with a fixed seed.
+//! reversal), closed forms, the robustness cases of issue 2, and the branch-free selection against
+//! the word-by-word one. Proptest runs with a fixed seed.
 
 use dubins_paths::f64::{DubinsPath as Their, PosRot};
 use proptest::prelude::*;
@@ -140,7 +140,7 @@ fn check_query(from: Pose, to: Pose, rho: f64) {
         len <= t + REL_TOL * (rho + t),
         "reform {len} > dubins_paths {t} for {from:?} -> {to:?}"
     );
-    // Pruned = exhaustive = fast length, bit for bit.
+    // Branch-free selection = word by word = fast length, bit for bit.
     assert_eq!(p, shortest_in_exhaustive(from, to, rho, WordSet::ALL).unwrap());
     assert_eq!(len.to_bits(), shortest_length(from, to, rho).unwrap().to_bits());
     let c = shortest_in(from, to, rho, WordSet::CSC).unwrap();
@@ -424,7 +424,7 @@ fn coordinates_of_a_million_metres() {
 }
 
 #[test]
-fn pruned_fast_and_exhaustive_agree_on_many_queries() {
+fn branch_free_fast_and_word_by_word_agree_on_many_queries() {
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let sets = [
         WordSet::ALL,
@@ -446,9 +446,9 @@ fn pruned_fast_and_exhaustive_agree_on_many_queries() {
             rng.random_range(0.0..TAU),
         );
         let words = sets[k % sets.len()];
-        let pruned = shortest_in(from, to, rho, words);
+        let branch_free = shortest_in(from, to, rho, words);
         let exhaustive = shortest_in_exhaustive(from, to, rho, words);
-        assert_eq!(pruned, exhaustive, "{from:?} -> {to:?} rho {rho}");
+        assert_eq!(branch_free, exhaustive, "{from:?} -> {to:?} rho {rho}");
         let fast = shortest_length_in(from, to, rho, words);
         assert_eq!(
             fast.clone().ok().map(f64::to_bits),
