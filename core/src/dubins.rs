@@ -335,6 +335,14 @@ fn wrap_snap_x2(a: f64x2) -> f64x2 {
     r & !(tau - r).cmp_lt(f64x2::splat(ANGLE_SNAP_RAD))
 }
 
+/// [`wrap_snap_x2`] of two angles in `[-2 pi, 2 pi)`, which need no subtraction.
+#[inline(always)]
+fn wrap_snap_below_tau_x2(a: f64x2) -> f64x2 {
+    let tau = f64x2::splat(TAU);
+    let r = a + (a.cmp_lt(f64x2::ZERO) & tau);
+    r & !(tau - r).cmp_lt(f64x2::splat(ANGLE_SNAP_RAD))
+}
+
 /// Wraps an angle in `[-2 pi, 4 pi)` into `[0, 2 pi)` by one exact addition or subtraction,
 /// without a branch, and snaps values within [`ANGLE_SNAP_RAD`] of `2 pi` to 0. On that range
 /// the result is, bit for bit, [`normalize`] followed by the snap (see its note on exactness).
@@ -418,18 +426,21 @@ impl Query {
             inner_y * inner_p + sp(2.0) * inner_x,
             inner_x * inner_p - sp(2.0) * inner_y,
         );
-        let turn = wrap_snap_x2(f64x2::new([delta, -delta]));
+        // `delta` is in `[0, 2 pi)`, so both lanes are in `(-2 pi, 2 pi)`.
+        let turn = wrap_snap_below_tau_x2(f64x2::new([delta, -delta]));
         // Two-arc words, MODEL.md (11): outer words end with `q = wrap(turn - t)`, inner ones
         // with `q = wrap(t - turn)`; when the circles of an outer word coincide
         // ([`COINCIDENT_CIRCLES`]) the path is the single arc of the turn, whatever direction
         // rounding gives the vanishing tangent.
+        // Directions are in `[-pi, pi]`, and differences of two angles in `[0, 2 pi)` in
+        // `(-2 pi, 2 pi)`: each a single wrap below `2 pi`.
         let coincident = outer_p.cmp_lt(sp(COINCIDENT_CIRCLES));
-        let outer_t = wrap_snap_x2(outer_dir);
-        let outer_q = wrap_snap_x2(turn - outer_t);
+        let outer_t = wrap_snap_below_tau_x2(outer_dir);
+        let outer_q = wrap_snap_below_tau_x2(turn - outer_t);
         let outer_t = coincident.blend(turn, outer_t);
         let outer_q = outer_q & !coincident;
-        let inner_t = wrap_snap_x2(inner_dir);
-        let inner_q = wrap_snap_x2(inner_t - turn);
+        let inner_t = wrap_snap_below_tau_x2(inner_dir);
+        let inner_q = wrap_snap_below_tau_x2(inner_t - turn);
         // Three-arc words, MODEL.md (12), on the outer centre vectors `|v| = 4 s` radii apart:
         // middle arc `m = 2 pi - acos(1 - |v|^2 / 8) = 2 pi - 2 asin(s)`, for `s >= 1/2` as
         // `pi + 4 asin(sqrt((1 - s) / 2))` (`1 - s` exact), so that one `asin` kernel on
@@ -502,24 +513,27 @@ fn select_exhaustive(q: &Query, words: WordSet) -> Best {
     best
 }
 
-/// Checks the inputs of a query and prepares it. The common case (all finite, radius > 0, a
-/// word set) is decided inline without building any error text; [`query_error`] explains
-/// the others.
+/// Checks the inputs of a query and prepares it; `None` for the inputs that
+/// [`query_error`] explains. The common case (all finite, radius > 0, a word set) is decided
+/// by one test, without building any error text.
 #[inline(always)]
-fn prepare(from: &Pose, to: &Pose, radius_m: f64, words: WordSet) -> Result<Query, CoreError> {
-    let all_finite = from.x.is_finite()
-        && from.y.is_finite()
-        && from.heading.is_finite()
-        && to.x.is_finite()
-        && to.y.is_finite()
-        && to.heading.is_finite();
-    let query = if all_finite && radius_m.is_finite() && radius_m > 0.0 && !words.is_empty() {
+fn prepare(from: &Pose, to: &Pose, radius_m: f64, words: WordSet) -> Option<Query> {
+    let finite = f64x2::new([from.x, from.y]).is_finite()
+        & f64x2::new([from.heading, to.x]).is_finite()
+        & f64x2::new([to.y, to.heading]).is_finite()
+        & f64x2::new([radius_m, radius_m]).is_finite();
+    if finite.all() && radius_m > 0.0 && !words.is_empty() {
         Query::new(from, to, radius_m)
     } else {
         None
-    };
-    match query {
-        Some(q) => Ok(q),
+    }
+}
+
+/// The shortest word of `words` for a query, or the error of its inputs.
+#[inline(always)]
+fn choose(from: &Pose, to: &Pose, radius_m: f64, words: WordSet) -> Result<Best, CoreError> {
+    match prepare(from, to, radius_m, words) {
+        Some(q) => Ok(select_shortest(&q, words)),
         None => Err(query_error(from, to, radius_m, words)),
     }
 }
@@ -592,8 +606,8 @@ pub fn shortest(from: Pose, to: Pose, radius_m: f64) -> Result<DubinsPath, CoreE
 /// [`CoreError::Infeasible`] when no word of the set joins the poses (possible only for sets
 /// without all four CSC words).
 pub fn shortest_in(from: Pose, to: Pose, radius_m: f64, words: WordSet) -> Result<DubinsPath, CoreError> {
-    let q = prepare(&from, &to, radius_m, words)?;
-    build(from, to, radius_m, words, select_shortest(&q, words))
+    let best = choose(&from, &to, radius_m, words)?;
+    build(from, to, radius_m, words, best)
 }
 
 /// As [`shortest_in`], but choosing word by word: each word's path in turn (as
@@ -608,7 +622,7 @@ pub fn shortest_in_exhaustive(
     radius_m: f64,
     words: WordSet,
 ) -> Result<DubinsPath, CoreError> {
-    let q = prepare(&from, &to, radius_m, words)?;
+    let q = prepare(&from, &to, radius_m, words).ok_or_else(|| query_error(&from, &to, radius_m, words))?;
     build(from, to, radius_m, words, select_exhaustive(&q, words))
 }
 
@@ -618,8 +632,7 @@ pub fn shortest_in_exhaustive(
 /// # Errors
 /// As [`shortest_in`].
 pub fn shortest_length_in(from: Pose, to: Pose, radius_m: f64, words: WordSet) -> Result<f64, CoreError> {
-    let q = prepare(&from, &to, radius_m, words)?;
-    match select_shortest(&q, words) {
+    match choose(&from, &to, radius_m, words)? {
         Some((_, seg, _)) => Ok(seg[0] * radius_m + seg[1] * radius_m + seg[2] * radius_m),
         None => build(from, to, radius_m, words, None).map(|p| p.length()),
     }
@@ -644,7 +657,7 @@ pub fn path_of_word(
     word: DubinsWord,
 ) -> Result<Option<DubinsPath>, CoreError> {
     let words = WordSet::from_words(&[word]);
-    let q = prepare(&from, &to, radius_m, words)?;
+    let q = prepare(&from, &to, radius_m, words).ok_or_else(|| query_error(&from, &to, radius_m, words))?;
     Ok(q.angles(word).map(|seg| DubinsPath {
         start: from,
         radius_m,
