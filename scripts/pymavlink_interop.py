@@ -6,7 +6,9 @@ others wrote), over loopback with ports chosen by the OS. Every wait is bounded.
 
 1. `reform mavlink serve-sim` serves the sample plan's three vehicles; pymavlink, speaking
    MAVLink 1 (its default), connects by udpout, sees HEARTBEAT (fixed wing),
-   GLOBAL_POSITION_INT, ATTITUDE and VFR_HUD, and downloads vehicle 1's mission.
+   GLOBAL_POSITION_INT, ATTITUDE and VFR_HUD, downloads vehicle 1's mission, fetches its
+   parameters (read-only: a PARAM_SET comes back unchanged) and gets COMMAND_ACKs (ACCEPTED
+   with AUTOPILOT_VERSION for REQUEST_MESSAGE, UNSUPPORTED for arming).
 2. `reform export --format wpl` writes the missions; pymavlink's MAVWPLoader reads them, and
    pymavlink uploads vehicle 2's to the served vehicle 2 (MISSION_COUNT / MISSION_REQUEST_INT
    / MISSION_ITEM_INT / MISSION_ACK).
@@ -14,6 +16,7 @@ others wrote), over loopback with ports chosen by the OS. Every wait is bounded.
 
 Prints 'N passed, N failed' and exits non-zero on any failure.
 """
+import json
 import os
 import socket
 import subprocess
@@ -125,6 +128,39 @@ def main():
     check("mission downloaded item by item", c is not None and len(got) == c.count, len(got))
     check("download ends with NAV_LOITER_UNLIM on the target circle (anticlockwise, 200 m)",
           got and got[-1].command == 17 and abs(got[-1].param3 + 200.0) < 1e-3)
+
+    # Parameters and commands, as a ground station asks for them when it connects.
+    conn.param_fetch_all()
+    params, count = {}, None
+    deadline = time.time() + WAIT_S
+    while time.time() < deadline and (count is None or len(params) < count):
+        p = recv(conn, ["PARAM_VALUE"], timeout=1)
+        if p is not None:
+            count = p.param_count
+            params[p.param_id] = p.param_value
+    check("PARAM_REQUEST_LIST gives every parameter", count is not None and len(params) == count, params)
+    with open(PLAN) as f:
+        planned = json.load(f)["vehicles"][0]
+    check("parameters carry the plan (SYSID_THISMAV, RF_RADIUS_M, RF_SPEED_MPS)",
+          params.get("SYSID_THISMAV") == sysid
+          and abs(params.get("RF_RADIUS_M", 0) - planned["radius_m"]) < 1e-4 * planned["radius_m"]
+          and abs(params.get("RF_SPEED_MPS", 0) - planned["speed_mps"]) < 1e-4 * planned["speed_mps"], params)
+    conn.mav.param_set_send(sysid, 1, b"RF_RADIUS_M", 1.0, mavutil.mavlink.MAV_PARAM_TYPE_REAL32)
+    p = recv(conn, ["PARAM_VALUE"])
+    check("PARAM_SET is answered with the value unchanged (read-only)",
+          p is not None and p.param_id == "RF_RADIUS_M" and p.param_value == params.get("RF_RADIUS_M"), p)
+    conn.mav.command_long_send(sysid, 1, mavutil.mavlink.MAV_CMD_REQUEST_MESSAGE, 0, 148, 0, 0, 0, 0, 0, 0)
+    ack = recv(conn, ["COMMAND_ACK"])
+    check("REQUEST_MESSAGE(AUTOPILOT_VERSION) is acknowledged ACCEPTED",
+          ack is not None and ack.command == mavutil.mavlink.MAV_CMD_REQUEST_MESSAGE
+          and ack.result == mavutil.mavlink.MAV_RESULT_ACCEPTED, ack)
+    ver = recv(conn, ["AUTOPILOT_VERSION"])
+    check("... then AUTOPILOT_VERSION follows, uid = system id", ver is not None and ver.uid == sysid, ver)
+    conn.mav.command_long_send(sysid, 1, mavutil.mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0, 1, 0, 0, 0, 0, 0, 0)
+    ack = recv(conn, ["COMMAND_ACK"])
+    check("an action command is acknowledged UNSUPPORTED",
+          ack is not None and ack.command == mavutil.mavlink.MAV_CMD_COMPONENT_ARM_DISARM
+          and ack.result == mavutil.mavlink.MAV_RESULT_UNSUPPORTED, ack)
 
     # 2. reform's WPL read by pymavlink's loader, uploaded by pymavlink to vehicle 2.
     out = tempfile.mkdtemp(prefix="reform-interop-")

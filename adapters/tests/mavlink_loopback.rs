@@ -1,15 +1,18 @@
 //! MAVLink over loopback (ports from the OS, every wait bounded): upload through 20 % seeded
-//! loss both ways, refusal, a silent endpoint, garbage, MAVLink 1 peers, download, telemetry.
+//! loss both ways, refusal, a silent endpoint, garbage, MAVLink 1 peers, download, telemetry,
+//! parameters and commands.
 
 use mavlink::dialects::common::{
-    MavMessage, MavMissionResult, MavMissionType, MavType, HEARTBEAT_DATA, MISSION_ACK_DATA,
-    MISSION_REQUEST_INT_DATA, MISSION_REQUEST_LIST_DATA,
+    MavCmd, MavMessage, MavMissionResult, MavMissionType, MavParamType, MavResult, MavType, COMMAND_INT_DATA,
+    COMMAND_LONG_DATA, HEARTBEAT_DATA, MISSION_ACK_DATA, MISSION_REQUEST_INT_DATA, MISSION_REQUEST_LIST_DATA,
+    PARAM_REQUEST_LIST_DATA, PARAM_SET_DATA,
 };
 use mavlink::MavlinkVersion;
 use reform_adapters::geodesy::{GeoPoint, LocalFrame};
 use reform_adapters::mavlink::channel::MavChannel;
 use reform_adapters::mavlink::endpoint::{spawn_endpoint, EndpointConfig, EndpointHandle};
 use reform_adapters::mavlink::mission_wire::from_wire;
+use reform_adapters::mavlink::params::plan_params;
 use reform_adapters::mavlink::state_source::PlannedTrajectory;
 use reform_adapters::mavlink::transport::{Link, LossyLink, UdpLink};
 use reform_adapters::mavlink::upload::{upload_mission, UploadConfig, UploadOutcome};
@@ -308,4 +311,156 @@ fn mavlink1_peer_gets_telemetry_and_the_mission_in_mavlink1() {
     );
     assert_same(&items, &mission(0));
     ep.stop().unwrap();
+}
+
+/// Receives until `pick` returns a value or `deadline` passes; messages it skips (telemetry,
+/// heartbeats) are dropped.
+fn wait_for<L: Link, T>(
+    ch: &mut MavChannel<L>,
+    deadline: Instant,
+    mut pick: impl FnMut(&MavMessage) -> Option<T>,
+) -> Option<T> {
+    while Instant::now() < deadline {
+        if let Some((m, _)) = ch.recv(Duration::from_millis(50)).unwrap() {
+            if let Some(t) = pick(&m.message) {
+                return Some(t);
+            }
+        }
+    }
+    None
+}
+
+#[test]
+fn parameters_are_listed_read_and_kept_read_only() {
+    let plan = triangle_to_circle_plan(SAMPLE_CIRCLE, 0.3);
+    let mut c = EndpointConfig::new(2, mission(1), LocalFrame::new(home()));
+    c.params = plan_params(2, &plan, 1, None).unwrap();
+    let want = c.params.clone();
+    let src = PlannedTrajectory::new(plan.vehicles[1].clone(), Some(SAMPLE_CIRCLE), 100.0);
+    let ep = spawn_endpoint(loopback(), c, Box::new(src)).unwrap();
+    let mut ch = MavChannel::new(loopback(), 255, 190);
+    let to = ep.local_addr();
+    let send = |ch: &mut MavChannel<UdpLink>, m: MavMessage| ch.send(&m, to, MavlinkVersion::V2).unwrap();
+    send(
+        &mut ch,
+        MavMessage::PARAM_REQUEST_LIST(PARAM_REQUEST_LIST_DATA {
+            target_system: 2,
+            target_component: 1,
+        }),
+    );
+    let mut got = std::collections::BTreeMap::new();
+    let deadline = Instant::now() + Duration::from_secs(3);
+    let done = wait_for(&mut ch, deadline, |m| {
+        if let MavMessage::PARAM_VALUE(v) = m {
+            assert_eq!(usize::from(v.param_count), want.len());
+            assert_eq!(v.param_type, MavParamType::MAV_PARAM_TYPE_REAL32);
+            got.insert(
+                v.param_index,
+                (v.param_id.to_str().unwrap().to_string(), v.param_value),
+            );
+        }
+        (got.len() == want.len()).then_some(())
+    });
+    assert!(done.is_some(), "only {} of {} parameters", got.len(), want.len());
+    for (name, value) in got.values() {
+        assert_eq!(want.get(name), Some(*value), "{name}");
+    }
+    let radius = f64::from(want.get("RF_RADIUS_M").unwrap());
+    assert!((radius - plan.vehicles[1].radius_m).abs() < 1e-4 * radius);
+    // A set does not take: the answer carries the value unchanged.
+    send(
+        &mut ch,
+        MavMessage::PARAM_SET(PARAM_SET_DATA {
+            param_value: 1.0,
+            target_system: 2,
+            target_component: 1,
+            param_id: "RF_RADIUS_M".into(),
+            param_type: MavParamType::MAV_PARAM_TYPE_REAL32,
+        }),
+    );
+    let after = wait_for(&mut ch, Instant::now() + Duration::from_secs(2), |m| match m {
+        MavMessage::PARAM_VALUE(v) if v.param_id.to_str() == Ok("RF_RADIUS_M") => Some(v.param_value),
+        _ => None,
+    });
+    assert_eq!(after, want.get("RF_RADIUS_M"));
+    let stats = ep.stop().unwrap();
+    assert_eq!(stats.param_values_sent, want.len() as u64 + 1);
+}
+
+#[test]
+fn every_command_gets_an_ack_and_information_requests_their_message() {
+    let ep = endpoint(loopback(), 4, 1000);
+    let mut ch = MavChannel::new(loopback(), 255, 190);
+    let to = ep.local_addr();
+    let command = |ch: &mut MavChannel<UdpLink>, command: MavCmd, param1: f32, component: u8| {
+        let m = MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
+            param1,
+            command,
+            target_system: 4,
+            target_component: component,
+            ..Default::default()
+        });
+        ch.send(&m, to, MavlinkVersion::V2).unwrap();
+    };
+    let ack_of = |ch: &mut MavChannel<UdpLink>, want: MavCmd| {
+        wait_for(ch, Instant::now() + Duration::from_secs(2), |m| match m {
+            MavMessage::COMMAND_ACK(a) if a.command == want => {
+                Some((a.result, a.target_system, a.target_component))
+            }
+            _ => None,
+        })
+    };
+    // AUTOPILOT_VERSION by REQUEST_MESSAGE: the ack (to the sender), then the message.
+    command(&mut ch, MavCmd::MAV_CMD_REQUEST_MESSAGE, 148.0, 1);
+    assert_eq!(
+        ack_of(&mut ch, MavCmd::MAV_CMD_REQUEST_MESSAGE),
+        Some((MavResult::MAV_RESULT_ACCEPTED, 255, 190))
+    );
+    let version = wait_for(&mut ch, Instant::now() + Duration::from_secs(2), |m| match m {
+        MavMessage::AUTOPILOT_VERSION(v) => Some(v.uid),
+        _ => None,
+    });
+    assert_eq!(version, Some(4));
+    // An unknown message id is denied, an action unsupported.
+    command(&mut ch, MavCmd::MAV_CMD_REQUEST_MESSAGE, 147.0, 0);
+    assert_eq!(
+        ack_of(&mut ch, MavCmd::MAV_CMD_REQUEST_MESSAGE).map(|a| a.0),
+        Some(MavResult::MAV_RESULT_DENIED)
+    );
+    command(&mut ch, MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, 1.0, 1);
+    assert_eq!(
+        ack_of(&mut ch, MavCmd::MAV_CMD_COMPONENT_ARM_DISARM).map(|a| a.0),
+        Some(MavResult::MAV_RESULT_UNSUPPORTED)
+    );
+    // HOME_POSITION by COMMAND_INT: the home point.
+    let m = MavMessage::COMMAND_INT(COMMAND_INT_DATA {
+        param1: 242.0,
+        command: MavCmd::MAV_CMD_REQUEST_MESSAGE,
+        target_system: 4,
+        target_component: 1,
+        ..Default::default()
+    });
+    ch.send(&m, to, MavlinkVersion::V2).unwrap();
+    let home_pos = wait_for(&mut ch, Instant::now() + Duration::from_secs(2), |m| match m {
+        MavMessage::HOME_POSITION(h) => Some((h.latitude, h.longitude, h.altitude)),
+        _ => None,
+    })
+    .unwrap();
+    assert!((f64::from(home_pos.0) / 1e7 - home().lat_deg).abs() < WIRE_TOL_DEG);
+    assert!((f64::from(home_pos.1) / 1e7 - home().lon_deg).abs() < WIRE_TOL_DEG);
+    assert_eq!(home_pos.2, 488_000);
+    // A command for another component of the system is not ours to answer.
+    command(&mut ch, MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, 1.0, 100);
+    assert_eq!(
+        wait_for(
+            &mut ch,
+            Instant::now() + Duration::from_millis(300),
+            |m| match m {
+                MavMessage::COMMAND_ACK(a) => Some(a.command),
+                _ => None,
+            }
+        ),
+        None
+    );
+    assert_eq!(ep.stop().unwrap().commands_acked, 4);
 }

@@ -8,6 +8,7 @@ use reform_adapters::geodesy::LocalFrame;
 use reform_adapters::mavlink::address::MavAddress;
 use reform_adapters::mavlink::channel::MavChannel;
 use reform_adapters::mavlink::endpoint::{spawn_endpoint, EndpointConfig};
+use reform_adapters::mavlink::params::plan_params;
 use reform_adapters::mavlink::sim_source::simulated_fleet;
 use reform_adapters::mavlink::state_source::{PlannedTrajectory, StateSource};
 use reform_adapters::mavlink::transport::UdpLink;
@@ -275,6 +276,8 @@ fn serve_sim(a: ServeSimArgs) -> anyhow::Result<ExitCode> {
         let link = UdpLink::bind(bind.as_str()).with_context(|| format!("binding {bind}"))?;
         let system_id = (k + 1) as u8;
         let mut config = EndpointConfig::new(system_id, m.items.clone(), frame.clone());
+        let vehicle = vehicles.as_ref().and_then(|vs| vs.iter().find(|x| x.id == v.id));
+        config.params = plan_params(system_id, &plan, k, vehicle)?;
         config.speed_up = a.speed_up;
         config.initial_peers = a.gcs.clone();
         let source = sources.remove(0);

@@ -1,6 +1,7 @@
 //! A simulated vehicle as a MAVLink endpoint on its own UDP socket: HEARTBEAT at 1 Hz (fixed
 //! wing), GLOBAL_POSITION_INT, ATTITUDE and VFR_HUD at 5 Hz, the mission download protocol for
-//! its mission, and mission upload (which replaces it).
+//! its mission, mission upload (which replaces it), the parameter protocol for a read-only
+//! table ([`super::params`]) and a COMMAND_ACK for every command ([`super::command`]).
 //!
 //! Like a vehicle on `udpin`, it waits for a peer to speak first, then streams to every peer
 //! it has heard from (and to any `initial_peers`, for ground stations that listen, such as
@@ -10,7 +11,9 @@
 //! messages for other systems are counted and ignored.
 
 use super::channel::{ChannelStats, MavChannel};
+use super::command::{self, Requested};
 use super::mission_wire::{from_wire, to_item_float, to_item_int};
+use super::params::ParamTable;
 use super::state_source::StateSource;
 use super::transport::Link;
 use crate::error::AdapterError;
@@ -62,11 +65,14 @@ pub struct EndpointConfig {
     pub speed_up: f64,
     /// Peers to stream to before any has spoken (e.g. a ground station's listening port).
     pub initial_peers: Vec<SocketAddr>,
+    /// The read-only parameters served by the parameter protocol.
+    pub params: ParamTable,
 }
 
 impl EndpointConfig {
     /// Defaults: component 1, capacity 1000 items, 1 Hz heartbeat, 5 Hz telemetry, 500 ms
-    /// re-send time-out, 10 re-sends, real time, no initial peers.
+    /// re-send time-out, 10 re-sends, real time, no initial peers, one parameter
+    /// (`SYSID_THISMAV`, the system id).
     pub fn new(system_id: u8, mission: Vec<MissionItem>, frame: LocalFrame) -> Self {
         EndpointConfig {
             system_id,
@@ -80,6 +86,8 @@ impl EndpointConfig {
             max_resends: 10,
             speed_up: 1.0,
             initial_peers: Vec::new(),
+            params: ParamTable::new([("SYSID_THISMAV", f64::from(system_id))])
+                .expect("a valid one-entry table"),
         }
     }
 }
@@ -103,6 +111,10 @@ pub struct EndpointStats {
     pub heartbeats_sent: u64,
     /// Telemetry messages sent.
     pub telemetry_sent: u64,
+    /// Commands answered with a COMMAND_ACK.
+    pub commands_acked: u64,
+    /// PARAM_VALUE messages sent.
+    pub param_values_sent: u64,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -329,6 +341,18 @@ impl<L: Link> Endpoint<L> {
         if self.peers.is_empty() {
             return Ok(());
         }
+        let msgs = self.telemetry();
+        for p in self.peers.clone() {
+            for m in &msgs {
+                self.send(m, p)?;
+            }
+            self.stats_mut().telemetry_sent += msgs.len() as u64;
+        }
+        Ok(())
+    }
+
+    /// GLOBAL_POSITION_INT, ATTITUDE and VFR_HUD of the vehicle's state now.
+    fn telemetry(&mut self) -> [MavMessage; 3] {
         let elapsed = self.started.elapsed();
         let t_s = elapsed.as_secs_f64() * self.config.speed_up;
         let time_boot_ms = u32::try_from(elapsed.as_millis()).unwrap_or(u32::MAX);
@@ -342,7 +366,7 @@ impl<L: Link> Endpoint<L> {
             s.speed_mps * s.heading_rad.cos(),
         );
         let yaw = compass_deg.to_radians();
-        let msgs = [
+        [
             MavMessage::GLOBAL_POSITION_INT(GLOBAL_POSITION_INT_DATA {
                 time_boot_ms,
                 lat: (lat * 1e7).round() as i32,
@@ -375,14 +399,36 @@ impl<L: Link> Endpoint<L> {
                 heading: compass_deg.round() as i16 % 360,
                 throttle: 50,
             }),
-        ];
-        for p in self.peers.clone() {
-            for m in &msgs {
-                self.send(m, p)?;
+        ]
+    }
+
+    /// Answers a COMMAND_LONG or COMMAND_INT: its COMMAND_ACK, then the message it asks for.
+    fn answer_command(
+        &mut self,
+        cmd: ::mavlink::dialects::common::MavCmd,
+        param1: f32,
+        peer: Peer,
+    ) -> Result<(), AdapterError> {
+        use ::mavlink::Message;
+        let (result, requested) = command::decide(cmd, param1);
+        self.send(&command::ack(cmd, result, peer.target), peer)?;
+        self.stats_mut().commands_acked += 1;
+        let reply = match requested {
+            None => return Ok(()),
+            Some(Requested::Heartbeat) => self.heartbeat(),
+            Some(Requested::Telemetry(id)) => {
+                let Some(m) = self.telemetry().into_iter().find(|m| m.message_id() == id) else {
+                    return Ok(());
+                };
+                m
             }
-            self.stats_mut().telemetry_sent += msgs.len() as u64;
-        }
-        Ok(())
+            Some(Requested::AutopilotVersion) => command::autopilot_version(self.config.system_id),
+            Some(Requested::HomePosition) => {
+                let time_usec = u64::try_from(self.started.elapsed().as_micros()).unwrap_or(u64::MAX);
+                command::home_position(&self.config.frame.home(), time_usec)
+            }
+        };
+        self.send(&reply, peer)
     }
 
     fn request(&mut self, seq: usize, peer: Peer) -> Result<(), AdapterError> {
@@ -536,6 +582,22 @@ impl<L: Link> Endpoint<L> {
                     }
                 }
             }
+            MavMessage::COMMAND_LONG(c) if self.for_us(c.target_component) => {
+                self.answer_command(c.command, c.param1, peer)?;
+            }
+            MavMessage::COMMAND_INT(c) if self.for_us(c.target_component) => {
+                self.answer_command(c.command, c.param1, peer)?;
+            }
+            MavMessage::PARAM_REQUEST_LIST(_)
+            | MavMessage::PARAM_REQUEST_READ(_)
+            | MavMessage::PARAM_SET(_)
+                if m.message.target_component_id().is_none_or(|c| self.for_us(c)) =>
+            {
+                for v in self.config.params.answer(&m.message) {
+                    self.send(&v, peer)?;
+                    self.stats_mut().param_values_sent += 1;
+                }
+            }
             MavMessage::MISSION_CLEAR_ALL(c) => {
                 if c.mission_type == MavMissionType::MAV_MISSION_TYPE_MISSION {
                     self.mission.lock().unwrap_or_else(|e| e.into_inner()).clear();
@@ -545,6 +607,11 @@ impl<L: Link> Endpoint<L> {
             _ => {}
         }
         Ok(())
+    }
+
+    /// Whether a message for `component` is ours: our component id, or 0 (every component).
+    fn for_us(&self, component: u8) -> bool {
+        component == 0 || component == self.config.component_id
     }
 
     fn serve_item(&mut self, seq: usize, int: bool, peer: Peer) -> Result<(), AdapterError> {

@@ -9,12 +9,17 @@
 pub mod address;
 pub mod channel;
 pub mod codec;
+// REQUEST_AUTOPILOT_CAPABILITIES and GET_HOME_POSITION are superseded by REQUEST_MESSAGE but
+// still sent by ground stations, which a vehicle must answer.
+#[allow(deprecated)]
+pub mod command;
 // MISSION_REQUEST and MISSION_ITEM are deprecated (2020) but still sent by older peers, which
 // the endpoint and the upload client must understand.
 #[allow(deprecated)]
 pub mod endpoint;
 #[allow(deprecated)]
 pub mod mission_wire;
+pub mod params;
 pub mod sim_source;
 pub mod state_source;
 pub mod transport;
