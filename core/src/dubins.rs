@@ -13,7 +13,8 @@
 //! RSL and the three-arc pair LRL, RLR (which share the outer pair's centre vectors and
 //! directions). That is one sine-cosine pair, two pairs of arctangents, one pair of arcsines
 //! (`trig.rs`: branch-free fdlibm kernels) and three pairs of square roots; words that
-//! do not exist cost `+inf`, and the least cost is taken with conditional moves. On random
+//! do not exist cost `+inf`, and the least cost is taken with conditional moves (a word set
+//! without RLR and LRL skips the three-arc pair). On random
 //! queries the word that wins is random, so the branches of a case table, of bounds or of
 //! evaluating words one by one are mispredicted often, and each costs more than a kernel
 //! computed alongside another: the bounds version (four two-arc words side by side, three-arc
@@ -392,9 +393,11 @@ struct Query {
 }
 
 impl Query {
-    /// Prepares a query; `None` when the distance in radii overflows.
+    /// Prepares a query; `None` when the distance in radii overflows. Without `three_arc`
+    /// the three-arc pair is not computed (its words cost `+inf`): for word sets without RLR
+    /// and LRL, such as the paper's four CSC words.
     #[inline(always)]
-    fn new(from: &Pose, to: &Pose, radius_m: f64) -> Option<Query> {
+    fn new(from: &Pose, to: &Pose, radius_m: f64, three_arc: bool) -> Option<Query> {
         let sp = f64x2::splat;
         let g = (f64x2::new([to.x, to.y]) - f64x2::new([from.x, from.y])) / sp(radius_m);
         if !g.is_finite().all() {
@@ -446,21 +449,27 @@ impl Query {
         // `pi + 4 asin(sqrt((1 - s) / 2))` (`1 - s` exact), so that one `asin` kernel on
         // `[0, 1/2]` serves both; `s` up to [`ACOS_SNAP`] beyond 1 is taken as 1 (`m = pi`).
         // Then `t = wrap(dir(v) + m / 2)`, `q = wrap(turn - t + m)`.
-        let s = (outer_p * sp(0.25)).fast_min(sp(1.0));
-        let near = s.cmp_lt(sp(0.5));
-        let half_chord = ((sp(1.0) - s) * sp(0.5)).sqrt();
-        let asin = trig::asin_small_x2(near.blend(s, half_chord));
-        let m = near.blend(sp(TAU) - sp(2.0) * asin, sp(PI) + sp(4.0) * asin);
-        let triple_t = wrap_snap_x2(outer_dir + m * sp(0.5));
-        let triple_q = wrap_snap_x2((turn - triple_t) + m);
-        // Which words exist: the outer always, the inner when the circles do not overlap, the
-        // three-arc when the centres are at most 4 radii apart (within the snaps).
-        let inner_exist = inner_p2.cmp_ge(sp(-P2_SNAP));
-        let triple_exist = (sp(1.0) - outer_n2 / sp(8.0)).cmp_ge(sp(-1.0 - ACOS_SNAP));
         let inf = sp(f64::INFINITY);
+        let (triple_t, m, triple_q, triple_cost) = if three_arc {
+            let s = (outer_p * sp(0.25)).fast_min(sp(1.0));
+            let near = s.cmp_lt(sp(0.5));
+            let half_chord = ((sp(1.0) - s) * sp(0.5)).sqrt();
+            let asin = trig::asin_small_x2(near.blend(s, half_chord));
+            let m = near.blend(sp(TAU) - sp(2.0) * asin, sp(PI) + sp(4.0) * asin);
+            let triple_t = wrap_snap_x2(outer_dir + m * sp(0.5));
+            let triple_q = wrap_snap_x2((turn - triple_t) + m);
+            // The word exists when the centres are at most 4 radii apart (within the snap).
+            let triple_exist = (sp(1.0) - outer_n2 / sp(8.0)).cmp_ge(sp(-1.0 - ACOS_SNAP));
+            let triple_cost = triple_exist.blend((triple_t + m) + triple_q, inf);
+            (triple_t, m, triple_q, triple_cost)
+        } else {
+            (f64x2::ZERO, f64x2::ZERO, f64x2::ZERO, inf)
+        };
+        // The outer words always exist, the inner ones when the circles do not overlap
+        // (within the snap).
+        let inner_exist = inner_p2.cmp_ge(sp(-P2_SNAP));
         let outer_cost = (outer_t + outer_p) + outer_q;
         let inner_cost = inner_exist.blend((inner_t + inner_p) + inner_q, inf);
-        let triple_cost = triple_exist.blend((triple_t + m) + triple_q, inf);
         let cat = |a: f64x2, b: f64x2, c: f64x2| {
             let ([a0, a1], [b0, b1], [c0, c1]) = (a.to_array(), b.to_array(), c.to_array());
             [a0, a1, b0, b1, c0, c1]
@@ -523,7 +532,8 @@ fn prepare(from: &Pose, to: &Pose, radius_m: f64, words: WordSet) -> Option<Quer
         & f64x2::new([to.y, to.heading]).is_finite()
         & f64x2::new([radius_m, radius_m]).is_finite();
     if finite.all() && radius_m > 0.0 && !words.is_empty() {
-        Query::new(from, to, radius_m)
+        let three_arc = words.contains(DubinsWord::Rlr) || words.contains(DubinsWord::Lrl);
+        Query::new(from, to, radius_m, three_arc)
     } else {
         None
     }
