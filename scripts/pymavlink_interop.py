@@ -11,7 +11,7 @@ others wrote), over loopback with ports chosen by the OS. Every wait is bounded.
    with AUTOPILOT_VERSION for REQUEST_MESSAGE, UNSUPPORTED for arming).
 2. `reform export --format wpl` writes the missions; pymavlink's MAVWPLoader reads them, and
    pymavlink uploads vehicle 2's to the served vehicle 2 (MISSION_COUNT / MISSION_REQUEST_INT
-   / MISSION_ITEM_INT / MISSION_ACK).
+   / MISSION_ITEM_INT / MISSION_ACK), which then flies it and reports MISSION_CURRENT.
 3. pymavlink plays a vehicle (MAVLink 2, on udpin) and `reform mavlink upload` uploads to it.
 
 Prints 'N passed, N failed' and exits non-zero on any failure.
@@ -194,6 +194,9 @@ def main():
                                         int(round(w.x * 1e7)), int(round(w.y * 1e7)), w.z)
     check("pymavlink upload to a served vehicle is accepted",
           ack is not None and ack.type == mavutil.mavlink.MAV_MISSION_ACCEPTED, ack)
+    cur = recv(conn2, ["MISSION_CURRENT"])
+    check("the vehicle flies the uploaded mission: MISSION_CURRENT within it",
+          cur is not None and cur.seq < len(items), cur)
 
     # Garbage on the port does not stop the endpoint.
     raw = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)

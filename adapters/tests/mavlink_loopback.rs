@@ -3,9 +3,9 @@
 //! parameters and commands.
 
 use mavlink::dialects::common::{
-    MavCmd, MavMessage, MavMissionResult, MavMissionType, MavParamType, MavResult, MavType, COMMAND_INT_DATA,
-    COMMAND_LONG_DATA, HEARTBEAT_DATA, MISSION_ACK_DATA, MISSION_REQUEST_INT_DATA, MISSION_REQUEST_LIST_DATA,
-    PARAM_REQUEST_LIST_DATA, PARAM_SET_DATA,
+    MavCmd, MavFrame, MavMessage, MavMissionResult, MavMissionType, MavParamType, MavResult, MavType,
+    COMMAND_INT_DATA, COMMAND_LONG_DATA, HEARTBEAT_DATA, MISSION_ACK_DATA, MISSION_REQUEST_INT_DATA,
+    MISSION_REQUEST_LIST_DATA, PARAM_REQUEST_LIST_DATA, PARAM_SET_DATA,
 };
 use mavlink::MavlinkVersion;
 use reform_adapters::geodesy::{GeoPoint, LocalFrame};
@@ -463,4 +463,81 @@ fn every_command_gets_an_ack_and_information_requests_their_message() {
         None
     );
     assert_eq!(ep.stop().unwrap().commands_acked, 4);
+}
+
+#[test]
+fn an_uploaded_mission_is_flown_and_its_progress_reported() {
+    let plan = triangle_to_circle_plan(SAMPLE_CIRCLE, 0.3);
+    let mut c = EndpointConfig::new(5, mission(0), LocalFrame::new(home()));
+    c.resend_timeout = FAST;
+    c.turn_radius_m = Some(100.0);
+    // 40 simulated seconds per second: the legs below take a few wall seconds.
+    c.speed_up = 40.0;
+    let src = PlannedTrajectory::new(plan.vehicles[0].clone(), Some(SAMPLE_CIRCLE), 100.0);
+    let ep = spawn_endpoint(loopback(), c, Box::new(src)).unwrap();
+    let frame = LocalFrame::new(home());
+    let at = |east: f64, north: f64, command: MavCmd, param3: f32| {
+        let (lat_deg, lon_deg) = frame.to_geodetic(east, north);
+        MissionItem {
+            command,
+            frame: MavFrame::MAV_FRAME_GLOBAL_RELATIVE_ALT,
+            current: false,
+            autocontinue: true,
+            params: [0.0, 0.0, param3, 0.0],
+            lat_deg,
+            lon_deg,
+            alt_m: 100.0,
+        }
+    };
+    // One waypoint, then a clockwise loiter of 150 m around (-600, 400).
+    let items = vec![
+        at(-600.0, -200.0, MavCmd::MAV_CMD_NAV_WAYPOINT, 0.0),
+        at(-600.0, 400.0, MavCmd::MAV_CMD_NAV_LOITER_UNLIM, 150.0),
+    ];
+    let mut ch = MavChannel::new(loopback(), 255, 190);
+    let r = upload_mission(&mut ch, Some(ep.local_addr()), &items, &fast_config(Some(5))).unwrap();
+    assert_eq!(r.outcome, UploadOutcome::Accepted { items: 2 });
+    // The progress: the waypoint (seq 0) reached, then the loiter (seq 1) reached when the
+    // vehicle is on its circle; from then on every reported position is on the circle.
+    let mut reached = Vec::new();
+    let mut current = Vec::new();
+    let mut on_circle = 0;
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while on_circle < 5 && Instant::now() < deadline {
+        let Some((m, _)) = ch.recv(Duration::from_millis(50)).unwrap() else {
+            continue;
+        };
+        match m.message {
+            MavMessage::MISSION_ITEM_REACHED(r) => reached.push(r.seq),
+            MavMessage::MISSION_CURRENT(c) => {
+                assert_eq!(c.total, 2);
+                current.push(c.seq);
+            }
+            MavMessage::GLOBAL_POSITION_INT(g) if reached.last() == Some(&1) => {
+                let (e, n) = frame.to_local(f64::from(g.lat) / 1e7, f64::from(g.lon) / 1e7);
+                let r = (e + 600.0).hypot(n - 400.0);
+                // At 150 m, to the 1e-7 degree resolution of the position (about 1 cm).
+                assert!((r - 150.0).abs() < 0.05, "{r} m from the loiter centre");
+                on_circle += 1;
+            }
+            _ => {}
+        }
+    }
+    assert_eq!(
+        reached,
+        vec![0, 1],
+        "MISSION_ITEM_REACHED of the waypoint, then the loiter"
+    );
+    assert!(
+        current.first() == Some(&0) || current.first() == Some(&1),
+        "{current:?}"
+    );
+    assert!(
+        current.windows(2).all(|w| w[0] <= w[1]),
+        "progress never goes back: {current:?}"
+    );
+    assert_eq!(on_circle, 5, "positions on the loiter circle");
+    assert_same(&ep.mission(), &items);
+    let stats = ep.stop().unwrap();
+    assert_eq!(stats.missions_flown, 1);
 }

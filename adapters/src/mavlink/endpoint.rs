@@ -1,6 +1,8 @@
 //! A simulated vehicle as a MAVLink endpoint on its own UDP socket: HEARTBEAT at 1 Hz (fixed
 //! wing), GLOBAL_POSITION_INT, ATTITUDE and VFR_HUD at 5 Hz, the mission download protocol for
-//! its mission, mission upload (which replaces it), the parameter protocol for a read-only
+//! its mission, mission upload (which replaces it, and which the vehicle then flies when
+//! `turn_radius_m` is set: [`super::mission_trajectory`], with MISSION_CURRENT at 1 Hz and
+//! MISSION_ITEM_REACHED), the parameter protocol for a read-only
 //! table ([`super::params`]) and a COMMAND_ACK for every command ([`super::command`]).
 //!
 //! Like a vehicle on `udpin`, it waits for a peer to speak first, then streams to every peer
@@ -12,6 +14,7 @@
 
 use super::channel::{ChannelStats, MavChannel};
 use super::command::{self, Requested};
+use super::mission_trajectory::MissionTrajectory;
 use super::mission_wire::{from_wire, to_item_float, to_item_int};
 use super::params::ParamTable;
 use super::state_source::StateSource;
@@ -20,9 +23,9 @@ use crate::error::AdapterError;
 use crate::geodesy::LocalFrame;
 use crate::mission::MissionItem;
 use ::mavlink::dialects::common::{
-    MavAutopilot, MavMessage, MavMissionResult, MavMissionType, MavModeFlag, MavState, MavType,
+    MavAutopilot, MavMessage, MavMissionResult, MavMissionType, MavModeFlag, MavState, MavType, MissionState,
     ATTITUDE_DATA, GLOBAL_POSITION_INT_DATA, HEARTBEAT_DATA, MISSION_ACK_DATA, MISSION_COUNT_DATA,
-    MISSION_REQUEST_INT_DATA, VFR_HUD_DATA,
+    MISSION_CURRENT_DATA, MISSION_ITEM_REACHED_DATA, MISSION_REQUEST_INT_DATA, VFR_HUD_DATA,
 };
 use ::mavlink::MavlinkVersion;
 use serde::Serialize;
@@ -67,12 +70,15 @@ pub struct EndpointConfig {
     pub initial_peers: Vec<SocketAddr>,
     /// The read-only parameters served by the parameter protocol.
     pub params: ParamTable,
+    /// Turning radius at which the vehicle flies an uploaded mission, metres; `None`: an
+    /// uploaded mission is stored and served back, but the vehicle keeps its state source.
+    pub turn_radius_m: Option<f64>,
 }
 
 impl EndpointConfig {
     /// Defaults: component 1, capacity 1000 items, 1 Hz heartbeat, 5 Hz telemetry, 500 ms
     /// re-send time-out, 10 re-sends, real time, no initial peers, one parameter
-    /// (`SYSID_THISMAV`, the system id).
+    /// (`SYSID_THISMAV`, the system id), uploaded missions stored but not flown.
     pub fn new(system_id: u8, mission: Vec<MissionItem>, frame: LocalFrame) -> Self {
         EndpointConfig {
             system_id,
@@ -88,6 +94,7 @@ impl EndpointConfig {
             initial_peers: Vec::new(),
             params: ParamTable::new([("SYSID_THISMAV", f64::from(system_id))])
                 .expect("a valid one-entry table"),
+            turn_radius_m: None,
         }
     }
 }
@@ -115,6 +122,10 @@ pub struct EndpointStats {
     pub commands_acked: u64,
     /// PARAM_VALUE messages sent.
     pub param_values_sent: u64,
+    /// Uploaded missions the vehicle switched to flying.
+    pub missions_flown: u64,
+    /// Uploaded missions it could not fly (their state or radius was not valid).
+    pub missions_not_flown: u64,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -151,6 +162,7 @@ struct Endpoint<L> {
     receiving: Option<Receiving>,
     serving: Option<Serving>,
     last_accepted: Option<(SocketAddr, usize)>,
+    last_reached: Option<u16>,
     started: Instant,
 }
 
@@ -264,6 +276,7 @@ pub fn spawn_endpoint<L: Link + 'static>(
         receiving: None,
         serving: None,
         last_accepted: None,
+        last_reached: None,
         started: Instant::now(),
     };
     let stop_flag = Arc::clone(&stop);
@@ -301,6 +314,7 @@ impl<L: Link> Endpoint<L> {
             }
             if now >= next_telemetry {
                 self.broadcast_telemetry()?;
+                self.report_reached()?;
                 next_telemetry = now + self.config.telemetry_period;
             }
             self.check_timeouts()?;
@@ -330,11 +344,64 @@ impl<L: Link> Endpoint<L> {
 
     fn broadcast_heartbeat(&mut self) -> Result<(), AdapterError> {
         let hb = self.heartbeat();
+        let current = self.source.mission_progress(self.sim_time_s()).map(|p| {
+            MavMessage::MISSION_CURRENT(MISSION_CURRENT_DATA {
+                seq: p.current_seq,
+                total: self.mission_len().min(usize::from(u16::MAX)) as u16,
+                mission_state: MissionState::MISSION_STATE_ACTIVE,
+                ..Default::default()
+            })
+        });
         for p in self.peers.clone() {
             self.send(&hb, p)?;
             self.stats_mut().heartbeats_sent += 1;
+            if let Some(m) = &current {
+                self.send(m, p)?;
+            }
         }
         Ok(())
+    }
+
+    /// Simulated seconds since the start.
+    fn sim_time_s(&self) -> f64 {
+        self.started.elapsed().as_secs_f64() * self.config.speed_up
+    }
+
+    /// MISSION_ITEM_REACHED to every peer when the vehicle has reached a new item.
+    fn report_reached(&mut self) -> Result<(), AdapterError> {
+        let reached = self
+            .source
+            .mission_progress(self.sim_time_s())
+            .and_then(|p| p.reached_seq);
+        if reached.is_none() || reached == self.last_reached {
+            return Ok(());
+        }
+        self.last_reached = reached;
+        let m = MavMessage::MISSION_ITEM_REACHED(MISSION_ITEM_REACHED_DATA {
+            seq: reached.unwrap_or(0),
+        });
+        for p in self.peers.clone() {
+            self.send(&m, p)?;
+        }
+        Ok(())
+    }
+
+    /// Switches the vehicle to flying `items` from where it is now (when the endpoint has a
+    /// turning radius).
+    fn fly(&mut self, items: &[MissionItem]) {
+        let Some(radius) = self.config.turn_radius_m else {
+            return;
+        };
+        let t = self.sim_time_s();
+        let state = self.source.state_at(t);
+        match MissionTrajectory::new(state, t, items, &self.config.frame, radius) {
+            Ok(m) => {
+                self.source = Box::new(m);
+                self.last_reached = None;
+                self.stats_mut().missions_flown += 1;
+            }
+            Err(_) => self.stats_mut().missions_not_flown += 1,
+        }
     }
 
     fn broadcast_telemetry(&mut self) -> Result<(), AdapterError> {
@@ -705,6 +772,7 @@ impl<L: Link> Endpoint<L> {
             let items = std::mem::take(&mut r.items);
             let count = r.count;
             self.receiving = None;
+            self.fly(&items);
             *self.mission.lock().unwrap_or_else(|e| e.into_inner()) = items;
             self.last_accepted = Some((peer.addr, count));
             self.stats_mut().uploads_accepted += 1;

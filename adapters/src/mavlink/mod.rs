@@ -19,6 +19,9 @@ pub mod command;
 pub mod endpoint;
 #[allow(deprecated)]
 pub mod mission_wire;
+// The `_INT` frames are superseded (2024) but older ground stations still send them.
+#[allow(deprecated)]
+pub mod mission_trajectory;
 pub mod params;
 pub mod sim_source;
 pub mod state_source;

@@ -26,10 +26,25 @@ pub struct VehicleState {
     pub turn_rate_rps: f64,
 }
 
+/// Where a vehicle is in the mission it flies item by item.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MissionProgress {
+    /// The item being flown to (or the loiter being flown).
+    pub current_seq: u16,
+    /// The last item reached, if any.
+    pub reached_seq: Option<u16>,
+}
+
 /// A vehicle whose state can be asked for at any time since the start of the simulation.
 pub trait StateSource: Send {
     /// The state at `t_s` seconds.
     fn state_at(&self, t_s: f64) -> VehicleState;
+
+    /// Where the vehicle is in its mission at `t_s`, for sources that fly a mission item by
+    /// item (an uploaded mission); `None` for those that fly a plan's path.
+    fn mission_progress(&self, _t_s: f64) -> Option<MissionProgress> {
+        None
+    }
 }
 
 /// The planned trajectory as the state source: the Dubins path at the planned speed, then the
@@ -61,7 +76,7 @@ impl PlannedTrajectory {
 
 /// Bank of a coordinated turn: `tan(phi) = v^2 kappa / g` (MODEL.md (2) solved for phi); a
 /// left turn (kappa > 0) banks left, which is negative roll.
-fn bank_of(speed_mps: f64, curvature: f64) -> f64 {
+pub(crate) fn bank_of(speed_mps: f64, curvature: f64) -> f64 {
     -(speed_mps * speed_mps * curvature / GRAVITY_MPS2).atan()
 }
 
