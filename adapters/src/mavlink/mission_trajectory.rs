@@ -48,6 +48,21 @@ struct Leg {
     seq: u16,
 }
 
+impl Leg {
+    /// The leg flying `path` at `speed_mps` from `start_s`, from altitude `alt_m[0]` to
+    /// `alt_m[1]`.
+    fn flown(path: DubinsPath, speed_mps: f64, start_s: f64, alt_m: [f64; 2], seq: u16) -> Leg {
+        Leg {
+            duration_s: path.length() / speed_mps,
+            path,
+            speed_mps,
+            start_s,
+            alt_m,
+            seq,
+        }
+    }
+}
+
 /// The circle at the end of the mission.
 #[derive(Debug, Clone, Copy)]
 struct Loiter {
@@ -164,17 +179,15 @@ impl MissionTrajectory {
             let next = route.get(k + 1).map(|n| n.0).or(loiter_centre);
             let heading = next.and_then(|n| bearing(p, n)).or(own).unwrap_or(pose.heading);
             let goal = Pose::new(p[0], p[1], heading);
-            let path = dubins::shortest(pose, goal, turn_radius_m)?;
-            let duration_s = path.length() / leg_speed;
-            legs.push(Leg {
-                path,
-                speed_mps: leg_speed,
-                start_s: t,
-                duration_s,
-                alt_m: [alt, wp_alt],
+            let leg = Leg::flown(
+                dubins::shortest(pose, goal, turn_radius_m)?,
+                leg_speed,
+                t,
+                [alt, wp_alt],
                 seq,
-            });
-            t += duration_s;
+            );
+            t += leg.duration_s;
+            legs.push(leg);
             pose = goal;
             alt = wp_alt;
         }
@@ -202,22 +215,12 @@ impl MissionTrajectory {
             centre[1] + radius_m * entry_angle_rad.sin(),
             normalize(entry_angle_rad + dir * FRAC_PI_2),
         );
-        let path = dubins::shortest(pose, entry, turn_radius_m)?;
-        let duration_s = path.length() / loiter_speed;
         // The entry onto the default loiter belongs to no item (`u16::MAX`).
-        legs.push(Leg {
-            path,
-            speed_mps: loiter_speed,
-            start_s: t,
-            duration_s,
-            alt_m: [alt, loiter_alt],
-            seq: if loiter_item.is_some() {
-                seq.unwrap_or(u16::MAX)
-            } else {
-                u16::MAX
-            },
-        });
-        t += duration_s;
+        let entry_seq = seq.filter(|_| loiter_item.is_some()).unwrap_or(u16::MAX);
+        let path = dubins::shortest(pose, entry, turn_radius_m)?;
+        let leg = Leg::flown(path, loiter_speed, t, [alt, loiter_alt], entry_seq);
+        t += leg.duration_s;
+        legs.push(leg);
         Ok(MissionTrajectory {
             start_s,
             legs,
