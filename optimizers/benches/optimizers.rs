@@ -8,7 +8,7 @@
 //! Run: `cargo bench -p reform-optimizers --bench optimizers -- --warm-up-time 1 --measurement-time 3`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use reform_core::optimizer::{Budget, Objective, Optimizer};
+use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::planner::Planner;
 use reform_formations::paper_cases::triangle_to_circle;
 use reform_optimizers::{ArgminPso, GridSearch, NelderMead, Pso, RandomSearch, SimulatedAnnealing};
