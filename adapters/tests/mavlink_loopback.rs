@@ -541,3 +541,98 @@ fn an_uploaded_mission_is_flown_and_its_progress_reported() {
     let stats = ep.stop().unwrap();
     assert_eq!(stats.missions_flown, 1);
 }
+
+// MISSION_SET_CURRENT is superseded by MAV_CMD_DO_SET_MISSION_CURRENT, but older ground
+// stations send it; both are tested.
+#[allow(deprecated)]
+#[test]
+fn set_current_jumps_within_the_mission_and_warns_beyond_it() {
+    let plan = triangle_to_circle_plan(SAMPLE_CIRCLE, 0.3);
+    let mut c = EndpointConfig::new(6, mission(0), LocalFrame::new(home()));
+    c.turn_radius_m = Some(100.0);
+    let n = c.mission.len();
+    let src = PlannedTrajectory::new(plan.vehicles[0].clone(), Some(SAMPLE_CIRCLE), 100.0);
+    let ep = spawn_endpoint(loopback(), c, Box::new(src)).unwrap();
+    let mut ch = MavChannel::new(loopback(), 255, 190);
+    let set = |ch: &mut MavChannel<UdpLink>, seq: u16| {
+        let m = MavMessage::MISSION_SET_CURRENT(mavlink::dialects::common::MISSION_SET_CURRENT_DATA {
+            seq,
+            target_system: 6,
+            target_component: 1,
+        });
+        ch.send(&m, ep.local_addr(), MavlinkVersion::V2).unwrap();
+    };
+    // The served (plan) mission, flown from its third item on: MISSION_CURRENT at once (the
+    // vehicle sent none while it flew its plan).
+    set(&mut ch, 2);
+    let current = wait_for(&mut ch, Instant::now() + Duration::from_secs(2), |m| match m {
+        MavMessage::MISSION_CURRENT(c) => Some(c.seq),
+        MavMessage::STATUSTEXT(t) => panic!("{:?}", t.text.to_str()),
+        _ => None,
+    });
+    assert_eq!(current, Some(2));
+    // Beyond the mission: a warning naming the count, and the vehicle keeps its mission.
+    set(&mut ch, n as u16);
+    let warning = wait_for(&mut ch, Instant::now() + Duration::from_secs(2), |m| match m {
+        MavMessage::STATUSTEXT(t) => Some(t.text.to_str().unwrap_or("").to_string()),
+        _ => None,
+    })
+    .unwrap();
+    assert!(warning.contains(&format!("{n} items")), "{warning}");
+    let still = wait_for(&mut ch, Instant::now() + Duration::from_secs(3), |m| match m {
+        MavMessage::MISSION_CURRENT(c) => Some(c.seq),
+        _ => None,
+    });
+    assert!(still.is_some_and(|s| s >= 2), "{still:?}");
+    // The command form: ACCEPTED and MISSION_CURRENT within the mission, DENIED beyond it.
+    for (seq, want) in [
+        (1.0, MavResult::MAV_RESULT_ACCEPTED),
+        (n as f32, MavResult::MAV_RESULT_DENIED),
+    ] {
+        let m = MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
+            param1: seq,
+            command: MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT,
+            target_system: 6,
+            target_component: 1,
+            ..Default::default()
+        });
+        ch.send(&m, ep.local_addr(), MavlinkVersion::V2).unwrap();
+        let ack = wait_for(&mut ch, Instant::now() + Duration::from_secs(2), |m| match m {
+            MavMessage::COMMAND_ACK(a) if a.command == MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT => {
+                Some(a.result)
+            }
+            _ => None,
+        });
+        assert_eq!(ack, Some(want), "seq {seq}");
+        if want == MavResult::MAV_RESULT_ACCEPTED {
+            // MISSION_CURRENT follows the acknowledgement at once.
+            let current = wait_for(&mut ch, Instant::now() + Duration::from_secs(2), |m| match m {
+                MavMessage::MISSION_CURRENT(c) => Some(c.seq),
+                _ => None,
+            });
+            assert_eq!(current, Some(1));
+        }
+    }
+    assert_eq!(ep.stop().unwrap().missions_flown, 2);
+}
+
+#[test]
+fn a_vehicle_that_flies_only_its_plan_refuses_to_jump() {
+    let ep = endpoint(loopback(), 7, 1000);
+    let mut ch = MavChannel::new(loopback(), 255, 190);
+    let m = MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
+        param1: 1.0,
+        command: MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT,
+        target_system: 7,
+        target_component: 1,
+        ..Default::default()
+    });
+    ch.send(&m, ep.local_addr(), MavlinkVersion::V2).unwrap();
+    let ack = wait_for(&mut ch, Instant::now() + Duration::from_secs(2), |m| match m {
+        MavMessage::COMMAND_ACK(a) => Some(a.result),
+        _ => None,
+    });
+    assert_eq!(ack, Some(MavResult::MAV_RESULT_DENIED));
+    let stats = ep.stop().unwrap();
+    assert_eq!((stats.missions_flown, stats.missions_not_flown), (0, 0));
+}

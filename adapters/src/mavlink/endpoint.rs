@@ -23,9 +23,10 @@ use crate::error::AdapterError;
 use crate::geodesy::LocalFrame;
 use crate::mission::MissionItem;
 use ::mavlink::dialects::common::{
-    MavAutopilot, MavMessage, MavMissionResult, MavMissionType, MavModeFlag, MavState, MavType, MissionState,
-    ATTITUDE_DATA, GLOBAL_POSITION_INT_DATA, HEARTBEAT_DATA, MISSION_ACK_DATA, MISSION_COUNT_DATA,
-    MISSION_CURRENT_DATA, MISSION_ITEM_REACHED_DATA, MISSION_REQUEST_INT_DATA, VFR_HUD_DATA,
+    MavAutopilot, MavMessage, MavMissionResult, MavMissionType, MavModeFlag, MavSeverity, MavState, MavType,
+    MissionState, ATTITUDE_DATA, GLOBAL_POSITION_INT_DATA, HEARTBEAT_DATA, MISSION_ACK_DATA,
+    MISSION_COUNT_DATA, MISSION_CURRENT_DATA, MISSION_ITEM_REACHED_DATA, MISSION_REQUEST_INT_DATA,
+    STATUSTEXT_DATA, VFR_HUD_DATA,
 };
 use ::mavlink::MavlinkVersion;
 use serde::Serialize;
@@ -344,14 +345,10 @@ impl<L: Link> Endpoint<L> {
 
     fn broadcast_heartbeat(&mut self) -> Result<(), AdapterError> {
         let hb = self.heartbeat();
-        let current = self.source.mission_progress(self.sim_time_s()).map(|p| {
-            MavMessage::MISSION_CURRENT(MISSION_CURRENT_DATA {
-                seq: p.current_seq,
-                total: self.mission_len().min(usize::from(u16::MAX)) as u16,
-                mission_state: MissionState::MISSION_STATE_ACTIVE,
-                ..Default::default()
-            })
-        });
+        let current = self
+            .source
+            .mission_progress(self.sim_time_s())
+            .map(|p| self.mission_current(p.current_seq));
         for p in self.peers.clone() {
             self.send(&hb, p)?;
             self.stats_mut().heartbeats_sent += 1;
@@ -360,6 +357,16 @@ impl<L: Link> Endpoint<L> {
             }
         }
         Ok(())
+    }
+
+    /// MISSION_CURRENT of item `seq` of the mission being flown.
+    fn mission_current(&self, seq: u16) -> MavMessage {
+        MavMessage::MISSION_CURRENT(MISSION_CURRENT_DATA {
+            seq,
+            total: self.mission_len().min(usize::from(u16::MAX)) as u16,
+            mission_state: MissionState::MISSION_STATE_ACTIVE,
+            ..Default::default()
+        })
     }
 
     /// Simulated seconds since the start.
@@ -386,22 +393,49 @@ impl<L: Link> Endpoint<L> {
         Ok(())
     }
 
-    /// Switches the vehicle to flying `items` from where it is now (when the endpoint has a
-    /// turning radius).
-    fn fly(&mut self, items: &[MissionItem]) {
+    /// Switches the vehicle to flying `items` from item `first` on, from where it is now
+    /// (when the endpoint has a turning radius); whether it does.
+    fn fly(&mut self, items: &[MissionItem], first: usize) -> bool {
         let Some(radius) = self.config.turn_radius_m else {
-            return;
+            return false;
         };
         let t = self.sim_time_s();
         let state = self.source.state_at(t);
-        match MissionTrajectory::new(state, t, items, &self.config.frame, radius) {
+        match MissionTrajectory::from_item(state, t, items, first, &self.config.frame, radius) {
             Ok(m) => {
                 self.source = Box::new(m);
                 self.last_reached = None;
                 self.stats_mut().missions_flown += 1;
+                true
             }
-            Err(_) => self.stats_mut().missions_not_flown += 1,
+            Err(_) => {
+                self.stats_mut().missions_not_flown += 1;
+                false
+            }
         }
+    }
+
+    /// MISSION_SET_CURRENT: the vehicle flies its mission from item `seq` and says so with
+    /// MISSION_CURRENT; a sequence number beyond the mission, or an endpoint that does not
+    /// fly missions, gets a STATUSTEXT warning and nothing changes (the mission protocol).
+    fn set_current(&mut self, seq: u16, peer: Peer) -> Result<(), AdapterError> {
+        let items = self.mission.lock().unwrap_or_else(|e| e.into_inner()).clone();
+        let flown = usize::from(seq) < items.len() && self.fly(&items, usize::from(seq));
+        let m = if flown {
+            self.mission_current(seq)
+        } else {
+            let text = if usize::from(seq) < items.len() {
+                format!("mission item {seq} not flown: this vehicle flies its plan")
+            } else {
+                format!("no mission item {seq}: the mission has {} items", items.len())
+            };
+            MavMessage::STATUSTEXT(STATUSTEXT_DATA {
+                severity: MavSeverity::MAV_SEVERITY_WARNING,
+                text: text.as_str().into(),
+                ..Default::default()
+            })
+        };
+        self.send(&m, peer)
     }
 
     fn broadcast_telemetry(&mut self) -> Result<(), AdapterError> {
@@ -476,7 +510,34 @@ impl<L: Link> Endpoint<L> {
         param1: f32,
         peer: Peer,
     ) -> Result<(), AdapterError> {
+        use ::mavlink::dialects::common::{MavCmd, MavResult};
         use ::mavlink::Message;
+        if cmd == MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT {
+            // The command form of MISSION_SET_CURRENT: ACCEPTED and MISSION_CURRENT when the
+            // vehicle flies from that item, DENIED otherwise.
+            let seq = (param1.is_finite()
+                && param1 >= 0.0
+                && param1.fract() == 0.0
+                && param1 <= f32::from(u16::MAX))
+            .then_some(param1 as u16);
+            let len = self.mission_len();
+            let items = self.mission.lock().unwrap_or_else(|e| e.into_inner()).clone();
+            let flown = seq.is_some_and(|s| usize::from(s) < len && self.fly(&items, usize::from(s)));
+            let result = if flown {
+                MavResult::MAV_RESULT_ACCEPTED
+            } else {
+                MavResult::MAV_RESULT_DENIED
+            };
+            self.send(&command::ack(cmd, result, peer.target), peer)?;
+            self.stats_mut().commands_acked += 1;
+            return match seq.filter(|_| flown) {
+                Some(s) => {
+                    let m = self.mission_current(s);
+                    self.send(&m, peer)
+                }
+                None => Ok(()),
+            };
+        }
         let (result, requested) = command::decide(cmd, param1);
         self.send(&command::ack(cmd, result, peer.target), peer)?;
         self.stats_mut().commands_acked += 1;
@@ -665,6 +726,9 @@ impl<L: Link> Endpoint<L> {
                     self.stats_mut().param_values_sent += 1;
                 }
             }
+            MavMessage::MISSION_SET_CURRENT(c) if self.for_us(c.target_component) => {
+                self.set_current(c.seq, peer)?;
+            }
             MavMessage::MISSION_CLEAR_ALL(c) => {
                 if c.mission_type == MavMissionType::MAV_MISSION_TYPE_MISSION {
                     self.mission.lock().unwrap_or_else(|e| e.into_inner()).clear();
@@ -772,7 +836,7 @@ impl<L: Link> Endpoint<L> {
             let items = std::mem::take(&mut r.items);
             let count = r.count;
             self.receiving = None;
-            self.fly(&items);
+            self.fly(&items, 0);
             *self.mission.lock().unwrap_or_else(|e| e.into_inner()) = items;
             self.last_accepted = Some((peer.addr, count));
             self.stats_mut().uploads_accepted += 1;

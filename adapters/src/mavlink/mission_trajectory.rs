@@ -114,6 +114,31 @@ impl MissionTrajectory {
         frame: &LocalFrame,
         turn_radius_m: f64,
     ) -> Result<Self, AdapterError> {
+        Self::from_item(start, start_s, items, 0, frame, turn_radius_m)
+    }
+
+    /// As [`MissionTrajectory::new`], but flying the mission from item `first` on (a ground
+    /// station's MISSION_SET_CURRENT); the items before it are skipped, speed changes among
+    /// them too, and the items keep their sequence numbers.
+    ///
+    /// # Errors
+    /// As [`MissionTrajectory::new`], and [`AdapterError::InvalidParameter`] when `first` is
+    /// not an item of the mission.
+    pub fn from_item(
+        start: VehicleState,
+        start_s: f64,
+        items: &[MissionItem],
+        first: usize,
+        frame: &LocalFrame,
+        turn_radius_m: f64,
+    ) -> Result<Self, AdapterError> {
+        if first > 0 && first >= items.len() {
+            return Err(AdapterError::invalid(
+                "first",
+                first,
+                format!("the mission has {} items", items.len()),
+            ));
+        }
         if !(turn_radius_m.is_finite() && turn_radius_m > 0.0) {
             return Err(AdapterError::invalid(
                 "turn_radius_m",
@@ -147,7 +172,7 @@ impl MissionTrajectory {
         let mut speed = start.speed_mps;
         let mut route: Vec<([f64; 2], f64, u16, f64)> = Vec::new();
         let mut loiter_item = None;
-        for (k, item) in items.iter().enumerate() {
+        for (k, item) in items.iter().enumerate().skip(first) {
             let seq = u16::try_from(k).unwrap_or(u16::MAX);
             match item.command {
                 MavCmd::MAV_CMD_DO_CHANGE_SPEED if item.params[1] > 0.0 && item.params[1].is_finite() => {
@@ -467,6 +492,22 @@ mod tests {
         };
         let e = MissionTrajectory::new(still, 0.0, &[], &frame(), 80.0).unwrap_err();
         assert!(e.to_string().contains("start.speed_mps"), "{e}");
+    }
+
+    #[test]
+    fn from_an_item_on_the_earlier_ones_are_skipped_and_seqs_kept() {
+        let items = vec![
+            item(MavCmd::MAV_CMD_NAV_WAYPOINT, [0.0; 4], [0.0, 600.0], 100.0),
+            item(MavCmd::MAV_CMD_NAV_WAYPOINT, [0.0; 4], [700.0, 0.0], 100.0),
+        ];
+        let m = MissionTrajectory::from_item(start(), 0.0, &items, 1, &frame(), 100.0).unwrap();
+        assert_eq!(m.progress_at(1.0).current_seq, 1);
+        let (d, _) = closest(&m, [700.0, 0.0], 0.0, 200.0, 1e-3);
+        assert!(d < 0.02);
+        let (never, _) = closest(&m, [0.0, 600.0], 0.0, 200.0, 1e-2);
+        assert!(never > 100.0, "the skipped waypoint is not flown to");
+        let e = MissionTrajectory::from_item(start(), 0.0, &items, 2, &frame(), 100.0).unwrap_err();
+        assert!(e.to_string().contains("first"), "{e}");
     }
 
     #[test]
