@@ -284,6 +284,16 @@ impl Envelope {
                 lo[k].sqrt()
             )));
         }
+        // Where the bounds cross by less than the tolerance (rounding where the envelope
+        // pinches, e.g. a start at v_max), the only feasible value is between them: both
+        // become their midpoint, so that `lo <= up` holds exactly at every node and clamping
+        // into the envelope is always defined.
+        for k in 0..n {
+            if lo[k] > up[k] {
+                let mid = 0.5 * (lo[k] + up[k]);
+                (lo[k], up[k]) = (mid, mid);
+            }
+        }
         Ok(Envelope {
             upper_b: up,
             lower_b: lo,

@@ -118,3 +118,61 @@ fn a_chosen_formation_speed_is_the_speed_at_every_slot() {
         assert!((p.arrival_time_s() - plan.formation_time_s).abs() < 1e-3);
     }
 }
+
+/// A regression: starts at v_min and v_max, where the speed envelope pinches, made its two
+/// bounds cross by a rounding (400 against 399.99999999999994 m^2/s^2) and clamping into
+/// them panicked. Five vehicles of a random problem of `reform bench` (seed 1, problem 0).
+#[test]
+fn starts_at_the_ends_of_the_speed_range_plan_without_a_panic() {
+    use reform_core::problem::{PlannerOptions, Problem};
+    use reform_core::vehicle::Vehicle;
+    use reform_core::Pose;
+    use reform_formations::circle::{Circle, CircleDirection};
+    let starts = [
+        (-39.00573453406082, -167.84651642808726, 3.7482981636982755),
+        (-112.27016780648, -86.52376347850499, 4.464895716564741),
+        (82.64962883422464, -6.697137464999173, 3.6267119696083197),
+        (-160.2161908675562, -94.43297274632147, 2.849171479352147),
+        (-87.90850989041505, 196.41294936059836, 5.732495079430494),
+    ];
+    let problem = Problem {
+        vehicles: starts
+            .iter()
+            .enumerate()
+            .map(|(k, &(x, y, h))| {
+                let mut v = Vehicle::new(format!("uav{}", k + 1), Pose::new(x, y, h), 15.0, 20.0, 150.0);
+                v.speed_mps = Some(if k % 2 == 0 { 15.0 } else { 20.0 });
+                v
+            })
+            .collect(),
+        target: Box::new(Circle {
+            centre_x_m: 321.37803613602426,
+            centre_y_m: -110.89597262193072,
+            radius_m: 201.55261669057182,
+            direction: CircleDirection::Clockwise,
+            theta_o1_rad: None,
+        }),
+        options: PlannerOptions {
+            d_min_m: 40.0,
+            speed_model: SpeedModel::Profile,
+            ..PlannerOptions::default()
+        },
+    };
+    let plan = Planner::new(problem)
+        .unwrap()
+        .plan(&Pso::default(), Budget::Iterations(100), 7)
+        .unwrap();
+    // Whatever the answer, every vehicle has an on-time profile from its start speed.
+    for vp in &plan.vehicles {
+        let p = vp.profile.as_ref().expect("a profile per vehicle");
+        assert!(
+            (p.arrival_time_s() - plan.formation_time_s).abs() < 1e-3,
+            "{}",
+            vp.id
+        );
+        assert!(p
+            .speed_mps
+            .iter()
+            .all(|&v| (15.0 - 1e-6..=20.0 + 1e-6).contains(&v)));
+    }
+}
