@@ -74,6 +74,7 @@ pub fn triangle_to_circle_plan(circle: LoiterCircle, theta_o1_rad: f64) -> Plan 
         },
         min_separation_m: 0.0,
         vehicles,
+        separation_margin_m: 0.0,
         optimizer: OptimizationResult {
             optimizer: "hand-built".into(),
             best_x: vec![theta_o1_rad],

@@ -138,6 +138,9 @@ pub struct ReconfigurationObjective<'a> {
     template: Vec<f64>,
     free: Vec<usize>,
     space: SearchSpace,
+    /// The separation the candidates must keep: `d_min` plus the margin of
+    /// [`ReconfigurationObjective::with_separation_margin_m`].
+    d_min_m: f64,
 }
 
 impl<'a> ReconfigurationObjective<'a> {
@@ -185,7 +188,31 @@ impl<'a> ReconfigurationObjective<'a> {
             template,
             free,
             space,
+            d_min_m: problem.options.d_min_m,
         })
+    }
+
+    /// The objective demanding `margin_m` more separation than the problem's `d_min`: the
+    /// planner's way to keep `d_min` when the vehicles fly speed profiles instead of the
+    /// constant speeds the search assumes ([`crate::planner::Planner::plan`]).
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidParameter`] when `margin_m` is negative or not finite.
+    pub fn with_separation_margin_m(mut self, margin_m: f64) -> Result<Self, CoreError> {
+        if !(margin_m.is_finite() && margin_m >= 0.0) {
+            return Err(CoreError::invalid(
+                "separation_margin_m",
+                margin_m,
+                "must be finite and >= 0",
+            ));
+        }
+        self.d_min_m = self.problem.options.d_min_m + margin_m;
+        Ok(self)
+    }
+
+    /// The separation the candidates must keep, metres: `d_min` plus the margin.
+    pub fn required_separation_m(&self) -> f64 {
+        self.d_min_m
     }
 
     /// The search box: free placement variables, then `rho_i` in `[R_min_i, rho_max]`.
@@ -444,7 +471,7 @@ impl<'a> ReconfigurationObjective<'a> {
             .map(|(path, &speed_mps)| PreparedTrack::new(path, speed_mps))
             .collect();
         e.separation = min_separation_until(&tracks, e.formation_time_s, stop_below_m);
-        let d_min = self.problem.options.d_min_m;
+        let d_min = self.d_min_m;
         let total_length: f64 = e.paths.iter().map(DubinsPath::length).sum();
         let (shortfall, steps) = match e.separation {
             Some(s) => (
@@ -536,7 +563,7 @@ impl Objective for ReconfigurationObjective<'_> {
             if e.speed_violation_s > 0.0 || e.fitness.value > b.value {
                 return None;
             }
-            let d_min = self.problem.options.d_min_m;
+            let d_min = self.d_min_m;
             if e.fitness.value == b.value {
                 // As late as the bound: only as many separation steps as the bound's can win
                 // the tie-break (module docs), so the scan may stop below them.

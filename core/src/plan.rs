@@ -84,6 +84,11 @@ pub struct Plan {
     pub min_separation_m: f64,
     /// Per-vehicle plans, in the order of the problem's vehicles.
     pub vehicles: Vec<VehiclePlan>,
+    /// Separation the search demanded beyond `d_min`, metres: 0, except under the profile
+    /// speed model when the vehicles flying their profiles came closer than `d_min` and the
+    /// planner searched again with this margin ([`crate::planner::Planner::plan`]).
+    #[serde(default)]
+    pub separation_margin_m: f64,
     /// What the optimiser reported.
     pub optimizer: OptimizationResult,
     /// The seed used.

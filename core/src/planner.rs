@@ -18,6 +18,18 @@ pub const DEFAULT_BUDGET: Budget = Budget::Iterations(100);
 /// The default seed of the command line and the examples.
 pub const DEFAULT_SEED: u64 = 7;
 
+/// Under the profile speed model, how many times the planner searches again when the
+/// vehicles, flying their speed profiles, come closer than `d_min` although the constant
+/// speeds of the search keep it. Each search demands more separation (the shortfall plus
+/// [`PROFILE_SEPARATION_STEP_M`]); three bound the planning time at four searches.
+pub const PROFILE_SEPARATION_RETRIES: usize = 3;
+
+/// Separation added beyond the shortfall on each new search, metres: the profiles move the
+/// vehicles by up to tens of metres from their constant-speed positions (a vehicle 5 m/s
+/// faster for 10 s is 50 m ahead), so demanding only the shortfall would often fall short
+/// again; 5 m is an eighth of the paper's 40 m `d_min`.
+pub const PROFILE_SEPARATION_STEP_M: f64 = 5.0;
+
 /// Plans a reconfiguration problem.
 #[derive(Debug)]
 pub struct Planner {
@@ -51,19 +63,44 @@ impl Planner {
     /// Runs `optimizer` on the problem and returns the plan of the best candidate. An
     /// infeasible problem is an answer: `success = false` with the reason. Under
     /// `SpeedModel::Profile` each vehicle gets its speed profile and the separation is that of
-    /// the profiles ([`crate::profile_plan::apply_profiles`]).
+    /// the profiles ([`crate::profile_plan::apply_profiles`]). The search assumes constant
+    /// speeds; when the profiles then come closer than `d_min`, the planner searches again
+    /// (the same seed and budget) demanding the shortfall plus [`PROFILE_SEPARATION_STEP_M`]
+    /// more, up to [`PROFILE_SEPARATION_RETRIES`] times, and reports the margin it used
+    /// (`Plan::separation_margin_m`); if none succeeds, the first plan is the answer.
     ///
     /// # Errors
     /// [`CoreError`] when the optimiser rejects its settings or the budget.
     pub fn plan(&self, optimizer: &dyn Optimizer, budget: Budget, seed: u64) -> Result<Plan, CoreError> {
-        let objective = self.objective()?;
-        let result = optimizer.minimize(&objective, objective.search_space(), budget, seed)?;
-        let evaluation = objective.evaluation(&result.best_x)?;
-        let mut plan = self.plan_of(&evaluation, result);
-        if self.problem.options.speed_model == SpeedModel::Profile {
+        let profile = self.problem.options.speed_model == SpeedModel::Profile;
+        let d_min = self.problem.options.d_min_m;
+        let mut margin_m = 0.0;
+        let mut first: Option<Plan> = None;
+        for attempt in 0..=PROFILE_SEPARATION_RETRIES {
+            let objective = self.objective()?.with_separation_margin_m(margin_m)?;
+            let result = optimizer.minimize(&objective, objective.search_space(), budget, seed)?;
+            let evaluation = objective.evaluation(&result.best_x)?;
+            let mut plan = self.plan_of(&evaluation, result);
+            plan.separation_margin_m = margin_m;
+            if !profile {
+                return Ok(plan);
+            }
+            let searched_feasible = evaluation.fitness.is_feasible();
             crate::profile_plan::apply_profiles(&self.problem, &mut plan);
+            let profiled = plan.vehicles.iter().all(|v| v.profile.is_some());
+            let shortfall_m = d_min - plan.min_separation_m;
+            if plan.success || !(searched_feasible && profiled && shortfall_m > 0.0) {
+                // Done, or failed for a reason more separation cannot mend.
+                return Ok(if plan.success { plan } else { first.unwrap_or(plan) });
+            }
+            // Closer than d_min only because of the profiles: search again demanding more.
+            margin_m += shortfall_m + PROFILE_SEPARATION_STEP_M;
+            if attempt == 0 {
+                first = Some(plan);
+            }
         }
-        Ok(plan)
+        // No search kept d_min under the profiles: the answer is the first one, with its reason.
+        Ok(first.expect("the first attempt is kept when it fails"))
     }
 
     /// The plan of one fully evaluated candidate, with the optimiser's report.
@@ -104,6 +141,7 @@ impl Planner {
             min_separation,
             min_separation_m: min_separation.distance_m,
             vehicles,
+            separation_margin_m: 0.0,
             seed: optimizer.seed,
             optimizer,
         }

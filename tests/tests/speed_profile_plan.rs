@@ -4,9 +4,14 @@
 
 use reform_core::arrival::constant_speed_window_s;
 use reform_core::optimizer::Budget;
+use reform_core::optimizer::Optimizer;
 use reform_core::planner::Planner;
 use reform_core::problem::SpeedModel;
+use reform_core::problem::{PlannerOptions, Problem};
 use reform_core::profile_plan::formation_speed_mps;
+use reform_core::vehicle::Vehicle;
+use reform_core::Pose;
+use reform_formations::circle::{Circle, CircleDirection};
 use reform_formations::paper_cases;
 use reform_optimizers::Pso;
 
@@ -62,7 +67,14 @@ fn profile_plan_flies_on_time_profiles_and_checks_their_separation() {
     }
     // T is the latest of the earliest arrivals (MODEL.md (13) with the profile windows).
     assert!((t - latest_earliest).abs() < 1e-9);
-    // Brute-force separation of the profile positions in time.
+    assert_separation_matches_the_profiles(&plan);
+    assert!(plan.min_separation_m >= planner.problem().options.d_min_m);
+}
+
+/// The reported separation against a brute-force scan of the profile positions in time:
+/// never above the sampled minimum, and within 5 cm of it.
+fn assert_separation_matches_the_profiles(plan: &reform_core::plan::Plan) {
+    let t = plan.formation_time_s;
     let mut brute = f64::INFINITY;
     let steps = (t / BRUTE_STEP_S).ceil() as usize;
     for k in 0..=steps {
@@ -80,7 +92,6 @@ fn profile_plan_flies_on_time_profiles_and_checks_their_separation() {
         "reported {reported} above the sampled {brute}"
     );
     assert!(brute - reported < 0.05, "reported {reported} vs sampled {brute}");
-    assert!(reported >= planner.problem().options.d_min_m);
 }
 
 #[test]
@@ -119,23 +130,15 @@ fn a_chosen_formation_speed_is_the_speed_at_every_slot() {
     }
 }
 
-/// A regression: starts at v_min and v_max, where the speed envelope pinches, made its two
-/// bounds cross by a rounding (400 against 399.99999999999994 m^2/s^2) and clamping into
-/// them panicked. Five vehicles of a random problem of `reform bench` (seed 1, problem 0).
-#[test]
-fn starts_at_the_ends_of_the_speed_range_plan_without_a_panic() {
-    use reform_core::problem::{PlannerOptions, Problem};
-    use reform_core::vehicle::Vehicle;
-    use reform_core::Pose;
-    use reform_formations::circle::{Circle, CircleDirection};
-    let starts = [
-        (-39.00573453406082, -167.84651642808726, 3.7482981636982755),
-        (-112.27016780648, -86.52376347850499, 4.464895716564741),
-        (82.64962883422464, -6.697137464999173, 3.6267119696083197),
-        (-160.2161908675562, -94.43297274632147, 2.849171479352147),
-        (-87.90850989041505, 196.41294936059836, 5.732495079430494),
-    ];
-    let problem = Problem {
+/// The paper's vehicles (15-20 m/s, R_min 150 m, d_min 40 m) at `starts` (x, y, heading),
+/// starting alternately at v_min and v_max, to the circle `(x, y, radius)`, under the
+/// profile speed model: random problems of `reform bench` with five vehicles (seed 1).
+fn extreme_start_speeds(
+    starts: &[(f64, f64, f64)],
+    circle: (f64, f64, f64),
+    direction: CircleDirection,
+) -> Problem {
+    Problem {
         vehicles: starts
             .iter()
             .enumerate()
@@ -146,10 +149,10 @@ fn starts_at_the_ends_of_the_speed_range_plan_without_a_panic() {
             })
             .collect(),
         target: Box::new(Circle {
-            centre_x_m: 321.37803613602426,
-            centre_y_m: -110.89597262193072,
-            radius_m: 201.55261669057182,
-            direction: CircleDirection::Clockwise,
+            centre_x_m: circle.0,
+            centre_y_m: circle.1,
+            radius_m: circle.2,
+            direction,
             theta_o1_rad: None,
         }),
         options: PlannerOptions {
@@ -157,7 +160,26 @@ fn starts_at_the_ends_of_the_speed_range_plan_without_a_panic() {
             speed_model: SpeedModel::Profile,
             ..PlannerOptions::default()
         },
-    };
+    }
+}
+
+/// A regression: starts at v_min and v_max, where the speed envelope pinches, made its two
+/// bounds cross by a rounding (400 against 399.99999999999994 m^2/s^2) and clamping into
+/// them panicked. Five vehicles of a random problem of `reform bench` (seed 1, problem 0).
+#[test]
+fn starts_at_the_ends_of_the_speed_range_plan_without_a_panic() {
+    let starts = [
+        (-39.00573453406082, -167.84651642808726, 3.7482981636982755),
+        (-112.27016780648, -86.52376347850499, 4.464895716564741),
+        (82.64962883422464, -6.697137464999173, 3.6267119696083197),
+        (-160.2161908675562, -94.43297274632147, 2.849171479352147),
+        (-87.90850989041505, 196.41294936059836, 5.732495079430494),
+    ];
+    let problem = extreme_start_speeds(
+        &starts,
+        (321.37803613602426, -110.89597262193072, 201.55261669057182),
+        CircleDirection::Clockwise,
+    );
     let plan = Planner::new(problem)
         .unwrap()
         .plan(&Pso::default(), Budget::Iterations(100), 7)
@@ -175,4 +197,54 @@ fn starts_at_the_ends_of_the_speed_range_plan_without_a_panic() {
             .iter()
             .all(|&v| (15.0 - 1e-6..=20.0 + 1e-6).contains(&v)));
     }
+}
+
+/// The search assumes constant speeds; here the vehicles flying their profiles come within
+/// 40 m although the constant-speed plan keeps it (problem 136 of the five-vehicle sweep), and
+/// the planner's new search with a separation margin finds a plan that keeps d_min under the
+/// profiles.
+#[test]
+fn a_plan_too_close_under_its_profiles_is_searched_again_with_a_margin() {
+    let starts = [
+        (154.9987475081952, 69.98501488979969, 0.9371137052256765),
+        (67.36242334351397, 46.16159989244082, 0.6178285430724383),
+        (-164.60398584680053, -78.68431665850464, 3.9896952236059597),
+        (-130.7354949440211, 123.74480100672918, 1.920804915707815),
+        (-179.85009335463894, 66.28902691244838, 0.6328666144856377),
+    ];
+    let circle = (-491.25029408221155, -115.5505790804975, 286.09580791321304);
+    let planner = Planner::new(extreme_start_speeds(
+        &starts,
+        circle,
+        CircleDirection::Anticlockwise,
+    ))
+    .unwrap();
+    let budget = reform_core::planner::DEFAULT_BUDGET;
+    // The first search alone: feasible at constant speed, too close under the profiles.
+    let objective = planner.objective().unwrap();
+    let result = Pso::default()
+        .minimize(&objective, objective.search_space(), budget, 7)
+        .unwrap();
+    assert!(result.best.is_feasible());
+    let mut first = planner.plan_of(&objective.evaluation(&result.best_x).unwrap(), result);
+    reform_core::profile_plan::apply_profiles(planner.problem(), &mut first);
+    assert!(!first.success);
+    assert!(
+        first
+            .reason
+            .as_deref()
+            .unwrap()
+            .contains("flying the speed profiles"),
+        "{:?}",
+        first.reason
+    );
+    // The planner: a margin, and d_min kept by the profiles (checked by brute force).
+    let plan = planner.plan(&Pso::default(), budget, 7).unwrap();
+    assert!(plan.success, "{:?}", plan.reason);
+    assert!(plan.separation_margin_m > 0.0);
+    assert!(plan.min_separation_m >= 40.0);
+    assert_separation_matches_the_profiles(&plan);
+    // The same seed gives the same plan.
+    let again = planner.plan(&Pso::default(), budget, 7).unwrap();
+    assert_eq!(again.formation_time_s.to_bits(), plan.formation_time_s.to_bits());
 }

@@ -109,6 +109,7 @@ pub fn constant_speed_plan(
         min_separation,
         min_separation_m: min_separation.distance_m,
         vehicles: vehicle_plans,
+        separation_margin_m: 0.0,
         optimizer: OptimizationResult {
             optimizer: "none".into(),
             best_x: radii_m.to_vec(),
