@@ -251,7 +251,8 @@ impl DubinsPath {
 
     /// Pose at arc length `s`, clamped to `[0, length]`.
     pub fn pose_at(&self, s: f64) -> Pose {
-        let mut remaining = s.clamp(0.0, self.length());
+        // `max`/`min`, not `clamp`: no panic for a hand-built path with a NaN length.
+        let mut remaining = s.max(0.0).min(self.length());
         let mut pose = self.start;
         let dirs = self.word.directions();
         for (k, &len) in self.segment_lengths_m.iter().enumerate() {
@@ -822,6 +823,22 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_hand_built_path_of_nan_length_is_sampled_without_a_panic() {
+        // The fields are public, so a caller can build any path; sampling it must not panic.
+        let p = DubinsPath {
+            start: Pose::new(1.0, 2.0, 0.5),
+            radius_m: 100.0,
+            word: DubinsWord::Lsl,
+            segment_lengths_m: [f64::NAN; 3],
+        };
+        for s in [0.0, 10.0, f64::NAN, -1.0] {
+            let _ = p.pose_at(s);
+            let _ = p.curvature_at(s);
+        }
+        assert_eq!(p.pose_at(-1.0), p.start);
     }
 
     #[test]

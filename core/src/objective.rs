@@ -404,7 +404,14 @@ impl<'a> ReconfigurationObjective<'a> {
                 Some(m) => m[i * n + assignment[i]],
                 None => self.path_to(i, slots[assignment[i]], radii[i]),
             };
-            windows_s.push(arrival_window_s(self.problem, i, &p));
+            // A stand-in path (a pair the assignment's cutoff ruled out) arrives never: an
+            // infinite window makes T infinite, where its NaN window would be skipped by the
+            // maximum below.
+            windows_s.push(if p.length().is_finite() {
+                arrival_window_s(self.problem, i, &p)
+            } else {
+                [f64::INFINITY, f64::INFINITY]
+            });
             paths.push(p);
             has_path.push(ok);
         }
@@ -464,6 +471,13 @@ impl<'a> ReconfigurationObjective<'a> {
 
     /// Adds the separation to a timed candidate, stopping early below `stop_below_m`.
     fn add_separation(&self, e: &mut Evaluation, stop_below_m: f64) {
+        if e.paths.iter().any(|p| !p.length().is_finite()) {
+            // A stand-in path (no usable path for a vehicle): no separation to scan, and the
+            // candidate cannot be a plan.
+            e.separation = None;
+            e.fitness.violation = f64::INFINITY;
+            return;
+        }
         let tracks: Vec<PreparedTrack> = e
             .paths
             .iter()

@@ -125,7 +125,8 @@ impl PreparedTrack {
     /// [`DubinsPath::pose_at`]; the heading vector of the unnormalised heading, which differs
     /// from that of the normalised one only in rounding).
     fn position_and_direction(&self, s: f64) -> ([f64; 2], [f64; 2]) {
-        let mut remaining = s.clamp(0.0, self.length_m);
+        // `max`/`min`, not `clamp`: no panic for a track of a NaN length.
+        let mut remaining = s.max(0.0).min(self.length_m);
         let mut k = 0;
         while k < 2 && remaining > self.lengths_m[k] {
             remaining -= self.lengths_m[k];
@@ -276,7 +277,10 @@ fn rate_zero<A: Track, B: Track>(a: &A, b: &B, mut lo: Sample, mut hi: Sample) -
         // Secant point, kept half a tolerance inside the bracket so that every step shrinks
         // it and a step just past the zero closes it.
         let margin = 0.5 * GOLDEN_TOL_S;
-        let t = ((lo.t * r_hi - hi.t * r_lo) / (r_hi - r_lo)).clamp(lo.t + margin, hi.t - margin);
+        // `max`/`min`, not `clamp`: a NaN secant (equal rates) falls back to the bracket's end.
+        let t = ((lo.t * r_hi - hi.t * r_lo) / (r_hi - r_lo))
+            .max(lo.t + margin)
+            .min(hi.t - margin);
         let (d, rate) = distance_and_rate(a, b, t);
         if d < best.0 {
             best = (d, t);

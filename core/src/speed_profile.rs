@@ -71,7 +71,8 @@ impl SpeedProfile {
         }
         let a = (v1 - v0) / dt;
         let tau = t - self.time_s[k];
-        (s0 + v0 * tau + 0.5 * a * tau * tau).clamp(s0, s1)
+        // `max`/`min`, not `clamp`: no panic for a hand-made profile whose arc lengths decrease.
+        (s0 + v0 * tau + 0.5 * a * tau * tau).max(s0).min(s1)
     }
 
     /// Speed at time `t` (clamped), m/s.

@@ -213,3 +213,46 @@ fn bad_input_is_a_typed_error() {
     let err = Planner::new(problem).unwrap_err().to_string();
     assert!(err.contains("rho_max_m") && err.contains("100"), "{err}");
 }
+
+/// A regression found by a seeded sweep of random problems: with the optimal assignment, a
+/// (vehicle, slot) pair that the assignment's cutoff rules out (too far to arrive before a
+/// feasible bound) gets a stand-in path of NaN length. When the assignment still used such a
+/// pair, its NaN window was skipped by the maximum that gives T, the candidate looked
+/// feasible, and the separation scan panicked on the NaN length. Now such a pair arrives never
+/// (T infinite) and its candidate is never a plan.
+#[test]
+fn a_pair_ruled_out_by_the_assignment_cutoff_never_makes_a_plan() {
+    use reform_core::problem::{PlannerOptions, SlotAssignment};
+    use reform_core::vehicle::Vehicle;
+    let target = r#"{"type":"triangle","spacing_along_m":100.0,"spacing_lateral_m":100.0,
+        "placement":{"x_range_m":[-571.2468673847777,-371.2468673847777],
+        "y_range_m":[-76.8768160782569,123.1231839217431],"heading_deg":166.90099417842617}}"#;
+    let starts = [
+        (44.60215036261869, 167.79047324657927, 4.492992252766072),
+        (-22.69855482991474, 22.460761668772903, 3.591388341701391),
+    ];
+    let problem = Problem {
+        vehicles: starts
+            .iter()
+            .enumerate()
+            .map(|(k, &(x, y, h))| {
+                Vehicle::new(format!("uav{}", k + 1), Pose::new(x, y, h), 15.0, 20.0, 150.0)
+            })
+            .collect(),
+        target: serde_json::from_str(target).unwrap(),
+        options: PlannerOptions {
+            d_min_m: 40.0,
+            assignment: SlotAssignment::Optimal,
+            ..PlannerOptions::default()
+        },
+    };
+    let plan = plan(problem, Budget::Iterations(30), 7);
+    assert!(plan.success, "{:?}", plan.reason);
+    for v in &plan.vehicles {
+        assert!(
+            v.length_m.is_finite() && v.path.segment_lengths_m.iter().all(|s| s.is_finite()),
+            "{v:?}"
+        );
+    }
+    assert!(dense_min_separation(&plan) >= 40.0 - 0.2);
+}
