@@ -71,7 +71,14 @@ fn check_plan(plan: &Plan, problem: &Problem) {
             v.speed_mps
         );
         assert!(v.radius_m >= veh.r_min_m - 1e-12);
-        assert!((v.pose_at_time(t).distance_to(&v.slot_pose)) < 1e-6);
+        // At T on the slot: exactly at constant speed; a speed profile arrives within its
+        // solver's ARRIVAL_TOLERANCE_S, so within that time at v_max.
+        let arrival_tol_m = match &v.profile {
+            Some(_) => veh.v_max_mps * reform_core::speed_qp::ARRIVAL_TOLERANCE_S,
+            None => 1e-6,
+        };
+        let miss = v.pose_at_time(t).distance_to(&v.slot_pose);
+        assert!(miss < arrival_tol_m, "{} misses its slot at T by {miss} m", v.id);
     }
     let dense = dense_min_separation(plan);
     assert!(dense >= problem.options.d_min_m, "dense minimum {dense}");
@@ -255,4 +262,56 @@ fn a_pair_ruled_out_by_the_assignment_cutoff_never_makes_a_plan() {
         );
     }
     assert!(dense_min_separation(&plan) >= 40.0 - 0.2);
+}
+
+/// A seeded sweep of random problems from the bench's generator, varied by their index: 2 to 7
+/// vehicles, circles, triangles and both, fixed and optimal assignment, all six or the four
+/// CSC words, constant speeds or speed profiles from starts at v_min and v_max. Every problem is planned without a panic; every successful plan passes
+/// [`check_plan`] (paths end on their slots, arrival at T inside the envelope, separation by
+/// dense sampling); every failed one says why. A larger sweep of this kind (1,500 problems,
+/// also with speed profiles) found the regressions above; this one is cut to a size for CI.
+#[test]
+fn a_sweep_of_random_problems_plans_each_or_says_why() {
+    use reform_bench::generator::{random_problem, ProblemSpec, TargetKind};
+    use reform_core::dubins::WordSet;
+    use reform_core::problem::{SlotAssignment, SpeedModel};
+    let (mut planned, mut succeeded) = (0, 0);
+    for i in 0..120_u64 {
+        let spec = ProblemSpec {
+            vehicles: 2 + (i % 6) as usize,
+            target: [TargetKind::Circle, TargetKind::Triangle, TargetKind::Mixed][(i % 3) as usize],
+            ..ProblemSpec::default()
+        };
+        let Ok(mut problem) = random_problem(&spec, 5, i) else {
+            continue;
+        };
+        if (i / 3) % 2 == 1 {
+            problem.options.assignment = SlotAssignment::Optimal;
+        }
+        if i % 4 == 3 {
+            problem.options.words = WordSet::CSC;
+        }
+        if i % 4 == 1 {
+            // Speed profiles from starts at the ends of the speed range.
+            problem.options.speed_model = SpeedModel::Profile;
+            for (k, v) in problem.vehicles.iter_mut().enumerate() {
+                v.speed_mps = Some(if k % 2 == 0 { v.v_min_mps } else { v.v_max_mps });
+            }
+        }
+        let planner = Planner::new(problem).unwrap();
+        let plan = planner.plan(&Pso::default(), Budget::Iterations(20), 7).unwrap();
+        planned += 1;
+        if plan.success {
+            succeeded += 1;
+            check_plan(&plan, planner.problem());
+        } else {
+            assert!(
+                plan.reason.as_deref().is_some_and(|r| !r.is_empty()),
+                "problem {i}"
+            );
+        }
+    }
+    assert!(planned >= 100, "{planned} problems drawn");
+    // Most random problems have a plan (the bench: 89 %); a sweep that plans none tests little.
+    assert!(succeeded * 2 > planned, "{succeeded} of {planned} planned");
 }
