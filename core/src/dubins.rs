@@ -565,10 +565,10 @@ fn query_error(from: &Pose, to: &Pose, radius_m: f64, words: WordSet) -> CoreErr
     }
     CoreError::invalid(
         "radius",
-        radius_m,
+        crate::error::compact_number(radius_m),
         format!(
             "is too small for the distance {} m: the distance in radii overflows",
-            from.distance_to(to)
+            crate::error::compact_number(from.distance_to(to))
         ),
     )
 }
@@ -839,6 +839,15 @@ mod tests {
             let _ = p.curvature_at(s);
         }
         assert_eq!(p.pose_at(-1.0), p.start);
+    }
+
+    #[test]
+    fn an_overflowing_distance_names_both_numbers_compactly() {
+        let e = shortest(Pose::new(0.0, 0.0, 0.0), Pose::new(1e308, 0.0, 0.0), 1e-300)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("radius: 1e-300") && e.contains("1e308 m"), "{e}");
+        assert!(e.len() < 200, "{e}");
     }
 
     #[test]

@@ -118,7 +118,17 @@ impl CoreError {
         if v > 0.0 {
             Ok(v)
         } else {
-            Err(Self::invalid(field, v, "must be > 0"))
+            Err(Self::invalid(field, compact_number(v), "must be > 0"))
         }
+    }
+}
+
+/// A number as error text: plain decimal for everyday magnitudes, scientific notation for the
+/// very small and very large (Rust's `Display` of `1e-300` is 300 digits long).
+pub(crate) fn compact_number(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e16).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
     }
 }
