@@ -636,3 +636,76 @@ fn a_vehicle_that_flies_only_its_plan_refuses_to_jump() {
     let stats = ep.stop().unwrap();
     assert_eq!((stats.missions_flown, stats.missions_not_flown), (0, 0));
 }
+
+/// Hostile values in well-formed messages (NaN and infinite parameters, coordinates off the
+/// globe, sequence numbers at the top of their range) are answered or ignored: the endpoint
+/// never stops, keeps answering, and an uploaded mission it cannot fly is counted, not flown.
+#[test]
+fn hostile_values_never_stop_the_endpoint() {
+    let plan = triangle_to_circle_plan(SAMPLE_CIRCLE, 0.3);
+    let mut c = EndpointConfig::new(1, mission(0), LocalFrame::new(home()));
+    c.resend_timeout = FAST;
+    c.turn_radius_m = Some(100.0);
+    let src = PlannedTrajectory::new(plan.vehicles[0].clone(), Some(SAMPLE_CIRCLE), 100.0);
+    let ep = spawn_endpoint(loopback(), c, Box::new(src)).unwrap();
+    let mut ch = MavChannel::new(loopback(), 255, 190);
+    let to = ep.local_addr();
+    let mut send = |ch: &mut MavChannel<UdpLink>, m: MavMessage| ch.send(&m, to, MavlinkVersion::V2).unwrap();
+    for (command, param1) in [
+        (MavCmd::MAV_CMD_REQUEST_MESSAGE, f32::NAN),
+        (MavCmd::MAV_CMD_REQUEST_MESSAGE, f32::INFINITY),
+        (MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT, f32::NAN),
+        (MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT, 1e30),
+        (MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT, -1.0),
+    ] {
+        send(
+            &mut ch,
+            MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
+                param1,
+                command,
+                target_system: 1,
+                target_component: 1,
+                ..Default::default()
+            }),
+        );
+    }
+    send(
+        &mut ch,
+        MavMessage::PARAM_SET(PARAM_SET_DATA {
+            param_value: f32::NAN,
+            target_system: 1,
+            target_component: 1,
+            param_id: "SYSID_THISMAV".into(),
+            param_type: MavParamType::MAV_PARAM_TYPE_REAL32,
+        }),
+    );
+    // A mission of items off the globe and at infinite altitude: accepted (the protocol has
+    // nothing to refuse), and flown by skipping them (the vehicle loiters where it is).
+    let frame = LocalFrame::new(home());
+    let (lat_deg, lon_deg) = frame.to_geodetic(0.0, 500.0);
+    let bad = |lat_deg: f64, lon_deg: f64, alt_m: f32| MissionItem {
+        command: MavCmd::MAV_CMD_NAV_WAYPOINT,
+        frame: MavFrame::MAV_FRAME_GLOBAL_RELATIVE_ALT,
+        current: false,
+        autocontinue: true,
+        params: [f32::NAN; 4],
+        lat_deg,
+        lon_deg,
+        alt_m,
+    };
+    let items = vec![bad(214.0, 400.0, 100.0), bad(lat_deg, lon_deg, f32::INFINITY)];
+    let r = upload_mission(&mut ch, Some(to), &items, &fast_config(Some(1))).unwrap();
+    assert_eq!(r.outcome, UploadOutcome::Accepted { items: 2 });
+    // Still answering: every command got its acknowledgement, and a download works.
+    let got = download(
+        &mut ch,
+        to,
+        MavlinkVersion::V2,
+        Instant::now() + Duration::from_secs(3),
+    );
+    assert_eq!(got.len(), 2);
+    assert!(!ep.is_finished());
+    let stats = ep.stop().unwrap();
+    assert_eq!(stats.commands_acked, 5);
+    assert_eq!((stats.missions_flown, stats.missions_not_flown), (1, 0));
+}

@@ -18,8 +18,8 @@
 //! Without a loiter item the vehicle circles anticlockwise at its turning radius around its
 //! last waypoint (or where it was, when the mission has no waypoint), as autopilots loiter
 //! at the end of a mission. Positions are in `MAV_FRAME_GLOBAL(_INT)` (altitude above sea
-//! level) or `MAV_FRAME_GLOBAL_RELATIVE_ALT(_INT)` (above home); items in other frames, and
-//! other commands, are skipped. The progress (the item being flown, the last one reached) is
+//! level) or `MAV_FRAME_GLOBAL_RELATIVE_ALT(_INT)` (above home); items in other frames, off
+//! the globe or at a non-finite altitude, and other commands, are skipped. The progress (the item being flown, the last one reached) is
 //! reported for MISSION_CURRENT and MISSION_ITEM_REACHED.
 
 use super::state_source::{bank_of, MissionProgress, StateSource, VehicleState};
@@ -88,9 +88,14 @@ pub struct MissionTrajectory {
 }
 
 /// The local position and the altitude above home of a positioned item, or `None` for a
-/// frame that is not global.
+/// frame that is not global, coordinates off the globe or a non-finite altitude.
 fn position_of(item: &MissionItem, frame: &LocalFrame) -> Option<([f64; 2], f64)> {
     let alt = f64::from(item.alt_m);
+    // Off the globe or at a non-finite altitude: no position to fly to.
+    let on_globe = (-90.0..=90.0).contains(&item.lat_deg) && (-180.0..=180.0).contains(&item.lon_deg);
+    if !(on_globe && alt.is_finite()) {
+        return None;
+    }
     let alt_m = match item.frame {
         MavFrame::MAV_FRAME_GLOBAL_RELATIVE_ALT | MavFrame::MAV_FRAME_GLOBAL_RELATIVE_ALT_INT => alt,
         MavFrame::MAV_FRAME_GLOBAL | MavFrame::MAV_FRAME_GLOBAL_INT => alt - frame.home().alt_m,
