@@ -650,7 +650,7 @@ fn hostile_values_never_stop_the_endpoint() {
     let ep = spawn_endpoint(loopback(), c, Box::new(src)).unwrap();
     let mut ch = MavChannel::new(loopback(), 255, 190);
     let to = ep.local_addr();
-    let mut send = |ch: &mut MavChannel<UdpLink>, m: MavMessage| ch.send(&m, to, MavlinkVersion::V2).unwrap();
+    let send = |ch: &mut MavChannel<UdpLink>, m: MavMessage| ch.send(&m, to, MavlinkVersion::V2).unwrap();
     for (command, param1) in [
         (MavCmd::MAV_CMD_REQUEST_MESSAGE, f32::NAN),
         (MavCmd::MAV_CMD_REQUEST_MESSAGE, f32::INFINITY),
