@@ -313,6 +313,18 @@ fn mavlink1_peer_gets_telemetry_and_the_mission_in_mavlink1() {
     ep.stop().unwrap();
 }
 
+/// A COMMAND_LONG of `command` with first parameter `param1` for `target` (system,
+/// component).
+fn command_long(target: (u8, u8), command: MavCmd, param1: f32) -> MavMessage {
+    MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
+        param1,
+        command,
+        target_system: target.0,
+        target_component: target.1,
+        ..Default::default()
+    })
+}
+
 /// Receives until `pick` returns a value or `deadline` passes; messages it skips (telemetry,
 /// heartbeats) are dropped.
 fn wait_for<L: Link, T>(
@@ -393,14 +405,12 @@ fn every_command_gets_an_ack_and_information_requests_their_message() {
     let mut ch = MavChannel::new(loopback(), 255, 190);
     let to = ep.local_addr();
     let command = |ch: &mut MavChannel<UdpLink>, command: MavCmd, param1: f32, component: u8| {
-        let m = MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
-            param1,
-            command,
-            target_system: 4,
-            target_component: component,
-            ..Default::default()
-        });
-        ch.send(&m, to, MavlinkVersion::V2).unwrap();
+        ch.send(
+            &command_long((4, component), command, param1),
+            to,
+            MavlinkVersion::V2,
+        )
+        .unwrap();
     };
     let ack_of = |ch: &mut MavChannel<UdpLink>, want: MavCmd| {
         wait_for(ch, Instant::now() + Duration::from_secs(2), |m| match m {
@@ -589,13 +599,7 @@ fn set_current_jumps_within_the_mission_and_warns_beyond_it() {
         (1.0, MavResult::MAV_RESULT_ACCEPTED),
         (n as f32, MavResult::MAV_RESULT_DENIED),
     ] {
-        let m = MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
-            param1: seq,
-            command: MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT,
-            target_system: 6,
-            target_component: 1,
-            ..Default::default()
-        });
+        let m = command_long((6, 1), MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT, seq);
         ch.send(&m, ep.local_addr(), MavlinkVersion::V2).unwrap();
         let ack = wait_for(&mut ch, Instant::now() + Duration::from_secs(2), |m| match m {
             MavMessage::COMMAND_ACK(a) if a.command == MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT => {
@@ -620,13 +624,7 @@ fn set_current_jumps_within_the_mission_and_warns_beyond_it() {
 fn a_vehicle_that_flies_only_its_plan_refuses_to_jump() {
     let ep = endpoint(loopback(), 7, 1000);
     let mut ch = MavChannel::new(loopback(), 255, 190);
-    let m = MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
-        param1: 1.0,
-        command: MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT,
-        target_system: 7,
-        target_component: 1,
-        ..Default::default()
-    });
+    let m = command_long((7, 1), MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT, 1.0);
     ch.send(&m, ep.local_addr(), MavlinkVersion::V2).unwrap();
     let ack = wait_for(&mut ch, Instant::now() + Duration::from_secs(2), |m| match m {
         MavMessage::COMMAND_ACK(a) => Some(a.result),
@@ -658,16 +656,7 @@ fn hostile_values_never_stop_the_endpoint() {
         (MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT, 1e30),
         (MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT, -1.0),
     ] {
-        send(
-            &mut ch,
-            MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
-                param1,
-                command,
-                target_system: 1,
-                target_component: 1,
-                ..Default::default()
-            }),
-        );
+        send(&mut ch, command_long((1, 1), command, param1));
     }
     send(
         &mut ch,
