@@ -113,6 +113,11 @@ def main():
     check("position near home, 100 m above it",
           gpi is not None and abs(gpi.lat / 1e7 - 47.397742) < 0.01 and gpi.relative_alt == 100000, gpi)
 
+    cur = recv(conn, ["MISSION_CURRENT"])
+    # (MAVLink 1 carries no extension fields, so no `total` here.)
+    check("served vehicle reports MISSION_CURRENT within its mission",
+          cur is not None and cur.seq < n_items, cur)
+
     conn.mav.mission_request_list_send(sysid, 1)
     c = recv(conn, ["MISSION_COUNT"])
     check("MISSION_COUNT of the served mission", c is not None and c.count == n_items, c)

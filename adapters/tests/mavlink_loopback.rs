@@ -698,3 +698,62 @@ fn hostile_values_never_stop_the_endpoint() {
     assert_eq!(stats.commands_acked, 5);
     assert_eq!((stats.missions_flown, stats.missions_not_flown), (1, 0));
 }
+
+/// The served plan's mission with its planned times: MISSION_CURRENT names the first item
+/// still ahead, with the mission's count, until the mission is cleared.
+#[test]
+fn the_plan_mission_reports_its_progress_until_cleared() {
+    use reform_adapters::mavlink::state_source::MissionSchedule;
+    let plan = triangle_to_circle_plan(SAMPLE_CIRCLE, 0.3);
+    let o = MissionOptions {
+        loiter: Some(SAMPLE_CIRCLE),
+        ..MissionOptions::new(home())
+    };
+    let m = vehicle_mission(&plan.vehicles[0], &o).unwrap();
+    let first_timed = m.planned_times_s.iter().position(Option::is_some).unwrap() as u16;
+    assert_eq!(m.planned_times_s.len(), m.items.len());
+    let src = PlannedTrajectory::new(plan.vehicles[0].clone(), Some(SAMPLE_CIRCLE), 100.0);
+    let c = EndpointConfig::new(1, m.items.clone(), LocalFrame::new(home()));
+    let ep = spawn_endpoint(
+        loopback(),
+        c,
+        Box::new(MissionSchedule::new(src, m.planned_times_s.clone())),
+    )
+    .unwrap();
+    let mut ch = MavChannel::new(loopback(), 255, 190);
+    ch.send(&heartbeat(), ep.local_addr(), MavlinkVersion::V2)
+        .unwrap();
+    let current = wait_for(
+        &mut ch,
+        Instant::now() + Duration::from_secs(3),
+        |msg| match msg {
+            MavMessage::MISSION_CURRENT(c) => Some((c.seq, c.total)),
+            _ => None,
+        },
+    );
+    // Within the first simulated seconds the vehicle flies to the first or second waypoint.
+    let (seq, total) = current.unwrap();
+    assert_eq!(usize::from(total), m.items.len());
+    assert!(seq >= first_timed && seq <= first_timed + 1, "{seq}");
+    let clear = MavMessage::MISSION_CLEAR_ALL(mavlink::dialects::common::MISSION_CLEAR_ALL_DATA {
+        target_system: 1,
+        target_component: 1,
+        mission_type: MavMissionType::MAV_MISSION_TYPE_MISSION,
+    });
+    ch.send(&clear, ep.local_addr(), MavlinkVersion::V2).unwrap();
+    // After the ack, no MISSION_CURRENT for the cleared mission (two heartbeat periods).
+    wait_for(&mut ch, Instant::now() + Duration::from_secs(2), |msg| {
+        matches!(msg, MavMessage::MISSION_ACK(_)).then_some(())
+    })
+    .unwrap();
+    let stale = wait_for(
+        &mut ch,
+        Instant::now() + Duration::from_millis(2200),
+        |msg| match msg {
+            MavMessage::MISSION_CURRENT(c) => Some(c.seq),
+            _ => None,
+        },
+    );
+    assert_eq!(stale, None);
+    ep.stop().unwrap();
+}

@@ -38,11 +38,12 @@ fn parse_pose_deg(field: &str, s: &str) -> anyhow::Result<Pose> {
     Pose::try_new(v[0], v[1], v[2].to_radians()).map_err(|e| anyhow::anyhow!("--{field}: {e}"))
 }
 
-fn print_path(p: &DubinsPath) {
+fn print_path(p: &DubinsPath) -> std::io::Result<()> {
     let [a, b, c] = p.segment_lengths_m;
-    println!("word     {}", p.word());
-    println!("segments {a:.6} {b:.6} {c:.6} m");
-    println!("length   {:.6} m", p.length());
+    outln!("word     {}", p.word())?;
+    outln!("segments {a:.6} {b:.6} {c:.6} m")?;
+    outln!("length   {:.6} m", p.length())?;
+    Ok(())
 }
 
 /// Runs `reform dubins`.
@@ -56,7 +57,7 @@ pub fn run(a: DubinsArgs) -> anyhow::Result<ExitCode> {
     let from = parse_pose_deg("from", &from)?;
     let to = parse_pose_deg("to", &to)?;
     let p = dubins::shortest(from, to, radius)?;
-    print_path(&p);
+    print_path(&p)?;
     Ok(ExitCode::SUCCESS)
 }
 

@@ -154,7 +154,7 @@ pub fn mission_options(a: &MissionArgs, plan: &Plan) -> anyhow::Result<MissionOp
 
 fn write(path: &Path, text: &str) -> anyhow::Result<()> {
     std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
-    println!("wrote {}", path.display());
+    outln!("wrote {}", path.display())?;
     Ok(())
 }
 

@@ -10,7 +10,7 @@ use reform_adapters::mavlink::channel::MavChannel;
 use reform_adapters::mavlink::endpoint::{spawn_endpoint, EndpointConfig};
 use reform_adapters::mavlink::params::plan_params;
 use reform_adapters::mavlink::sim_source::simulated_fleet;
-use reform_adapters::mavlink::state_source::{PlannedTrajectory, StateSource};
+use reform_adapters::mavlink::state_source::{MissionSchedule, PlannedTrajectory, StateSource};
 use reform_adapters::mavlink::transport::UdpLink;
 use reform_adapters::mavlink::upload::{upload_mission, UploadConfig, UploadOutcome};
 use reform_adapters::mavlink::MavlinkVersion;
@@ -194,25 +194,27 @@ fn upload(a: UploadArgs) -> anyhow::Result<ExitCode> {
     for (id, r) in results {
         match r {
             Ok(rep) => match &rep.outcome {
-                UploadOutcome::Accepted { items } => println!(
+                UploadOutcome::Accepted { items } => outln!(
                     "{id}: accepted {items} items ({} re-sends, {:.2} s)",
-                    rep.retries, rep.elapsed_s
-                ),
+                    rep.retries,
+                    rep.elapsed_s
+                )?,
                 UploadOutcome::Refused { result } => {
                     all_ok = false;
-                    println!("{id}: refused {result}");
+                    outln!("{id}: refused {result}")?;
                 }
                 UploadOutcome::TimedOut { waiting_for } => {
                     all_ok = false;
-                    println!(
+                    outln!(
                         "{id}: timed out waiting for {waiting_for} ({} re-sends, {:.2} s)",
-                        rep.retries, rep.elapsed_s
-                    );
+                        rep.retries,
+                        rep.elapsed_s
+                    )?;
                 }
             },
             Err(e) => {
                 all_ok = false;
-                println!("{id}: error {e:#}");
+                outln!("{id}: error {e:#}")?;
             }
         }
     }
@@ -283,15 +285,17 @@ fn serve_sim(a: ServeSimArgs) -> anyhow::Result<ExitCode> {
         config.turn_radius_m = Some(vehicle.map_or(v.radius_m, |x| x.r_min_m));
         config.speed_up = a.speed_up;
         config.initial_peers = a.gcs.clone();
-        let source = sources.remove(0);
+        // The vehicle reports its progress through the served mission by the items' planned
+        // times (MISSION_CURRENT, MISSION_ITEM_REACHED) until a ground station changes it.
+        let source = Box::new(MissionSchedule::new(sources.remove(0), m.planned_times_s.clone()));
         let h = spawn_endpoint(link, config, source)?;
-        println!(
+        outln!(
             "{} system {} udp {} ({} mission items)",
             v.id,
             system_id,
             h.local_addr(),
             m.items.len()
-        );
+        )?;
         handles.push((v.id.clone(), h));
     }
     std::io::stdout().flush()?;
@@ -307,7 +311,7 @@ fn serve_sim(a: ServeSimArgs) -> anyhow::Result<ExitCode> {
     }
     for (id, h) in handles {
         let s = h.stop()?;
-        println!("{id}: {}", serde_json::to_string(&s)?);
+        outln!("{id}: {}", serde_json::to_string(&s)?)?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -1,5 +1,14 @@
 //! The subcommands of `reform`, one module each.
 
+/// `println!` that returns the write error instead of panicking, so that a closed pipe
+/// (`reform plan | head -1`) ends the command quietly (see `main`).
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($arg)*)
+    }};
+}
+
 pub mod bench;
 pub mod check;
 pub mod dubins;

@@ -101,7 +101,7 @@ pub fn run(a: PlanArgs) -> anyhow::Result<ExitCode> {
             other => other.context("writing the plan to stdout")?,
         }
     } else {
-        print_table(&job.title, &plan, planner.problem(), planning_s);
+        print_table(&job.title, &plan, planner.problem(), planning_s)?;
     }
     Ok(if plan.success {
         ExitCode::SUCCESS
@@ -121,16 +121,23 @@ pub fn run_default() -> anyhow::Result<ExitCode> {
     })
 }
 
-fn print_table(title: &str, plan: &Plan, problem: &Problem, planning_s: f64) {
-    println!("reform plan: {title}");
-    println!();
-    println!(
+fn print_table(title: &str, plan: &Plan, problem: &Problem, planning_s: f64) -> std::io::Result<()> {
+    outln!("reform plan: {title}")?;
+    outln!()?;
+    outln!(
         "{:<10} {:>4} {:>4} {:>10} {:>30} {:>10} {:>9} {:>17}",
-        "vehicle", "slot", "word", "radius_m", "segments_m", "length_m", "speed_m/s", "window_s"
-    );
+        "vehicle",
+        "slot",
+        "word",
+        "radius_m",
+        "segments_m",
+        "length_m",
+        "speed_m/s",
+        "window_s"
+    )?;
     for v in &plan.vehicles {
         let [a, b, c] = v.segment_lengths_m;
-        println!(
+        outln!(
             "{:<10} {:>4} {:>4} {:>10.1} {:>30} {:>10.1} {:>9.2} {:>17}",
             v.id,
             v.slot + 1,
@@ -140,41 +147,42 @@ fn print_table(title: &str, plan: &Plan, problem: &Problem, planning_s: f64) {
             v.length_m,
             v.speed_mps,
             format!("{:.2}..{:.2}", v.arrival_window_s[0], v.arrival_window_s[1]),
-        );
+        )?;
     }
-    println!();
-    println!(
+    outln!()?;
+    outln!(
         "formation time T   {:.2} s (all arrive together)",
         plan.formation_time_s
-    );
+    )?;
     if plan.vehicles.len() > 1 {
         let s = plan.min_separation;
-        println!(
+        outln!(
             "min separation     {:.1} m between {} and {} at t = {:.2} s (d_min {} m)",
             s.distance_m,
             plan.vehicles[s.pair[0]].id,
             plan.vehicles[s.pair[1]].id,
             s.time_s,
             problem.options.d_min_m
-        );
+        )?;
     }
     let o = &plan.optimizer;
-    println!(
+    outln!(
         "planning time      {:.1} ms ({} with {} evaluations over {} iterations, seed {})",
         planning_s * 1e3,
         o.optimizer,
         o.evaluations,
         o.iterations,
         plan.seed
-    );
+    )?;
     if plan.vehicles.iter().any(|v| v.profile.is_some()) {
-        println!(
+        outln!(
             "speed model        profile: each vehicle from its current speed to the formation \
              speed (speed_m/s above is the mean l / T)"
-        );
+        )?;
     }
     match &plan.reason {
-        None => println!("success            yes"),
-        Some(r) => println!("success            no: {r}"),
+        None => outln!("success            yes")?,
+        Some(r) => outln!("success            no: {r}")?,
     }
+    Ok(())
 }

@@ -129,9 +129,9 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "-".to_string(), |x| format!("{x:.digits$}"))
 }
 
-fn print_text(out: &SimOutcome) {
+fn print_text(out: &SimOutcome) -> std::io::Result<()> {
     let r = &out.report;
-    println!(
+    outln!(
         "simulated {:.1} s at {:.0} Hz, formation time {:.2} s, hold speed {:.2} m/s, wind {:.1} m/s from {:.0} deg",
         r.duration_s,
         1.0 / r.step_s,
@@ -139,12 +139,12 @@ fn print_text(out: &SimOutcome) {
         r.hold_speed_mps,
         r.wind.speed_mps,
         r.wind.from_rad.to_degrees()
-    );
-    println!(
+    )?;
+    outln!(
         "id      max_xt_m  rms_xt_m  arrival_s  planned_s  error_s  slot_err_m  final_err_m  max_bank_deg"
-    );
+    )?;
     for v in &r.vehicles {
-        println!(
+        outln!(
             "{:<7} {:>8.3}  {:>8.3}  {:>9}  {:>9.3}  {:>7}  {:>10.3}  {:>11.3}  {:>12.1}",
             v.id,
             v.max_cross_track_m,
@@ -155,17 +155,17 @@ fn print_text(out: &SimOutcome) {
             v.slot_error_at_arrival_m,
             v.final_slot_error_m,
             v.max_bank_deg
-        );
+        )?;
     }
-    println!(
+    outln!(
         "max cross-track {:.3} m (threshold {} m), arrival spread {} s (threshold {} s)",
         r.max_cross_track_m,
         r.thresholds.cross_track_max_m,
         opt(r.arrival_spread_s, 3),
         r.thresholds.arrival_spread_max_s
-    );
+    )?;
     match &r.min_separation {
-        Some(m) => println!(
+        Some(m) => outln!(
             "min separation flown {:.2} m between {} and {} at {:.2} s (planned {:.2} m, d_min {} m)",
             m.distance_m,
             r.vehicles[m.pair[0]].id,
@@ -173,14 +173,15 @@ fn print_text(out: &SimOutcome) {
             m.time_s,
             r.planned_min_separation_m,
             r.thresholds.d_min_m
-        ),
-        None => println!("min separation: single vehicle"),
+        )?,
+        None => outln!("min separation: single vehicle")?,
     }
     if r.success {
-        println!("success");
+        outln!("success")?;
     } else {
-        println!("FAILED: {}", r.failures.join("; "));
+        outln!("FAILED: {}", r.failures.join("; "))?;
     }
+    Ok(())
 }
 
 /// Runs `reform simulate`: exit code 0 when the run meets every threshold, 1 when not.
@@ -251,9 +252,9 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
         std::fs::write(path, svg).with_context(|| format!("cannot write {path}"))?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&out.report)?);
+        outln!("{}", serde_json::to_string_pretty(&out.report)?)?;
     } else {
-        print_text(&out);
+        print_text(&out)?;
     }
     Ok(if out.report.success {
         ExitCode::SUCCESS

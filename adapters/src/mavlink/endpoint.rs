@@ -164,6 +164,9 @@ struct Endpoint<L> {
     serving: Option<Serving>,
     last_accepted: Option<(SocketAddr, usize)>,
     last_reached: Option<u16>,
+    /// Whether the source's mission progress belongs to the stored mission (false after an
+    /// upload it does not fly, or a clear).
+    progress_valid: bool,
     started: Instant,
 }
 
@@ -278,6 +281,7 @@ pub fn spawn_endpoint<L: Link + 'static>(
         serving: None,
         last_accepted: None,
         last_reached: None,
+        progress_valid: true,
         started: Instant::now(),
     };
     let stop_flag = Arc::clone(&stop);
@@ -345,10 +349,7 @@ impl<L: Link> Endpoint<L> {
 
     fn broadcast_heartbeat(&mut self) -> Result<(), AdapterError> {
         let hb = self.heartbeat();
-        let current = self
-            .source
-            .mission_progress(self.sim_time_s())
-            .map(|p| self.mission_current(p.current_seq));
+        let current = self.progress().map(|p| self.mission_current(p.current_seq));
         for p in self.peers.clone() {
             self.send(&hb, p)?;
             self.stats_mut().heartbeats_sent += 1;
@@ -369,6 +370,14 @@ impl<L: Link> Endpoint<L> {
         })
     }
 
+    /// The progress through the stored mission, when the source's belongs to it.
+    fn progress(&self) -> Option<super::state_source::MissionProgress> {
+        let len = self.mission_len();
+        self.source
+            .mission_progress(self.sim_time_s())
+            .filter(|p| self.progress_valid && usize::from(p.current_seq) < len)
+    }
+
     /// Simulated seconds since the start.
     fn sim_time_s(&self) -> f64 {
         self.started.elapsed().as_secs_f64() * self.config.speed_up
@@ -376,10 +385,7 @@ impl<L: Link> Endpoint<L> {
 
     /// MISSION_ITEM_REACHED to every peer when the vehicle has reached a new item.
     fn report_reached(&mut self) -> Result<(), AdapterError> {
-        let reached = self
-            .source
-            .mission_progress(self.sim_time_s())
-            .and_then(|p| p.reached_seq);
+        let reached = self.progress().and_then(|p| p.reached_seq);
         if reached.is_none() || reached == self.last_reached {
             return Ok(());
         }
@@ -405,6 +411,7 @@ impl<L: Link> Endpoint<L> {
             Ok(m) => {
                 self.source = Box::new(m);
                 self.last_reached = None;
+                self.progress_valid = true;
                 self.stats_mut().missions_flown += 1;
                 true
             }
@@ -732,6 +739,7 @@ impl<L: Link> Endpoint<L> {
             MavMessage::MISSION_CLEAR_ALL(c) => {
                 if c.mission_type == MavMissionType::MAV_MISSION_TYPE_MISSION {
                     self.mission.lock().unwrap_or_else(|e| e.into_inner()).clear();
+                    self.progress_valid = false;
                 }
                 self.ack(MavMissionResult::MAV_MISSION_ACCEPTED, c.mission_type, peer)?;
             }
@@ -836,7 +844,10 @@ impl<L: Link> Endpoint<L> {
             let items = std::mem::take(&mut r.items);
             let count = r.count;
             self.receiving = None;
-            self.fly(&items, 0);
+            if !self.fly(&items, 0) {
+                // Stored but not flown: the source's progress is that of the old mission.
+                self.progress_valid = false;
+            }
             *self.mission.lock().unwrap_or_else(|e| e.into_inner()) = items;
             self.last_accepted = Some((peer.addr, count));
             self.stats_mut().uploads_accepted += 1;

@@ -47,6 +47,16 @@ pub trait StateSource: Send {
     }
 }
 
+impl<T: StateSource + ?Sized> StateSource for Box<T> {
+    fn state_at(&self, t_s: f64) -> VehicleState {
+        (**self).state_at(t_s)
+    }
+
+    fn mission_progress(&self, t_s: f64) -> Option<MissionProgress> {
+        (**self).mission_progress(t_s)
+    }
+}
+
 /// The planned trajectory as the state source: the Dubins path at the planned speed, then the
 /// loiter circle (when given) at the arrival speed.
 #[derive(Debug, Clone)]
@@ -117,6 +127,46 @@ impl StateSource for PlannedTrajectory {
     }
 }
 
+/// A source that flies its plan and reports its progress through the mission generated from
+/// that plan, by the planned time of each item (`Mission::planned_times_s`): the vehicle keeps
+/// the plan's schedule (the simulator's time keeping holds it to about a second), so the
+/// item it flies to is the first one whose planned time is still ahead.
+pub struct MissionSchedule<S> {
+    source: S,
+    item_times_s: Vec<Option<f64>>,
+}
+
+impl<S: StateSource> MissionSchedule<S> {
+    /// `source`, reaching mission item `k` at `item_times_s[k]` (`None` for DO items).
+    pub fn new(source: S, item_times_s: Vec<Option<f64>>) -> Self {
+        MissionSchedule { source, item_times_s }
+    }
+}
+
+impl<S: StateSource> StateSource for MissionSchedule<S> {
+    fn state_at(&self, t_s: f64) -> VehicleState {
+        self.source.state_at(t_s)
+    }
+
+    /// The current item is the first timed one not yet reached (the last, the loiter, once it
+    /// is reached); the reached one the last whose time has passed. `None` without timed items.
+    fn mission_progress(&self, t_s: f64) -> Option<MissionProgress> {
+        let timed = || {
+            self.item_times_s
+                .iter()
+                .enumerate()
+                .filter_map(|(k, t)| t.map(|t| (u16::try_from(k).unwrap_or(u16::MAX), t)))
+        };
+        let last = timed().next_back()?;
+        let reached_seq = timed().filter(|&(_, t)| t <= t_s).map(|(k, _)| k).next_back();
+        let current_seq = timed().find(|&(_, t)| t > t_s).map_or(last.0, |(k, _)| k);
+        Some(MissionProgress {
+            current_seq,
+            reached_seq,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -148,5 +198,47 @@ mod tests {
         let before = src.state_at(t - 1e-6);
         let after = src.state_at(t + 1e-6);
         assert!((before.east_m - after.east_m).hypot(before.north_m - after.north_m) < 1e-3);
+    }
+
+    #[test]
+    fn the_schedule_gives_the_item_ahead_and_the_last_one_passed() {
+        let plan = triangle_to_circle_plan(SAMPLE_CIRCLE, 0.3);
+        let src = PlannedTrajectory::new(plan.vehicles[0].clone(), Some(SAMPLE_CIRCLE), 100.0);
+        // A speed item, two waypoints at 10 s and 20 s, the loiter at 30 s.
+        let s = MissionSchedule::new(src, vec![None, Some(10.0), Some(20.0), Some(30.0)]);
+        let at = |t: f64| s.mission_progress(t).unwrap();
+        assert_eq!(
+            at(0.0),
+            MissionProgress {
+                current_seq: 1,
+                reached_seq: None
+            }
+        );
+        assert_eq!(
+            at(10.0),
+            MissionProgress {
+                current_seq: 2,
+                reached_seq: Some(1)
+            }
+        );
+        assert_eq!(
+            at(25.0),
+            MissionProgress {
+                current_seq: 3,
+                reached_seq: Some(2)
+            }
+        );
+        assert_eq!(
+            at(100.0),
+            MissionProgress {
+                current_seq: 3,
+                reached_seq: Some(3)
+            }
+        );
+        assert!(MissionSchedule::new(s.source.clone(), vec![None])
+            .mission_progress(1.0)
+            .is_none());
+        // The state is the source's.
+        assert_eq!(s.state_at(12.0), s.source.state_at(12.0));
     }
 }

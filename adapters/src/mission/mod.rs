@@ -116,6 +116,9 @@ pub struct Mission {
     pub home: GeoPoint,
     /// Items, in order (home excluded).
     pub items: Vec<MissionItem>,
+    /// Per item, when the planned flight reaches it, seconds: a waypoint at its planned time,
+    /// the loiter at the arrival (T); `None` for DO items.
+    pub planned_times_s: Vec<Option<f64>>,
 }
 
 /// How plans become missions.
@@ -260,6 +263,7 @@ pub fn vehicle_mission(vehicle: &VehiclePlan, options: &MissionOptions) -> Resul
     let frame = LocalFrame::new(options.home);
     let alt_m = options.altitude_m as f32;
     let mut items = Vec::new();
+    let mut times = Vec::new();
     let mut commanded: Option<f64> = None;
     let (mut s_prev, mut t_prev) = (0.0, 0.0);
     for s in waypoint_arc_lengths(vehicle, options.arc_spacing_m) {
@@ -271,6 +275,7 @@ pub fn vehicle_mission(vehicle: &VehiclePlan, options: &MissionOptions) -> Resul
         };
         if commanded.is_none_or(|c| (c - leg_speed).abs() > SPEED_CHANGE_TOL_MPS) {
             items.push(change_speed(leg_speed));
+            times.push(None);
             commanded = Some(leg_speed);
         }
         let p = vehicle.path.pose_at(s);
@@ -285,6 +290,7 @@ pub fn vehicle_mission(vehicle: &VehiclePlan, options: &MissionOptions) -> Resul
             lon_deg,
             alt_m,
         });
+        times.push(Some(t));
         (s_prev, t_prev) = (s, t);
     }
     if let Some(l) = &options.loiter {
@@ -300,6 +306,7 @@ pub fn vehicle_mission(vehicle: &VehiclePlan, options: &MissionOptions) -> Resul
             lon_deg,
             alt_m,
         });
+        times.push(Some(time_at_arc_length(vehicle, vehicle.length_m)));
     }
     if let Some(first) = items.first_mut() {
         first.current = true;
@@ -308,6 +315,7 @@ pub fn vehicle_mission(vehicle: &VehiclePlan, options: &MissionOptions) -> Resul
         vehicle_id: vehicle.id.clone(),
         home: options.home,
         items,
+        planned_times_s: times,
     })
 }
 
