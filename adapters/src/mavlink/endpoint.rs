@@ -422,19 +422,25 @@ impl<L: Link> Endpoint<L> {
         }
     }
 
+    /// Flies the stored mission from item `seq` on; whether the vehicle does (the item exists
+    /// and the endpoint flies missions).
+    fn jump(&mut self, seq: u16) -> bool {
+        let items = self.mission.lock().unwrap_or_else(|e| e.into_inner()).clone();
+        usize::from(seq) < items.len() && self.fly(&items, usize::from(seq))
+    }
+
     /// MISSION_SET_CURRENT: the vehicle flies its mission from item `seq` and says so with
     /// MISSION_CURRENT; a sequence number beyond the mission, or an endpoint that does not
     /// fly missions, gets a STATUSTEXT warning and nothing changes (the mission protocol).
     fn set_current(&mut self, seq: u16, peer: Peer) -> Result<(), AdapterError> {
-        let items = self.mission.lock().unwrap_or_else(|e| e.into_inner()).clone();
-        let flown = usize::from(seq) < items.len() && self.fly(&items, usize::from(seq));
-        let m = if flown {
+        let m = if self.jump(seq) {
             self.mission_current(seq)
         } else {
-            let text = if usize::from(seq) < items.len() {
+            let len = self.mission_len();
+            let text = if usize::from(seq) < len {
                 format!("mission item {seq} not flown: this vehicle flies its plan")
             } else {
-                format!("no mission item {seq}: the mission has {} items", items.len())
+                format!("no mission item {seq}: the mission has {len} items")
             };
             MavMessage::STATUSTEXT(STATUSTEXT_DATA {
                 severity: MavSeverity::MAV_SEVERITY_WARNING,
@@ -527,9 +533,7 @@ impl<L: Link> Endpoint<L> {
                 && param1.fract() == 0.0
                 && param1 <= f32::from(u16::MAX))
             .then_some(param1 as u16);
-            let len = self.mission_len();
-            let items = self.mission.lock().unwrap_or_else(|e| e.into_inner()).clone();
-            let flown = seq.is_some_and(|s| usize::from(s) < len && self.fly(&items, usize::from(s)));
+            let flown = seq.is_some_and(|s| self.jump(s));
             let result = if flown {
                 MavResult::MAV_RESULT_ACCEPTED
             } else {
