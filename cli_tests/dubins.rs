@@ -162,3 +162,37 @@ fn batch_reads_a_file_and_checks_the_header() {
     assert_ne!(code, 0);
     assert!(err.contains("/nonexistent/reform.csv"), "{err}");
 }
+
+#[test]
+fn a_reader_that_closes_the_pipe_early_ends_the_batch_quietly() {
+    use std::io::{BufRead, BufReader, Write};
+    use std::process::{Command, Stdio};
+    // 20,000 rows give about 500 kB of output, far more than a pipe buffers (64 kB on Linux),
+    // so the writes after the reader has gone surely fail with a broken pipe.
+    let mut input = String::from("x0,y0,th0,x1,y1,th1,rho\n");
+    for k in 0..20_000 {
+        input.push_str(&format!("0,0,0,{},{},1,50\n", 100 + k % 900, k % 700));
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("queries.csv");
+    std::fs::File::create(&file)
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_reform"))
+        .args(["dubins", "--batch", file.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    // The reader is dropped here: the pipe is closed after one line.
+    assert_eq!(first, "length,word\n");
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "status {:?}: {err}", out.status);
+    assert!(err.is_empty(), "{err}");
+}
