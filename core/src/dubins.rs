@@ -68,13 +68,6 @@ pub const ACOS_SNAP: f64 = 1e-10;
 /// accuracy the tests demand.
 pub const COINCIDENT_CIRCLES: f64 = 1e-10;
 
-/// Relative slack of the lower bounds of the three-arc words. A bound and the length it bounds
-/// are computed along different rounding paths, and snapping ([`ANGLE_SNAP_RAD`], twice per
-/// word) can make a length fall below its bound by up to 2e-9; a word is skipped only when its
-/// bound exceeds the best length by more than `1e-8 (1 + bound)`, so no word that could win
-/// (or tie) is ever skipped, while words longer by more than that are never computed.
-pub const LOWER_BOUND_SLACK: f64 = 1e-8;
-
 /// One of the six Dubins words; L = left (counter-clockwise), R = right, S = straight.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "UPPERCASE")]

@@ -210,11 +210,6 @@ impl<'a> ReconfigurationObjective<'a> {
         Ok(self)
     }
 
-    /// The separation the candidates must keep, metres: `d_min` plus the margin.
-    pub fn required_separation_m(&self) -> f64 {
-        self.d_min_m
-    }
-
     /// The search box: free placement variables, then `rho_i` in `[R_min_i, rho_max]`.
     pub fn search_space(&self) -> &SearchSpace {
         &self.space

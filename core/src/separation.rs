@@ -277,7 +277,7 @@ fn rate_zero<A: Track, B: Track>(a: &A, b: &B, mut lo: Sample, mut hi: Sample) -
         // Secant point, kept half a tolerance inside the bracket so that every step shrinks
         // it and a step just past the zero closes it.
         let margin = 0.5 * GOLDEN_TOL_S;
-        // `max`/`min`, not `clamp`: a NaN secant (equal rates) falls back to the bracket's end.
+        // `max`/`min`, not `clamp`: a NaN secant (equal rates) falls back to the bracket's low end.
         let t = ((lo.t * r_hi - hi.t * r_lo) / (r_hi - r_lo))
             .max(lo.t + margin)
             .min(hi.t - margin);

@@ -11,7 +11,8 @@
 //! - `MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES` (param 1 = 1): AUTOPILOT_VERSION;
 //! - `MAV_CMD_GET_HOME_POSITION`: HOME_POSITION.
 //!
-//! Every other command is `MAV_RESULT_UNSUPPORTED`. A command re-sent with a higher
+//! `MAV_CMD_DO_SET_MISSION_CURRENT` is answered by the endpoint, which holds the mission
+//! ([`super::endpoint`]); every other command is `MAV_RESULT_UNSUPPORTED`. A command re-sent with a higher
 //! `confirmation` is answered again in the same way.
 
 use crate::geodesy::GeoPoint;
@@ -47,15 +48,20 @@ impl Requested {
     }
 }
 
+/// A command parameter that must be a whole number in `[0, max]` (a message id, a mission
+/// item): `None` for anything else, NaN and infinities included.
+pub fn whole_number(param: f32, max: u32) -> Option<u32> {
+    (param.is_finite() && param >= 0.0 && param.fract() == 0.0 && f64::from(param) <= f64::from(max))
+        .then_some(param as u32)
+}
+
 /// The result of `command` with first parameter `param1`, and the message to send after
 /// the acknowledgement.
 pub fn decide(command: MavCmd, param1: f32) -> (MavResult, Option<Requested>) {
     match command {
         MavCmd::MAV_CMD_REQUEST_MESSAGE => {
             // A message id is a whole number below 2^24; anything else names no message.
-            let id = (param1.is_finite() && param1 >= 0.0 && param1.fract() == 0.0 && param1 < 16_777_216.0)
-                .then_some(param1 as u32)
-                .and_then(Requested::from_message_id);
+            let id = whole_number(param1, 16_777_215).and_then(Requested::from_message_id);
             match id {
                 Some(r) => (MavResult::MAV_RESULT_ACCEPTED, Some(r)),
                 None => (MavResult::MAV_RESULT_DENIED, None),

@@ -385,14 +385,14 @@ impl<L: Link> Endpoint<L> {
 
     /// MISSION_ITEM_REACHED to every peer when the vehicle has reached a new item.
     fn report_reached(&mut self) -> Result<(), AdapterError> {
-        let reached = self.progress().and_then(|p| p.reached_seq);
-        if reached.is_none() || reached == self.last_reached {
+        let Some(seq) = self.progress().and_then(|p| p.reached_seq) else {
+            return Ok(());
+        };
+        if self.last_reached == Some(seq) {
             return Ok(());
         }
-        self.last_reached = reached;
-        let m = MavMessage::MISSION_ITEM_REACHED(MISSION_ITEM_REACHED_DATA {
-            seq: reached.unwrap_or(0),
-        });
+        self.last_reached = Some(seq);
+        let m = MavMessage::MISSION_ITEM_REACHED(MISSION_ITEM_REACHED_DATA { seq });
         for p in self.peers.clone() {
             self.send(&m, p)?;
         }
@@ -466,7 +466,7 @@ impl<L: Link> Endpoint<L> {
     }
 
     /// GLOBAL_POSITION_INT, ATTITUDE and VFR_HUD of the vehicle's state now.
-    fn telemetry(&mut self) -> [MavMessage; 3] {
+    fn telemetry(&self) -> [MavMessage; 3] {
         let elapsed = self.started.elapsed();
         let t_s = elapsed.as_secs_f64() * self.config.speed_up;
         let time_boot_ms = u32::try_from(elapsed.as_millis()).unwrap_or(u32::MAX);
@@ -528,11 +528,7 @@ impl<L: Link> Endpoint<L> {
         if cmd == MavCmd::MAV_CMD_DO_SET_MISSION_CURRENT {
             // The command form of MISSION_SET_CURRENT: ACCEPTED and MISSION_CURRENT when the
             // vehicle flies from that item, DENIED otherwise.
-            let seq = (param1.is_finite()
-                && param1 >= 0.0
-                && param1.fract() == 0.0
-                && param1 <= f32::from(u16::MAX))
-            .then_some(param1 as u16);
+            let seq = command::whole_number(param1, u32::from(u16::MAX)).map(|s| s as u16);
             let flown = seq.is_some_and(|s| self.jump(s));
             let result = if flown {
                 MavResult::MAV_RESULT_ACCEPTED

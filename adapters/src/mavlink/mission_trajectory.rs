@@ -37,7 +37,8 @@ use std::f64::consts::FRAC_PI_2;
 /// its heading. A millimetre is far below any acceptance radius and far above rounding.
 pub const SAME_POINT_M: f64 = 1e-3;
 
-/// One leg: a Dubins path flown at constant speed, ending at mission item `seq`.
+/// One leg: a Dubins path flown at constant speed, ending at mission item `seq` (`None` for
+/// the entry onto the default loiter, which belongs to no item).
 #[derive(Debug, Clone)]
 struct Leg {
     path: DubinsPath,
@@ -45,13 +46,13 @@ struct Leg {
     start_s: f64,
     duration_s: f64,
     alt_m: [f64; 2],
-    seq: u16,
+    seq: Option<u16>,
 }
 
 impl Leg {
     /// The leg flying `path` at `speed_mps` from `start_s`, from altitude `alt_m[0]` to
     /// `alt_m[1]`.
-    fn flown(path: DubinsPath, speed_mps: f64, start_s: f64, alt_m: [f64; 2], seq: u16) -> Leg {
+    fn flown(path: DubinsPath, speed_mps: f64, start_s: f64, alt_m: [f64; 2], seq: Option<u16>) -> Leg {
         Leg {
             duration_s: path.length() / speed_mps,
             path,
@@ -214,7 +215,7 @@ impl MissionTrajectory {
                 leg_speed,
                 t,
                 [alt, wp_alt],
-                seq,
+                Some(seq),
             );
             t += leg.duration_s;
             legs.push(leg);
@@ -228,7 +229,7 @@ impl MissionTrajectory {
                 (c, r, dir, Some(seq), s, a)
             }
             None => {
-                let last_seq = legs.last().map(|l| l.seq);
+                let last_seq = legs.last().and_then(|l| l.seq);
                 ([pose.x, pose.y], turn_radius_m, 1.0, last_seq, speed, alt)
             }
         };
@@ -245,8 +246,8 @@ impl MissionTrajectory {
             centre[1] + radius_m * entry_angle_rad.sin(),
             normalize(entry_angle_rad + dir * FRAC_PI_2),
         );
-        // The entry onto the default loiter belongs to no item (`u16::MAX`).
-        let entry_seq = seq.filter(|_| loiter_item.is_some()).unwrap_or(u16::MAX);
+        // The entry onto a loiter item ends at that item; onto the default loiter, at none.
+        let entry_seq = loiter_item.map(|(_, _, seq, ..)| seq);
         let path = dubins::shortest(pose, entry, turn_radius_m)?;
         let leg = Leg::flown(path, loiter_speed, t, [alt, loiter_alt], entry_seq);
         t += leg.duration_s;
@@ -274,19 +275,10 @@ impl MissionTrajectory {
 
     /// Where the vehicle is in its mission at `t_s`.
     pub fn progress_at(&self, t_s: f64) -> MissionProgress {
-        let reached = |upto: usize| {
-            self.legs[..upto]
-                .iter()
-                .rev()
-                .map(|l| l.seq)
-                .find(|&s| s != u16::MAX)
-        };
+        let reached = |upto: usize| self.legs[..upto].iter().rev().find_map(|l| l.seq);
         match self.legs.iter().position(|l| t_s < l.start_s + l.duration_s) {
             Some(k) => MissionProgress {
-                current_seq: match self.legs[k].seq {
-                    u16::MAX => self.loiter.seq.unwrap_or(0),
-                    s => s,
-                },
+                current_seq: self.legs[k].seq.or(self.loiter.seq).unwrap_or(0),
                 reached_seq: reached(k),
             },
             None => MissionProgress {
