@@ -1,4 +1,4 @@
-//! From the planner's local frame (x east, y north, metres; MODEL.md "Local planar frame") to
+//! From the planner's local frame (x east, y north, metres; docs/model.md "Local planar frame") to
 //! WGS84 latitude and longitude, and back.
 //!
 //! The local frame is read as the azimuthal equidistant projection about the home point: a

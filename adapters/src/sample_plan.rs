@@ -1,6 +1,6 @@
-//! A hand-built plan of the paper's simulation (Chen et al. 2018, MODEL.md "Reference
+//! A hand-built plan of the paper's simulation (Chen et al. 2018, docs/model.md "Reference
 //! cases": triangle at (0,0), (-100,-100), (100,-100) heading +x, to a circle), made with
-//! [`reform_core::dubins::shortest`] and the circle's slot formula (MODEL.md (8), (9)) rather
+//! [`reform_core::dubins::shortest`] and the circle's slot formula (docs/model.md (8), (9)) rather
 //! than by the planner, so exporters, MAVLink tests and benches do not depend on it.
 
 use crate::mission::LoiterCircle;

@@ -1,5 +1,5 @@
 //! Seeded random reconfiguration problems: `n` vehicles at random poses in a square region,
-//! flying to a random circle (MODEL.md (8), (9)) or triangle (the paper's wedge), with the
+//! flying to a random circle (docs/model.md (8), (9)) or triangle (the paper's wedge), with the
 //! paper's limits by default (v in [15, 20] m/s, R_min = 150 m, d_min = 40 m).
 //!
 //! Start positions are drawn with rejection so that no two vehicles start closer than

@@ -16,7 +16,7 @@ use reform_optimizers::structured::StructuredSearch;
 use std::sync::Arc;
 
 /// Builds the objective of a problem and its search space (the planner's reduced problem,
-/// MODEL.md (13)).
+/// docs/model.md (13)).
 pub type Formulation =
     dyn for<'p> Fn(&'p Problem) -> Result<(Box<dyn Objective + 'p>, SearchSpace), CoreError> + Send + Sync;
 
@@ -109,7 +109,7 @@ impl Method for StructuredMethod {
     }
 }
 
-/// The planner's formulation: [`ReconfigurationObjective`] (MODEL.md (13)) and its search box.
+/// The planner's formulation: [`ReconfigurationObjective`] (docs/model.md (13)) and its search box.
 pub fn reconfiguration() -> Arc<Formulation> {
     Arc::new(|p: &Problem| {
         let objective = ReconfigurationObjective::new(p)?;

@@ -1,4 +1,4 @@
-//! The paper's cases (Chen et al. 2018; MODEL.md, "The paper's cases") as bench problems.
+//! The paper's cases (Chen et al. 2018; docs/model.md, "The paper's cases") as bench problems.
 //!
 //! Readings chosen where the paper is silent: the third number of each start is a heading
 //! along +x (0 rad); the 10-vehicle case starts on a circle of radius 300 m about the origin,
@@ -38,7 +38,7 @@ fn case(
     }
 }
 
-/// Poses of `n` vehicles equally spaced on a circle, tangent anticlockwise (MODEL.md (8), (9)).
+/// Poses of `n` vehicles equally spaced on a circle, tangent anticlockwise (docs/model.md (8), (9)).
 pub fn on_circle(cx: f64, cy: f64, r: f64, n: usize) -> Vec<Pose> {
     (0..n)
         .map(|i| {

@@ -1,4 +1,4 @@
-//! The bench engine end to end on a stand-in formulation (the reduced problem of MODEL.md (13)
+//! The bench engine end to end on a stand-in formulation (the reduced problem of docs/model.md (13)
 //! without the separation test, built from core's Dubins paths): equal budgets are enforced by
 //! counting even against an optimiser that ignores its budget, shards partition the sweep and
 //! merge back to the full sweep, cancellation keeps finished problems, files are written.

@@ -1,5 +1,5 @@
 //! Arrival windows: the earliest and latest time a vehicle can reach its slot along a path,
-//! MODEL.md (4) for the constant-speed model, the exact speed envelope for the profile model.
+//! docs/model.md (4) for the constant-speed model, the exact speed envelope for the profile model.
 //!
 //! Kept as one function per speed model so that the objective and the planner do not depend on
 //! which one is in use.
@@ -10,7 +10,7 @@ use crate::profile_plan::{problem_formation_speed_mps, profile_window_s};
 use crate::vehicle::Vehicle;
 
 /// The arrival window `[l / v_max, l / v_min]`, seconds, of a vehicle flying a path of
-/// `length_m` metres at one constant speed within `[v_min, v_max]` (MODEL.md (4)).
+/// `length_m` metres at one constant speed within `[v_min, v_max]` (docs/model.md (4)).
 pub fn constant_speed_window_s(vehicle: &Vehicle, length_m: f64) -> [f64; 2] {
     [length_m / vehicle.v_max_mps, length_m / vehicle.v_min_mps]
 }

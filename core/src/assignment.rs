@@ -1,6 +1,6 @@
 //! Slot assignment: which vehicle takes which slot.
 //!
-//! The forming time is a maximum over vehicles (MODEL.md (13)), so the assignment that
+//! The forming time is a maximum over vehicles (docs/model.md (13)), so the assignment that
 //! minimises it is a bottleneck assignment: minimise the largest cost of an assigned
 //! (vehicle, slot) pair. Solved exactly by a threshold search over the sorted costs with a
 //! bipartite perfect matching (augmenting paths, Kuhn 1955) as the feasibility test.

@@ -1,9 +1,9 @@
 //! Dubins shortest paths: curves of bounded curvature between two poses (Dubins 1957), with
 //! all six words (LSL, RSR, LSR, RSL, RLR, LRL) or a restricted set such as the paper's four
-//! CSC words (Chen et al. 2018). MODEL.md (10)-(12).
+//! CSC words (Chen et al. 2018). docs/model.md (10)-(12).
 //!
 //! The closed forms are those of Shkel and Lumelsky (2001), rewritten on the vectors that join
-//! the turning-circle centres (MODEL.md (10)) in the start's body frame and in units of the
+//! the turning-circle centres (docs/model.md (10)) in the start's body frame and in units of the
 //! radius: no bearing to the goal is needed, and the words that start with a right turn are
 //! the mirror images of LSL, LSR and LRL, so three closed forms serve the six words.
 //!
@@ -274,7 +274,7 @@ fn advance(pose: Pose, dir: f64, radius: f64, s: f64) -> Pose {
     } else {
         let phi = s / radius;
         let h1 = h + dir * phi;
-        // Centre at pose + dir * radius * (-sin h, cos h), MODEL.md (10).
+        // Centre at pose + dir * radius * (-sin h, cos h), docs/model.md (10).
         Pose::new(
             pose.x + dir * radius * (h1.sin() - h.sin()),
             pose.y - dir * radius * (h1.cos() - h.cos()),
@@ -369,7 +369,7 @@ const LANE_OF_WORD: [usize; 6] = [0, 1, 2, 3, 5, 4];
 /// in lane 0, right side in lane 1) without a branch.
 ///
 /// The frame needs no bearing to the goal (no `atan2` for it) and is exact when the goal
-/// equals the start. The vectors join turning-circle centres, MODEL.md (10): the start's
+/// equals the start. The vectors join turning-circle centres, docs/model.md (10): the start's
 /// left (right) centre is `(0, 1)` (`(0, -1)`), the goal's `g + (-sin delta, cos delta)`
 /// (`g + (sin delta, -cos delta)`). The vectors of words that start with a right turn are
 /// stored mirrored (`y -> -y`), so that their closed forms are those of the left-handed twin:
@@ -425,7 +425,7 @@ impl Query {
         );
         // `delta` is in `[0, 2 pi)`, so both lanes are in `(-2 pi, 2 pi)`.
         let turn = wrap_snap_below_tau_x2(f64x2::new([delta, -delta]));
-        // Two-arc words, MODEL.md (11): outer words end with `q = wrap(turn - t)`, inner ones
+        // Two-arc words, docs/model.md (11): outer words end with `q = wrap(turn - t)`, inner ones
         // with `q = wrap(t - turn)`; when the circles of an outer word coincide
         // ([`COINCIDENT_CIRCLES`]) the path is the single arc of the turn, whatever direction
         // rounding gives the vanishing tangent.
@@ -438,7 +438,7 @@ impl Query {
         let outer_q = outer_q & !coincident;
         let inner_t = wrap_snap_below_tau_x2(inner_dir);
         let inner_q = wrap_snap_below_tau_x2(inner_t - turn);
-        // Three-arc words, MODEL.md (12), on the outer centre vectors `|v| = 4 s` radii apart:
+        // Three-arc words, docs/model.md (12), on the outer centre vectors `|v| = 4 s` radii apart:
         // middle arc `m = 2 pi - acos(1 - |v|^2 / 8) = 2 pi - 2 asin(s)`, for `s >= 1/2` as
         // `pi + 4 asin(sqrt((1 - s) / 2))` (`1 - s` exact), so that one `asin` kernel on
         // `[0, 1/2]` serves both; `s` up to [`ACOS_SNAP`] beyond 1 is taken as 1 (`m = pi`).
@@ -753,7 +753,7 @@ mod tests {
                 from.heading + h,
             );
             for (word, dir) in [(DubinsWord::Rlr, -1.0), (DubinsWord::Lrl, 1.0)] {
-                // World-frame centres: pose + dir * rho * (-sin, cos), MODEL.md (10).
+                // World-frame centres: pose + dir * rho * (-sin, cos), docs/model.md (10).
                 let centre = |p: &Pose| {
                     (
                         p.x - dir * rho * p.heading.sin(),

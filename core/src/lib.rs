@@ -1,14 +1,14 @@
 //! # reform-core
 //!
 //! The fixed model of reform, the planner of formation reconfiguration for fixed-wing UAVs
-//! (Chen et al. 2018, rebuilt in `MODEL.md`): planar poses and angles ([`pose`], [`angle`]),
+//! (Chen et al. 2018, rebuilt in `docs/model.md`): planar poses and angles ([`pose`], [`angle`]),
 //! path primitives and the steering families that join two poses under a turning limit
 //! ([`path`], [`steering`], with the Dubins family in [`dubins`]), the vehicles and the problem
 //! ([`vehicle`], [`problem`]), and the small traits through which the other crates plug in:
 //! [`formation::Formation`] for target formations and [`optimizer::Optimizer`] for search
 //! methods. Core depends on no other crate of the workspace.
 //!
-//! Conventions (MODEL.md): x east, y north, metres; heading in radians counter-clockwise from
+//! Conventions (docs/model.md): x east, y north, metres; heading in radians counter-clockwise from
 //! +x, normalised to `[0, 2 pi)`; time in seconds, speed in m/s.
 #![warn(missing_docs)]
 

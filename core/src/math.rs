@@ -7,5 +7,5 @@ pub type Point2 = nalgebra::Point2<Real>;
 /// A vector in the local planar frame, metres (or m/s for velocities).
 pub type Vector2 = nalgebra::Vector2<Real>;
 
-/// Standard gravity, m/s^2, used by MODEL.md (2) `R_min = v^2 / (g tan phi_max)`.
+/// Standard gravity, m/s^2, used by docs/model.md (2) `R_min = v^2 / (g tan phi_max)`.
 pub const GRAVITY_MPS2: Real = 9.806_65;

@@ -1,13 +1,13 @@
-//! The reconfiguration objective, MODEL.md (13): a decision vector (the formation's free
+//! The reconfiguration objective, docs/model.md (13): a decision vector (the formation's free
 //! placement variables, then one turning radius per vehicle) mapped to the forming time T and
 //! the constraint violation, for any [`crate::optimizer::Optimizer`].
 //!
 //! For a candidate `x`: the placement gives the slot poses (formation), the slot assignment
 //! gives each vehicle its slot ([`crate::assignment`]), each vehicle flies the shortest Dubins
 //! path to its slot with its radius `rho_i`; its arrival window is `[l_i / v_max, l_i / v_min]`
-//! (MODEL.md (4), [`crate::arrival`]; under `SpeedModel::Profile` the exact window of its speed
+//! (docs/model.md (4), [`crate::arrival`]; under `SpeedModel::Profile` the exact window of its speed
 //! envelope, [`crate::profile_plan`], and the separation below stays the constant-speed one
-//! during the search, replaced in the final plan by that of the profiles); the forming time is `T = max_i l_i / v_max` (MODEL.md
+//! during the search, replaced in the final plan by that of the profiles); the forming time is `T = max_i l_i / v_max` (docs/model.md
 //! (6), (13)); each vehicle then flies at `v_i = l_i / T`, and the separation (5) is checked on
 //! those constant-speed tracks ([`crate::separation`]).
 //!
@@ -131,7 +131,7 @@ pub struct Evaluation {
 /// row after row (vehicle `i` to slot `j` at `i * n + j`).
 type PathMatrix = Vec<(DubinsPath, bool)>;
 
-/// The objective of the reconfiguration problem, MODEL.md (13).
+/// The objective of the reconfiguration problem, docs/model.md (13).
 #[derive(Debug)]
 pub struct ReconfigurationObjective<'a> {
     problem: &'a Problem,
@@ -343,7 +343,7 @@ impl<'a> ReconfigurationObjective<'a> {
         if w[0] <= t {
             return Some((p, w));
         }
-        // The lengths that arrive at t at a constant speed (MODEL.md (4)); under the profile
+        // The lengths that arrive at t at a constant speed (docs/model.md (4)); under the profile
         // model the window is not a length band and the bisection runs in full.
         let vehicle = &self.problem.vehicles[i];
         let band_m = (self.problem.options.speed_model == SpeedModel::Constant)

@@ -76,7 +76,7 @@ pub struct Plan {
     /// Why not, when `success` is false.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
-    /// The forming time T, seconds (MODEL.md (6)).
+    /// The forming time T, seconds (docs/model.md (6)).
     pub formation_time_s: f64,
     /// The closest approach over `[0, T]`.
     pub min_separation: MinSeparation,

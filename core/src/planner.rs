@@ -51,7 +51,7 @@ impl Planner {
         &self.problem
     }
 
-    /// The objective the optimiser minimises (MODEL.md (13)).
+    /// The objective the optimiser minimises (docs/model.md (13)).
     ///
     /// # Errors
     /// None for a planner built by [`Planner::new`] (the problem is already validated); the

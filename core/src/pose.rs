@@ -4,7 +4,7 @@ use crate::error::CoreError;
 use crate::math::{Point2, Vector2};
 use serde::{Deserialize, Serialize};
 
-/// A planar pose (MODEL.md conventions): `x` east and `y` north in metres, `heading` in radians
+/// A planar pose (docs/model.md conventions): `x` east and `y` north in metres, `heading` in radians
 /// counter-clockwise from +x. Constructors normalise the heading to `[0, 2 pi)`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Pose {

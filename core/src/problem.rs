@@ -34,7 +34,7 @@ pub const DEFAULT_D_MIN_M: f64 = 40.0;
 /// Planner options.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlannerOptions {
-    /// Minimum separation between any two vehicles at any time, metres (MODEL.md (5)).
+    /// Minimum separation between any two vehicles at any time, metres (docs/model.md (5)).
     pub d_min_m: f64,
     /// Dubins words to choose from.
     pub words: WordSet,

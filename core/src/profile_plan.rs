@@ -7,7 +7,7 @@
 //! by default the midpoint of the speed range common to all vehicles,
 //! `[max_i v_min_i, min_i v_max_i]`, so that every vehicle can hold it with margin on both
 //! sides. The window of a path is [`crate::speed_envelope::arrival_window`] (Lipp and Boyd
-//! 2014), the profile [`crate::speed_qp::SpeedQp`], and the separation (MODEL.md (5)) is scanned
+//! 2014), the profile [`crate::speed_qp::SpeedQp`], and the separation (docs/model.md (5)) is scanned
 //! with [`crate::separation`] on [`ProfileTrack`]s.
 
 use crate::dubins::DubinsPath;
@@ -140,7 +140,7 @@ pub fn profile_separation(
 
 /// Gives each vehicle of `plan` its smooth on-time profile at the plan's forming time, and
 /// replaces the plan's minimum separation by the one of the vehicles flying their profiles
-/// (MODEL.md (5)). A vehicle without a profile (forming time outside its window), or a
+/// (docs/model.md (5)). A vehicle without a profile (forming time outside its window), or a
 /// separation below `d_min`, makes the plan unsuccessful with the reason.
 pub fn apply_profiles(problem: &Problem, plan: &mut crate::plan::Plan) {
     let t = plan.formation_time_s;

@@ -3,8 +3,8 @@
 //!
 //! [`ScenarioFile`] is the file as written (headings in degrees, every optional field kept as
 //! given); [`Scenario`] is what the planner takes: a validated [`Problem`] (the vehicles of
-//! MODEL.md (1)-(2), the target formation of MODEL.md (8)-(9) or any other [`Formation`], and
-//! the options of MODEL.md (5), (13)), plus the optimiser, its budget and the seed.
+//! docs/model.md (1)-(2), the target formation of docs/model.md (8)-(9) or any other [`Formation`], and
+//! the options of docs/model.md (5), (13)), plus the optimiser, its budget and the seed.
 //!
 //! # Layout and defaults (the one place where they are written down)
 //!
@@ -30,7 +30,7 @@
 //! v_min_mps = 15.0           # required
 //! v_max_mps = 20.0           # required, >= v_min_mps
 //! r_min_m = 150.0            # minimum turning radius; or bank_max_deg (below)
-//! bank_max_deg = 30.0        # bank limit; R_min = v_max^2 / (g tan phi_max), MODEL.md (2)
+//! bank_max_deg = 30.0        # bank limit; R_min = v_max^2 / (g tan phi_max), docs/model.md (2)
 //! speed_mps = 18.0           # optional current speed; default none
 //! accel_max_mps2 = 1.0       # optional; default vehicle::DEFAULT_ACCEL_MAX_MPS2 = 1 m/s^2
 //! [simulation]               # optional: pass thresholds of `reform simulate`
@@ -68,7 +68,7 @@ pub const DEFAULT_SEED: u64 = crate::planner::DEFAULT_SEED;
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlannerSection {
-    /// Safety distance, metres (MODEL.md (5)).
+    /// Safety distance, metres (docs/model.md (5)).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub d_min_m: Option<f64>,
     /// Dubins words.
@@ -123,7 +123,7 @@ pub struct VehicleSpec {
     /// Minimum turning radius, metres.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub r_min_m: Option<f64>,
-    /// Bank-angle limit, degrees (MODEL.md (2)).
+    /// Bank-angle limit, degrees (docs/model.md (2)).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bank_max_deg: Option<f64>,
     /// Current speed, m/s.
@@ -593,7 +593,7 @@ capacity = 3
         let a = &s.problem.vehicles[0];
         assert!((a.start.heading - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
         assert_eq!(a.accel_max_mps2, DEFAULT_ACCEL_MAX_MPS2);
-        // MODEL.md (2) at v_max: 400 / (g tan 30 deg).
+        // docs/model.md (2) at v_max: 400 / (g tan 30 deg).
         let b = &s.problem.vehicles[1];
         let expected = 400.0 / (crate::math::GRAVITY_MPS2 * 30f64.to_radians().tan());
         assert!((b.r_min_m - expected).abs() < 1e-9, "{}", b.r_min_m);

@@ -1,4 +1,4 @@
-//! The minimum pairwise separation of vehicles flying known tracks, MODEL.md (5): the value, the
+//! The minimum pairwise separation of vehicles flying known tracks, docs/model.md (5): the value, the
 //! pair and the time of the closest approach over `[0, T]`.
 //!
 //! Exact stepping (the scheme of issue 4, after the conflict-free intervals of Chen et al.
@@ -153,7 +153,7 @@ impl PreparedTrack {
 }
 
 /// Moves `pose` by arc length `s` along a segment of direction `dir` and radius `radius` (the
-/// same operations as the Dubins module's own advance, MODEL.md (10)).
+/// same operations as the Dubins module's own advance, docs/model.md (10)).
 fn advance(pose: Pose, dir: f64, radius: f64, s: f64) -> Pose {
     let h = pose.heading;
     if dir == 0.0 {
@@ -521,7 +521,7 @@ pub fn min_separation_until<T: Track>(
 }
 
 /// The true closest approach of any two of `tracks` over `[0, horizon_s]` (value, pair, time),
-/// MODEL.md (5); `None` for fewer than two tracks.
+/// docs/model.md (5); `None` for fewer than two tracks.
 pub fn min_separation<T: Track>(tracks: &[T], horizon_s: f64) -> Option<MinSeparation> {
     min_separation_until(tracks, horizon_s, 0.0)
 }

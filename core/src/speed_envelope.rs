@@ -1,11 +1,11 @@
 //! The speed envelope of one vehicle on a fixed path and its exact arrival window.
 //!
 //! Implements the fixed-path speed model of Lipp and Boyd ("Minimum-time speed optimisation
-//! over a fixed path", Int. J. Control 87(6), 2014; MODEL.md "Beyond the paper"), with the
+//! over a fixed path", Int. J. Control 87(6), 2014; docs/model.md (16)), with the
 //! squared speed `b(s) = v(s)^2` as the unknown function of arc length `s`:
 //!
 //! - (E1) speed limits: `v_min^2 <= b(s) <= v_max^2`;
-//! - (E2) bank limit on arcs, MODEL.md (2) solved for the speed: `b(s) <= rho g tan(phi_max)`,
+//! - (E2) bank limit on arcs, docs/model.md (2) solved for the speed: `b(s) <= rho g tan(phi_max)`,
 //!   i.e. `b(s) <= g tan(phi_max) / |kappa(s)|` with `kappa` the curvature;
 //! - (E3) longitudinal acceleration: `dv/dt = v dv/ds = b'(s) / 2`, so `|a| <= a_max` is the
 //!   linear constraint `|b'(s)| <= 2 a_max`;
@@ -53,14 +53,14 @@ pub struct SpeedLimits {
     pub v_max_mps: f64,
     /// Longitudinal acceleration limit (both signs), m/s^2.
     pub accel_max_mps2: f64,
-    /// Bank-angle limit, radians (MODEL.md (2)); `None`: no bank limit beyond the path's own
+    /// Bank-angle limit, radians (docs/model.md (2)); `None`: no bank limit beyond the path's own
     /// radius.
     pub bank_max_rad: Option<f64>,
 }
 
 impl SpeedLimits {
     /// The limits of `vehicle`. Without an explicit bank limit, the bank limit is the one that
-    /// makes `r_min` the turning radius at `v_max` (MODEL.md (2) solved for `tan(phi_max)`),
+    /// makes `r_min` the turning radius at `v_max` (docs/model.md (2) solved for `tan(phi_max)`),
     /// which is never binding on a path whose radius is at least `r_min`.
     pub fn of_vehicle(vehicle: &Vehicle) -> Self {
         let bank = vehicle.bank_max_rad.unwrap_or_else(|| {
@@ -103,7 +103,7 @@ impl SpeedLimits {
     }
 
     /// Largest squared speed allowed where the path has curvature `kappa` (1/m): `v_max^2`,
-    /// lowered on arcs by the bank limit (E2), MODEL.md (2).
+    /// lowered on arcs by the bank limit (E2), docs/model.md (2).
     pub fn squared_speed_cap(&self, curvature_abs: f64) -> f64 {
         let vmax2 = self.v_max_mps * self.v_max_mps;
         match self.bank_max_rad {

@@ -1,7 +1,7 @@
 //! The smoothest on-time speed profile on a fixed path, as a sequence of Clarabel QPs.
 //!
 //! Fixed-path speed planning in the squared speed `b = v^2` (Lipp and Boyd, "Minimum-time
-//! speed optimisation over a fixed path", Int. J. Control 87(6), 2014; MODEL.md "Beyond the
+//! speed optimisation over a fixed path", Int. J. Control 87(6), 2014; docs/model.md "Beyond the
 //! paper"). The limits (E1)-(E4) and the travel time (E5)-(E6) are stated in
 //! [`crate::speed_envelope`]. On nodes `s_0 = 0 < s_1 < ... < s_N = l` (all segment
 //! boundaries and all kinks of the envelope among them) with `b_k = v(s_k)^2`, linear in `s`

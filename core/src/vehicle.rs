@@ -25,7 +25,7 @@ pub struct Vehicle {
     pub v_max_mps: f64,
     /// Minimum turning radius, metres.
     pub r_min_m: f64,
-    /// Bank-angle limit, radians, if known (MODEL.md (2) links it to `r_min_m`).
+    /// Bank-angle limit, radians, if known (docs/model.md (2) links it to `r_min_m`).
     pub bank_max_rad: Option<f64>,
     /// Longitudinal acceleration limit, m/s^2.
     pub accel_max_mps2: f64,
@@ -46,7 +46,7 @@ impl Vehicle {
         }
     }
 
-    /// Minimum turning radius at speed `v` for bank limit `phi_max`, MODEL.md (2).
+    /// Minimum turning radius at speed `v` for bank limit `phi_max`, docs/model.md (2).
     pub fn r_min_from_bank(speed_mps: f64, bank_max_rad: f64) -> f64 {
         speed_mps * speed_mps / (GRAVITY_MPS2 * bank_max_rad.tan())
     }

@@ -1,4 +1,4 @@
-//! Property and closed-form tests of the Dubins primitive (`reform_core::dubins`), MODEL.md
+//! Property and closed-form tests of the Dubins primitive (`reform_core::dubins`), docs/model.md
 //! (10)-(12): end pose checked by independent numerical integration, optimality against every
 //! word and against the `dubins_paths` crate, invariances (translation, rotation, mirror,
 //! reversal), closed forms, the robustness cases of issue 2, and the branch-free selection against
@@ -45,7 +45,7 @@ fn scale(p: &DubinsPath) -> f64 {
     p.radius_m + p.length()
 }
 
-/// End pose found by integrating `x' = cos psi, y' = sin psi, psi' = kappa` (MODEL.md (1))
+/// End pose found by integrating `x' = cos psi, y' = sin psi, psi' = kappa` (docs/model.md (1))
 /// over the segments with composite Simpson quadrature: independent of the closed-form
 /// `pose_at`. Uses only the word's turn directions, the radius and the segment lengths.
 fn integrated_end(p: &DubinsPath) -> (f64, f64, f64) {

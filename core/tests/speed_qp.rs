@@ -97,7 +97,7 @@ fn assert_flyable<P: Path>(path: &P, lim: &SpeedLimits, p: &SpeedProfile, v0: f6
             // Time at every node from the constant-acceleration kinematics of the interval.
             t_acc += 2.0 * ds / (v0 + v1);
             assert!((p.time_s[k + 1] - t_acc).abs() < 1e-9, "t[{}]", k + 1);
-            // Bank limit on arcs, MODEL.md (2): v^2 <= g tan(phi) / kappa on both ends.
+            // Bank limit on arcs, docs/model.md (2): v^2 <= g tan(phi) / kappa on both ends.
             let kappa = path.curvature_at(0.5 * (p.s_m[k] + p.s_m[k + 1])).abs();
             if let (Some(phi), true) = (lim.bank_max_rad, kappa > 0.0) {
                 let cap = GRAVITY_MPS2 * phi.tan() / kappa;

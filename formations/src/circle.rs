@@ -1,4 +1,4 @@
-//! The circular (observation) formation of the paper, MODEL.md (8), (9).
+//! The circular (observation) formation of the paper, docs/model.md (8), (9).
 
 use reform_core::formation::{Formation, PlacementVariable};
 use reform_core::{CoreError, Pose};
@@ -17,7 +17,7 @@ pub enum CircleDirection {
 }
 
 /// `n` slots equally spaced on a circle of centre `(centre_x_m, centre_y_m)` and radius
-/// `radius_m`: slot i sits at angle `theta_o1 + 2 pi (i - 1) / n` (MODEL.md (8), (9)) with its
+/// `radius_m`: slot i sits at angle `theta_o1 + 2 pi (i - 1) / n` (docs/model.md (8), (9)) with its
 /// heading tangent to the circle in `direction`. Free variable: `theta_o1`, the angle of the
 /// first slot, periodic in `[0, 2 pi)`; `theta_o1_rad` pins it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

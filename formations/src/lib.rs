@@ -1,7 +1,7 @@
 //! # reform-formations
 //!
 //! The built-in target formations of reform behind [`reform_core::formation::Formation`]
-//! (Chen et al. 2018 use the circle of MODEL.md (8), (9) and a triangle): the [`Circle`], and
+//! (Chen et al. 2018 use the circle of docs/model.md (8), (9) and a triangle): the [`Circle`], and
 //! the rigid formations built on one slot machinery ([`rigid`]: slot offsets in the formation
 //! frame placed by `(x, y, heading)`): [`Triangle`], [`Line`], [`Column`], [`Echelon`],
 //! [`Chevron`] (V), [`Diamond`], [`Grid`] and [`Arbitrary`]. Each is registered with typetag,

@@ -1,4 +1,4 @@
-//! The reconfiguration cases of Chen et al. 2018 (MODEL.md, "The paper's cases"), built in
+//! The reconfiguration cases of Chen et al. 2018 (docs/model.md, "The paper's cases"), built in
 //! code: the built-in default of `reform plan`, the examples, the tests and the benchmarks.
 
 use crate::circle::{Circle, CircleDirection};

@@ -1,4 +1,4 @@
-//! Criterion benchmark of each optimiser on the paper's triangle-to-circle objective (MODEL.md
+//! Criterion benchmark of each optimiser on the paper's triangle-to-circle objective (docs/model.md
 //! (13)) with the same budget of 3,000 evaluations and the same seed: the time of one whole run
 //! per optimiser, on the planner's objective as `Planner::plan` builds it. What each run finds
 //! (T, feasibility, evaluations) is printed once before the timings, so the speed of a method

@@ -1,6 +1,6 @@
 //! argmin's particle swarm (`argmin::solver::particleswarm::ParticleSwarm`, Clerc and
 //! Kennedy's constriction weights by default) behind our [`Optimizer`] trait: a comparator for
-//! the paper's PSO (MODEL.md (14), (15)).
+//! the paper's PSO (docs/model.md (14), (15)).
 //!
 //! argmin clamps particles to its bounds; a periodic variable gets a box one period wider on
 //! each side, and the cost wraps it back (see [`ArgminCost`]), so the swarm moves freely

@@ -1,7 +1,7 @@
 //! # reform-optimizers
 //!
 //! Search methods behind [`reform_core::optimizer::Optimizer`]: the paper's particle swarm
-//! ([`pso`], MODEL.md (14), (15)), comparators over argmin's solvers ([`argmin_pso`], [`nelder_mead`],
+//! ([`pso`], docs/model.md (14), (15)), comparators over argmin's solvers ([`argmin_pso`], [`nelder_mead`],
 //! [`simulated_annealing`]), and untuned references ([`random_search`], [`grid_search`]).
 //! Every run goes through [`counted::CountedObjective`], which counts evaluations, enforces the
 //! evaluation budget and records the best value per evaluation in the same form for all.

@@ -1,4 +1,4 @@
-//! Particle swarm optimisation as in Chen et al. 2018: MODEL.md (14) velocity and position
+//! Particle swarm optimisation as in Chen et al. 2018: docs/model.md (14) velocity and position
 //! update with `c1 = c2 = 2`, (15) inertia decreasing linearly from `w_max = 0.9` to
 //! `w_min = 0.4`, periodic variables (slot angles) initialised spread uniformly over their
 //! period (the paper's initialisation), bounded ones (turning radii) at their lower bound by

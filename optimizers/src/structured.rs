@@ -1,4 +1,4 @@
-//! The structure-exploiting solver of the reconfiguration problem (MODEL.md (13)): an outer
+//! The structure-exploiting solver of the reconfiguration problem (docs/model.md (13)): an outer
 //! search over the formation's placement variables only, and for each placement an inner,
 //! per-vehicle fitting of the turning radii.
 //!
@@ -6,7 +6,7 @@
 //! `l_i(rho_i)`. The forming time cannot be below `T = max_i min_rho l_i(rho) / v_max_i` (the
 //! latest vehicle flying its shortest path at full speed; the minimum over `rho` is found by a
 //! scan and golden-section refinement, as a larger radius is sometimes shorter), and every
-//! other vehicle only has to fit its length into `[T v_min_i, T v_max_i]` (MODEL.md (4)) by
+//! other vehicle only has to fit its length into `[T v_min_i, T v_max_i]` (docs/model.md (4)) by
 //! its radius: a one-dimensional search per vehicle (the scan, then bisection). Separation (5) is the
 //! only coupling; it is checked by the full objective on the fitted candidate, and when it
 //! fails the fitting is retried with the stretched vehicles aimed at other points of their

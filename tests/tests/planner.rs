@@ -1,4 +1,4 @@
-//! End-to-end tests of the planner on the paper's cases (Chen et al. 2018, MODEL.md): success,
+//! End-to-end tests of the planner on the paper's cases (Chen et al. 2018, docs/model.md): success,
 //! paths ending on their slots, simultaneous arrival within the speed limits, separation
 //! checked by dense sampling, optimality against a brute-force reference, the ten-vehicle case
 //! with optimal assignment, and determinism across seeds and thread counts.
@@ -95,7 +95,7 @@ fn check_plan(plan: &Plan, problem: &Problem) {
     );
 }
 
-/// Slot pose i of the paper's circle (centre (300, 300), R_o 200, anticlockwise), MODEL.md (8),
+/// Slot pose i of the paper's circle (centre (300, 300), R_o 200, anticlockwise), docs/model.md (8),
 /// (9), written out here so that the reference does not use the formation's code.
 fn paper_slot(theta_o1: f64, i: usize) -> Pose {
     let theta = theta_o1 + TAU * i as f64 / 3.0;

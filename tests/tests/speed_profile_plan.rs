@@ -65,7 +65,7 @@ fn profile_plan_flies_on_time_profiles_and_checks_their_separation() {
         assert!(e <= t + 1e-9 && t <= l + 1e-9);
         latest_earliest = latest_earliest.max(e);
     }
-    // T is the latest of the earliest arrivals (MODEL.md (13) with the profile windows).
+    // T is the latest of the earliest arrivals (docs/model.md (13) with the profile windows).
     assert!((t - latest_earliest).abs() < 1e-9);
     assert_separation_matches_the_profiles(&plan);
     assert!(plan.min_separation_m >= planner.problem().options.d_min_m);

@@ -16,7 +16,7 @@ pub struct VehicleState {
     pub north_m: f64,
     /// Altitude above home, metres.
     pub alt_m: f64,
-    /// Heading, radians counter-clockwise from east (MODEL.md convention).
+    /// Heading, radians counter-clockwise from east (docs/model.md convention).
     pub heading_rad: f64,
     /// Speed over ground (still air), m/s.
     pub speed_mps: f64,
@@ -84,7 +84,7 @@ impl PlannedTrajectory {
     }
 }
 
-/// Bank of a coordinated turn: `tan(phi) = v^2 kappa / g` (MODEL.md (2) solved for phi); a
+/// Bank of a coordinated turn: `tan(phi) = v^2 kappa / g` (docs/model.md (2) solved for phi); a
 /// left turn (kappa > 0) banks left, which is negative roll.
 pub(crate) fn bank_of(speed_mps: f64, curvature: f64) -> f64 {
     -(speed_mps * speed_mps * curvature / GRAVITY_MPS2).atan()

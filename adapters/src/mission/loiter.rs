@@ -1,4 +1,4 @@
-//! The loiter circle a mission ends on: the target circle of a circle formation (MODEL.md
+//! The loiter circle a mission ends on: the target circle of a circle formation (docs/model.md
 //! (8), (9)), given or recovered from the slot poses of a plan.
 
 use crate::error::AdapterError;
@@ -54,7 +54,7 @@ impl LoiterCircle {
     }
 
     /// Recovers the target circle from the slot poses of a plan: every slot lies on it with
-    /// its heading tangent (MODEL.md (9)), so the centre is where the slots' normals meet.
+    /// its heading tangent (docs/model.md (9)), so the centre is where the slots' normals meet.
     /// `None` when fewer than two slots have non-parallel normals or any slot misses the
     /// circle by more than [`CIRCLE_FIT_TOL_M`] (the target was not a circle).
     pub fn from_plan(plan: &Plan) -> Option<LoiterCircle> {

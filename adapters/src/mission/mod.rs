@@ -1,4 +1,4 @@
-//! Missions an autopilot can fly: a vehicle's planned Dubins path (Chen et al. 2018, MODEL.md
+//! Missions an autopilot can fly: a vehicle's planned Dubins path (Chen et al. 2018, docs/model.md
 //! (10)-(12)) as MAVLink mission items in WGS84, and the file formats ground stations read.
 //!
 //! What each item does on an autopilot (PX4, ArduPilot):

@@ -1,4 +1,4 @@
-//! The fixed-wing model: MODEL.md (1) planar kinematics in a wind field, a first-order bank
+//! The fixed-wing model: docs/model.md (1) planar kinematics in a wind field, a first-order bank
 //! response limited to `±bank_max`, and airspeed tracking with a first-order lag and bounded
 //! acceleration, integrated with a fixed-step fourth-order Runge-Kutta scheme (commands held
 //! over the step).
@@ -6,7 +6,7 @@
 //! State `(x, y, psi, phi, v)`, air-relative heading `psi` and airspeed `v`, wind `w`:
 //! ```text
 //! x'   = v cos psi + w_x           y' = v sin psi + w_y
-//! psi' = g tan(phi) / v            (coordinated turn: lateral acceleration a = g tan phi, MODEL.md (1))
+//! psi' = g tan(phi) / v            (coordinated turn: lateral acceleration a = g tan phi, docs/model.md (1))
 //! phi' = (phi_c - phi) / tau_phi   (phi_c clamped to ±bank_max)
 //! v'   = clamp((v_c - v) / tau_v, -a_max, a_max)   (v_c clamped to [v_min, v_max])
 //! ```
@@ -20,7 +20,7 @@ use reform_core::vehicle::Vehicle;
 use serde::{Deserialize, Serialize};
 
 /// Default bank limit, radians (30 degrees): a usual autopilot limit for a small fixed-wing;
-/// above the 15.2 degrees that the paper's `R_min = 150 m` needs at 20 m/s (MODEL.md (2)), which
+/// above the 15.2 degrees that the paper's `R_min = 150 m` needs at 20 m/s (docs/model.md (2)), which
 /// leaves the path follower room to correct.
 pub const DEFAULT_BANK_MAX_RAD: f64 = 30.0 * std::f64::consts::PI / 180.0;
 
@@ -217,7 +217,7 @@ mod tests {
 
     #[test]
     fn steady_bank_flies_the_coordinated_turn_radius() {
-        // R = v^2 / (g tan phi), MODEL.md (2): a full circle returns to the start.
+        // R = v^2 / (g tan phi), docs/model.md (2): a full circle returns to the start.
         let p = AircraftParams::paper();
         let (v, phi) = (20.0_f64, 0.25_f64);
         let radius = v * v / (GRAVITY_MPS2 * phi.tan());

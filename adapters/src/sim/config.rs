@@ -35,7 +35,7 @@ pub struct Thresholds {
     pub cross_track_max_m: f64,
     /// Largest allowed difference between the earliest and latest arrival, seconds.
     pub arrival_spread_max_s: f64,
-    /// Smallest allowed distance between two vehicles, metres (MODEL.md (5)).
+    /// Smallest allowed distance between two vehicles, metres (docs/model.md (5)).
     pub d_min_m: f64,
 }
 

@@ -5,7 +5,7 @@
 //! ground speed and `eta` the angle from the ground velocity to the line of sight to that point,
 //! the commanded lateral acceleration is
 //! ```text
-//! a_cmd = 2 V^2 sin(eta) / L1,      bank_cmd = atan(a_cmd / g)   (MODEL.md (1), (2))
+//! a_cmd = 2 V^2 sin(eta) / L1,      bank_cmd = atan(a_cmd / g)   (docs/model.md (1), (2))
 //! ```
 //! Two forms are implemented. Park's original puts the reference point on the path. The
 //! default adds the curvature feed-forward the paper's arcs call for: the reference point is
@@ -145,7 +145,7 @@ impl L1Guidance {
     /// Commanded bank angle, radians, clamped to `±bank_max_rad`, for the aircraft `state` in
     /// wind `wind_mps`: the bank whose coordinated turn gives the ground track the lateral
     /// acceleration `a_cmd`. With air heading `psi` and course `chi`, the course rate is
-    /// `chi' = v_a psi' cos(psi - chi) / V` and `psi' = g tan(phi) / v_a` (MODEL.md (1)), so
+    /// `chi' = v_a psi' cos(psi - chi) / V` and `psi' = g tan(phi) / v_a` (docs/model.md (1)), so
     /// `tan(phi) = a_cmd / (g cos(psi - chi))`; in calm air `psi = chi` and this is
     /// `atan(a_cmd / g)`.
     pub fn bank_command(

@@ -1,5 +1,5 @@
 //! A constant-speed plan from given slots and turning radii, without optimisation: the
-//! paper's reduced model, MODEL.md (13), evaluated at one point (and, by [`best_on_grid`], by
+//! paper's reduced model, docs/model.md (13), evaluated at one point (and, by [`best_on_grid`], by
 //! brute force over a grid of one placement variable). It lets tests, benches and the CLI fly
 //! hand-made cases independently of the planner.
 
@@ -17,8 +17,8 @@ pub const SEPARATION_SAMPLE_S: f64 = 0.05;
 
 /// The constant-speed plan that sends vehicle `i` to `slots[i]` on the shortest Dubins path of
 /// radius `radii_m[i]`, all arriving at `T = max_i l_i / v_max_i` at speeds `l_i / T`
-/// (MODEL.md (4), (13)). `success` is false (with the reason) when the arrival windows do not
-/// meet or the sampled separation falls below `d_min_m` (MODEL.md (5)).
+/// (docs/model.md (4), (13)). `success` is false (with the reason) when the arrival windows do not
+/// meet or the sampled separation falls below `d_min_m` (docs/model.md (5)).
 ///
 /// # Errors
 /// [`AdapterError`] when the lists differ in length, a vehicle is invalid, or a radius is
@@ -157,7 +157,7 @@ fn planned_separation(vehicles: &[VehiclePlan], t_end: f64) -> MinSeparation {
 }
 
 /// Brute force over one placement variable, with the paper's stretching of short paths by a
-/// larger radius (MODEL.md (13)): for each value in `grid`, the slots `slots_of(value)`; over
+/// larger radius (docs/model.md (13)): for each value in `grid`, the slots `slots_of(value)`; over
 /// the candidate `radii_m`, the earliest time `T` at which every vehicle has a path it can fly
 /// at `l_i / T` within its envelope; for each vehicle the radius whose path is flown nearest
 /// the middle of its envelope (each vehicle's shortest path when no such `T` exists). The
@@ -207,7 +207,7 @@ pub fn best_on_grid(
             })
             .collect();
         // The earliest common time: the smallest candidate `l / v_max_i` at which every
-        // vehicle has a candidate path flown inside its envelope (MODEL.md (4)).
+        // vehicle has a candidate path flown inside its envelope (docs/model.md (4)).
         let mut candidates: Vec<f64> = vehicles
             .iter()
             .zip(&lengths)

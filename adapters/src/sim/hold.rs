@@ -6,7 +6,7 @@ use reform_core::Pose;
 use serde::{Deserialize, Serialize};
 
 /// Relative tolerance of the circle test in [`HoldPattern::infer`]: slots computed from
-/// MODEL.md (8), (9) lie on their circle to rounding (about 1e-15 relative); 1e-6 accepts them
+/// docs/model.md (8), (9) lie on their circle to rounding (about 1e-15 relative); 1e-6 accepts them
 /// and rejects any formation that is not a circle by more than a millimetre per kilometre.
 const CIRCLE_FIT_TOLERANCE: f64 = 1e-6;
 
@@ -35,7 +35,7 @@ pub enum HoldPattern {
 
 impl HoldPattern {
     /// The pattern that the slot poses imply: an orbit when every slot lies on one circle with
-    /// its heading tangent to it in one sense (as MODEL.md (8), (9) slots do), else straight.
+    /// its heading tangent to it in one sense (as docs/model.md (8), (9) slots do), else straight.
     pub fn infer(slots: &[Pose]) -> HoldPattern {
         let [a, b, ..] = slots else {
             return HoldPattern::Straight;

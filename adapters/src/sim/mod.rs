@@ -4,7 +4,7 @@
 //! This is the check the paper (Chen et al. 2018, section 5) runs on every plan before flight:
 //! path-following simulation with cross-track error under 2 m and arrival close to the planned
 //! time. The pieces, one file each:
-//! - [`aircraft`]: MODEL.md (1) kinematics with a first-order bank response and bounded
+//! - [`aircraft`]: docs/model.md (1) kinematics with a first-order bank response and bounded
 //!   airspeed tracking, integrated with a fixed step;
 //! - [`wind`]: a constant wind plus seeded first-order Gauss-Markov gusts;
 //! - [`reference`]: the path to follow (the planned Dubins path, then the hold pattern) and

@@ -1,5 +1,5 @@
 //! The reference path a vehicle follows: its planned path (the constant-curvature segments of
-//! a Dubins path, MODEL.md (11)-(12)) continued by the hold pattern, with closed-form poses and
+//! a Dubins path, docs/model.md (11)-(12)) continued by the hold pattern, with closed-form poses and
 //! a local projection of a position onto it (arc length of the foot point and signed
 //! cross-track error).
 

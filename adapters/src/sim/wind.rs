@@ -13,7 +13,7 @@
 //! other, about one turbulence length scale.
 //!
 //! Direction convention: `from_rad` is where the wind comes FROM, in the project's frame
-//! (radians counter-clockwise from east, MODEL.md conventions), so wind from 180 degrees (the
+//! (radians counter-clockwise from east, docs/model.md conventions), so wind from 180 degrees (the
 //! west) blows towards +x.
 
 use crate::error::AdapterError;

@@ -1,5 +1,5 @@
 //! Shared set-up of the simulator tests and bench: the paper's triangle-to-circle case
-//! (Chen et al. 2018, section 5; MODEL.md "The paper's cases"), planned by brute force over the
+//! (Chen et al. 2018, section 5; docs/model.md "The paper's cases"), planned by brute force over the
 //! slot angle, stretching short paths by larger radii. The third number the paper prints per
 //! start is read as the heading (0: along +x).
 
