@@ -1,7 +1,8 @@
 //! The steering trait: a family of paths that joins two poses under a turning-radius limit.
 //!
-//! Dubins ([`crate::dubins::Dubins`]) implements it; a continuous-curvature (clothoid) family
-//! can implement it later without callers changing.
+//! Dubins ([`crate::dubins::Dubins`]) implements it. The objective, separation, arrival windows
+//! and the plan still use `DubinsPath` directly; a second family (clothoid, wind-aware) needs
+//! them to go through this trait or an enum of families first.
 
 use crate::error::CoreError;
 use crate::path::Path;
