@@ -75,16 +75,7 @@ pub fn triangle_to_circle_plan(circle: LoiterCircle, theta_o1_rad: f64) -> Plan 
         min_separation_m: 0.0,
         vehicles,
         separation_margin_m: 0.0,
-        optimizer: OptimizationResult {
-            optimizer: "hand-built".into(),
-            best_x: vec![theta_o1_rad],
-            best: Fitness::feasible(t_s),
-            evaluations: 0,
-            iterations: 0,
-            history: Vec::new(),
-            seed: 0,
-            wall_time_s: 0.0,
-        },
+        optimizer: OptimizationResult::new("hand-built", vec![theta_o1_rad], Fitness::feasible(t_s)),
         seed: 0,
     }
 }

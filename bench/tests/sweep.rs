@@ -9,7 +9,10 @@ use reform_bench::output::{merge, read_runs, write_sweep, CONVERGENCE_SVG, RUNS_
 use reform_bench::runner::{run_sweep, Case};
 use reform_bench::shard::Shard;
 use reform_core::dubins::shortest;
-use reform_core::optimizer::{Budget, Fitness, Objective, OptimizationResult, Optimizer, SearchSpace};
+use reform_core::observer::Observer;
+use reform_core::optimizer::{
+    Budget, Fitness, Minimizer, Objective, OptimizationResult, Optimizer, SearchSpace,
+};
 use reform_core::problem::Problem;
 use reform_core::CoreError;
 use reform_optimizers::structured::StructuredSearch;
@@ -74,16 +77,21 @@ fn formulation(calls: Arc<AtomicUsize>) -> Arc<Formulation> {
 struct Greedy;
 
 #[typetag::serde(name = "greedy_test")]
-impl Optimizer for Greedy {
+impl Optimizer for Greedy {}
+
+/// Not a `Solver` run by the executor (which would count it): a `Minimizer` of its own that
+/// calls the objective directly, so only the bench's counter stands between it and the budget.
+impl Minimizer for Greedy {
     fn name(&self) -> String {
         "greedy_test".into()
     }
-    fn minimize(
+    fn minimize_observed(
         &self,
         o: &dyn Objective,
         s: &SearchSpace,
         b: Budget,
         seed: u64,
+        _observer: &mut dyn Observer,
     ) -> Result<OptimizationResult, CoreError> {
         let Budget::Evaluations(n) = b else { unreachable!() };
         let mut best = (s.lower.clone(), Fitness::feasible(f64::INFINITY));
@@ -95,16 +103,9 @@ impl Optimizer for Greedy {
                 best = (x, f);
             }
         }
-        Ok(OptimizationResult {
-            optimizer: self.name(),
-            best_x: best.0,
-            best: best.1,
-            evaluations: 1,
-            iterations: 1,
-            history: vec![],
-            seed,
-            wall_time_s: 0.0,
-        })
+        Ok(OptimizationResult::new(self.name(), best.0, best.1)
+            .with_counts(1, 1)
+            .with_seed(seed))
     }
 }
 

@@ -15,11 +15,14 @@
 pub mod angle;
 pub mod arrival;
 pub mod assignment;
+pub mod counted;
 pub mod dubins;
 pub mod error;
+pub mod executor;
 pub mod formation;
 pub mod math;
 pub mod objective;
+pub mod observer;
 pub mod optimizer;
 pub mod path;
 pub mod plan;

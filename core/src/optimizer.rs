@@ -1,11 +1,15 @@
 //! The optimiser trait and what it works on: an objective over a box with periodic dimensions.
 //!
-//! The split follows argmin: the problem ([`Objective`]), the method ([`Optimizer`]), its
-//! budget ([`Budget`]) and what a run returns ([`OptimizationResult`]). Implementations live in
-//! `reform-optimizers`; optimisers are registered with typetag so a scenario names one by
-//! `type = "pso"` with its settings.
+//! The split follows argmin: the problem ([`Objective`]), the method ([`Minimizer`], for most
+//! methods a [`Solver`](crate::executor::Solver) run by the one
+//! [`Executor`](crate::executor::Executor)), its budget ([`Budget`]) and what a run returns
+//! ([`OptimizationResult`]). A method used from code needs nothing more; one that scenario files
+//! name by `type = "pso"` with its settings also implements [`Optimizer`], the typetag registry
+//! (which needs serde). Implementations live in `reform-optimizers`.
 
 use crate::error::CoreError;
+use crate::executor::{Executor, Solver};
+use crate::observer::{NoObserver, Observer};
 use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 
@@ -248,8 +252,11 @@ pub struct HistoryPoint {
     pub best: Fitness,
 }
 
-/// What an optimiser run returns.
+/// What an optimiser run returns. Built with [`OptimizationResult::new`] and the `with_*`
+/// methods (the fields stay readable; a struct literal outside this crate is refused, so a field
+/// can be added without breaking callers).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct OptimizationResult {
     /// Name of the optimiser.
     pub optimizer: String,
@@ -257,38 +264,136 @@ pub struct OptimizationResult {
     pub best_x: Vec<f64>,
     /// Its fitness.
     pub best: Fitness,
-    /// Objective evaluations spent.
+    /// Objective evaluations spent, as the executor counted them.
     pub evaluations: usize,
     /// Iterations done.
     pub iterations: usize,
-    /// Best fitness per iteration.
+    /// The best fitness each time it improved (after the initialisation, iteration 0, and
+    /// after each iteration that improved it).
     pub history: Vec<HistoryPoint>,
     /// The seed used.
     pub seed: u64,
     /// Wall time of the run, seconds.
     pub wall_time_s: f64,
+    /// Whether an observer stopped the run early (Ctrl-C): the result is the best so far.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub interrupted: bool,
 }
 
-/// A search method over a [`SearchSpace`].
-#[typetag::serde(tag = "type")]
-pub trait Optimizer: Send + Sync + std::fmt::Debug {
+impl OptimizationResult {
+    /// The result of `optimizer` with best point `best_x` of fitness `best`; no evaluations,
+    /// iterations or history, seed 0 and no wall time until the `with_*` methods set them.
+    pub fn new(optimizer: impl Into<String>, best_x: Vec<f64>, best: Fitness) -> Self {
+        OptimizationResult {
+            optimizer: optimizer.into(),
+            best_x,
+            best,
+            evaluations: 0,
+            iterations: 0,
+            history: Vec::new(),
+            seed: 0,
+            wall_time_s: 0.0,
+            interrupted: false,
+        }
+    }
+
+    /// The same result with `evaluations` evaluations spent in `iterations` iterations.
+    pub fn with_counts(mut self, evaluations: usize, iterations: usize) -> Self {
+        self.evaluations = evaluations;
+        self.iterations = iterations;
+        self
+    }
+
+    /// The same result with its convergence history.
+    pub fn with_history(mut self, history: Vec<HistoryPoint>) -> Self {
+        self.history = history;
+        self
+    }
+
+    /// The same result with its seed.
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+
+    /// The same result with its wall time, seconds.
+    pub fn with_wall_time_s(mut self, wall_time_s: f64) -> Self {
+        self.wall_time_s = wall_time_s;
+        self
+    }
+
+    /// The same result marked as stopped early by an observer (or not).
+    pub fn with_interrupted(mut self, interrupted: bool) -> Self {
+        self.interrupted = interrupted;
+        self
+    }
+}
+
+/// A search method over a [`SearchSpace`], as the planner calls it. Every
+/// [`Solver`] is one (run by the [`Executor`]); nothing here needs serde, so a method written for
+/// code alone implements [`Solver`] (or this trait) and is passed to
+/// [`Planner::plan`](crate::planner::Planner::plan) directly (see
+/// `examples/custom_optimizer.rs`).
+pub trait Minimizer: Send + Sync + std::fmt::Debug {
     /// Short name, e.g. `pso`.
     fn name(&self) -> String;
 
-    /// Minimises `objective` over `space` within `budget`; every random choice derives from
-    /// `seed`, so the same seed gives the same result whatever the number of threads.
+    /// Minimises `objective` over `space` within `budget`, telling `observer` after the
+    /// initialisation and after each iteration (it may stop the run: the result is then the
+    /// best so far, marked `interrupted`). Every random choice derives from `seed`, so the same
+    /// seed gives the same result whatever the number of threads.
     ///
     /// # Errors
     /// [`CoreError`] when the space does not match the objective's dimension or a setting is
     /// invalid.
+    fn minimize_observed(
+        &self,
+        objective: &dyn Objective,
+        space: &SearchSpace,
+        budget: Budget,
+        seed: u64,
+        observer: &mut dyn Observer,
+    ) -> Result<OptimizationResult, CoreError>;
+
+    /// [`Minimizer::minimize_observed`] with no observer.
+    ///
+    /// # Errors
+    /// As [`Minimizer::minimize_observed`].
     fn minimize(
         &self,
         objective: &dyn Objective,
         space: &SearchSpace,
         budget: Budget,
         seed: u64,
-    ) -> Result<OptimizationResult, CoreError>;
+    ) -> Result<OptimizationResult, CoreError> {
+        self.minimize_observed(objective, space, budget, seed, &mut NoObserver)
+    }
 }
+
+impl<S: Solver> Minimizer for S {
+    fn name(&self) -> String {
+        Solver::name(self)
+    }
+
+    fn minimize_observed(
+        &self,
+        objective: &dyn Objective,
+        space: &SearchSpace,
+        budget: Budget,
+        seed: u64,
+        observer: &mut dyn Observer,
+    ) -> Result<OptimizationResult, CoreError> {
+        Executor::new(self, objective, space, budget, seed)
+            .observer(observer)
+            .run()
+    }
+}
+
+/// A [`Minimizer`] that scenario files can name: registered with typetag under `type = "..."`,
+/// with its settings as the other keys. Registering is one line per method,
+/// `#[typetag::serde(name = "pso")] impl Optimizer for Pso {}`; the work is in [`Minimizer`].
+#[typetag::serde(tag = "type")]
+pub trait Optimizer: Minimizer {}
 
 #[cfg(test)]
 mod tests {

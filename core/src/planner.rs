@@ -2,12 +2,15 @@
 //! 2018, with the separation test folded into the objective as a constraint).
 //!
 //! Use: `Planner::new(problem)?.plan(&optimizer, DEFAULT_BUDGET, seed)?` with any
-//! [`Optimizer`] (the paper's PSO is `reform_optimizers::Pso`); `examples/embed_planner.rs`
-//! shows a whole host program.
+//! [`Minimizer`] (the paper's PSO is `reform_optimizers::Pso`; a scenario file's optimiser is a
+//! `Box<dyn Optimizer>`, which is one too); `examples/embed_planner.rs` shows a whole host
+//! program. [`Planner::plan_observed`] also takes an [`Observer`]: a progress display, a
+//! [`StopFlag`](crate::observer::StopFlag) for Ctrl-C.
 
 use crate::error::CoreError;
 use crate::objective::{Evaluation, ReconfigurationObjective};
-use crate::optimizer::{Budget, OptimizationResult, Optimizer};
+use crate::observer::{NoObserver, Observer};
+use crate::optimizer::{Budget, Minimizer, OptimizationResult};
 use crate::plan::{MinSeparation, Plan, VehiclePlan};
 use crate::problem::{Problem, SpeedModel};
 
@@ -71,14 +74,38 @@ impl Planner {
     ///
     /// # Errors
     /// [`CoreError`] when the optimiser rejects its settings or the budget.
-    pub fn plan(&self, optimizer: &dyn Optimizer, budget: Budget, seed: u64) -> Result<Plan, CoreError> {
+    pub fn plan<M: Minimizer + ?Sized>(
+        &self,
+        optimizer: &M,
+        budget: Budget,
+        seed: u64,
+    ) -> Result<Plan, CoreError> {
+        self.plan_observed(optimizer, budget, seed, &mut NoObserver)
+    }
+
+    /// [`Planner::plan`], telling `observer` how each search goes (after its initialisation
+    /// and after each iteration; a search again under the profile speed model starts again
+    /// from iteration 0). When the observer stops a search, the plan is that of the best
+    /// candidate so far (`plan.optimizer.interrupted`), and no further search is made.
+    ///
+    /// # Errors
+    /// As [`Planner::plan`].
+    pub fn plan_observed<M: Minimizer + ?Sized>(
+        &self,
+        optimizer: &M,
+        budget: Budget,
+        seed: u64,
+        observer: &mut dyn Observer,
+    ) -> Result<Plan, CoreError> {
         let profile = self.problem.options.speed_model == SpeedModel::Profile;
         let d_min = self.problem.options.d_min_m;
         let mut margin_m = 0.0;
         let mut first: Option<Plan> = None;
         for attempt in 0..=PROFILE_SEPARATION_RETRIES {
             let objective = self.objective()?.with_separation_margin_m(margin_m)?;
-            let result = optimizer.minimize(&objective, objective.search_space(), budget, seed)?;
+            let result =
+                optimizer.minimize_observed(&objective, objective.search_space(), budget, seed, observer)?;
+            let interrupted = result.interrupted;
             let evaluation = objective.evaluation(&result.best_x)?;
             let mut plan = self.plan_of(&evaluation, result);
             plan.separation_margin_m = margin_m;
@@ -89,7 +116,7 @@ impl Planner {
             crate::profile_plan::apply_profiles(&self.problem, &mut plan);
             let profiled = plan.vehicles.iter().all(|v| v.profile.is_some());
             let shortfall_m = d_min - plan.min_separation_m;
-            if plan.success || !(searched_feasible && profiled && shortfall_m > 0.0) {
+            if plan.success || interrupted || !(searched_feasible && profiled && shortfall_m > 0.0) {
                 // Done, or failed for a reason more separation cannot mend.
                 return Ok(if plan.success { plan } else { first.unwrap_or(plan) });
             }

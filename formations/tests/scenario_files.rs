@@ -1,7 +1,8 @@
 //! Scenario files with the built-in formations: every shipped file in `scenarios/` loads, and
 //! each class of bad input comes back as a typed error with the field path and the value.
 
-use reform_core::optimizer::{Budget, Objective, OptimizationResult, Optimizer, SearchSpace};
+use reform_core::observer::Observer;
+use reform_core::optimizer::{Budget, Minimizer, Objective, OptimizationResult, Optimizer, SearchSpace};
 use reform_core::problem::SlotAssignment;
 use reform_core::scenario::{Scenario, ScenarioFile};
 use reform_core::CoreError;
@@ -20,16 +21,19 @@ struct TestSweep {
 }
 
 #[typetag::serde(name = "test_sweep")]
-impl Optimizer for TestSweep {
+impl Optimizer for TestSweep {}
+
+impl Minimizer for TestSweep {
     fn name(&self) -> String {
         "test_sweep".into()
     }
-    fn minimize(
+    fn minimize_observed(
         &self,
         _objective: &dyn Objective,
         _space: &SearchSpace,
         _budget: Budget,
         _seed: u64,
+        _observer: &mut dyn Observer,
     ) -> Result<OptimizationResult, CoreError> {
         Err(CoreError::Infeasible("test stand-in".into()))
     }

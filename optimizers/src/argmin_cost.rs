@@ -9,8 +9,8 @@
 //! order. When the budget is spent the cost returns [`BudgetExhausted`], which stops argmin's
 //! executor; the counter holds the best point seen, so nothing is lost.
 
-use crate::counted::CountedObjective;
 use argmin::core::{CostFunction, Error};
+use reform_core::executor::CountedObjective;
 use reform_core::optimizer::{Objective, SearchSpace};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -46,10 +46,10 @@ impl<'c, 'o, O: Objective + ?Sized> ArgminCost<'c, 'o, O> {
         }
     }
 
-    /// Limits this run to `share` more evaluations from now.
-    pub fn with_share(self, share: usize) -> Self {
-        self.stop_at
-            .store(self.counted.requested().saturating_add(share), Ordering::SeqCst);
+    /// Limits this run to evaluations until the counter's `requested()` reaches `stop_at`
+    /// (the end of one start's share of the budget).
+    pub fn with_stop_at(self, stop_at: usize) -> Self {
+        self.stop_at.store(stop_at, Ordering::SeqCst);
         self
     }
 

@@ -7,14 +7,15 @@
 //! across the wrap.
 
 use crate::argmin_cost::ArgminCost;
-use crate::counted::CountedObjective;
-use crate::run::{argmin_outcome, check_at_least, check_space, rng_of};
-use argmin::core::{Executor, State};
-use argmin::solver::particleswarm::ParticleSwarm;
-use reform_core::optimizer::{Budget, Objective, OptimizationResult, Optimizer, SearchSpace};
+use crate::argmin_step::ArgminStep;
+use crate::run::{check_at_least, rng_of};
+use argmin::core::{PopulationState, State};
+use argmin::solver::particleswarm::{Particle, ParticleSwarm};
+use rand_chacha::ChaCha8Rng;
+use reform_core::executor::{Run, Solver, Step};
+use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::CoreError;
 use serde::{Deserialize, Serialize};
-use std::time::Instant;
 
 /// Default swarm size: the paper's order of magnitude and argmin's examples (30 to 40).
 pub const DEFAULT_PARTICLES: usize = 30;
@@ -48,24 +49,24 @@ impl Default for ArgminPso {
 /// The name under which this optimiser is registered.
 pub const NAME: &str = "argmin_pso";
 
+/// The argmin swarm between iterations.
+type Swarm =
+    ArgminStep<ParticleSwarm<Vec<f64>, f64, ChaCha8Rng>, PopulationState<Particle<Vec<f64>, f64>, f64>>;
+
 #[typetag::serde(name = "argmin_pso")]
-impl Optimizer for ArgminPso {
+impl Optimizer for ArgminPso {}
+
+impl Solver for ArgminPso {
+    type State = Swarm;
+
     fn name(&self) -> String {
         NAME.into()
     }
 
-    fn minimize(
-        &self,
-        objective: &dyn Objective,
-        space: &SearchSpace,
-        budget: Budget,
-        seed: u64,
-    ) -> Result<OptimizationResult, CoreError> {
-        check_space(objective, space)?;
+    fn init(&self, run: &Run<'_>) -> Result<Swarm, CoreError> {
         let particles = check_at_least("optimizer.particles", self.particles, 1)?;
-        let started = Instant::now();
-        let counted = CountedObjective::new(objective, CountedObjective::<dyn Objective>::cap_of(budget));
-        let max_iters = match budget {
+        let space = run.space();
+        let max_iters = match run.budget() {
             Budget::Evaluations(n) => (n.saturating_sub(particles) / particles) as u64,
             Budget::Iterations(k) => k as u64,
         };
@@ -78,7 +79,7 @@ impl Optimizer for ArgminPso {
             }
         }
         let mut solver: ParticleSwarm<Vec<f64>, f64, _> =
-            ParticleSwarm::new((lo, hi), particles).with_rng_generator(rng_of(seed));
+            ParticleSwarm::new((lo, hi), particles).with_rng_generator(rng_of(run.seed()));
         let bad = |field: &str, v: f64, e: argmin::core::Error| {
             CoreError::invalid(format!("optimizer.{field}"), v, e.to_string())
         };
@@ -93,15 +94,11 @@ impl Optimizer for ArgminPso {
         if let Some(c) = self.social {
             solver = solver.with_social_factor(c).map_err(|e| bad("social", c, e))?;
         }
-        let cost = ArgminCost::new(&counted, space);
-        let outcome = Executor::new(cost, solver)
-            .configure(|state| state.max_iters(max_iters))
-            .timer(false)
-            .run()
-            .map(|r| r.state().get_iter());
-        let iterations = argmin_outcome(NAME, outcome)?
-            .unwrap_or((counted.evaluations().saturating_sub(particles) / particles) as u64);
-        let fallback = space.lower.clone();
-        Ok(counted.finish(NAME, iterations as usize, seed, started, fallback))
+        let state = PopulationState::new().max_iters(max_iters);
+        ArgminStep::init(NAME, solver, state, ArgminCost::new(run.objective(), run.space()))
+    }
+
+    fn next_iter(&self, run: &Run<'_>, swarm: &mut Swarm) -> Result<Step, CoreError> {
+        swarm.step(NAME, ArgminCost::new(run.objective(), run.space()))
     }
 }

@@ -7,12 +7,10 @@
 //! midpoint when `m = 1`); a periodic one gets `m` points spaced by `range / m` from `lower`,
 //! `upper` being the same point as `lower`.
 
-use crate::counted::CountedObjective;
-use crate::run::check_space;
-use reform_core::optimizer::{Budget, Objective, OptimizationResult, Optimizer, SearchSpace};
+use reform_core::executor::{Run, Solver, Step};
+use reform_core::optimizer::{Budget, Optimizer, SearchSpace};
 use reform_core::CoreError;
 use serde::{Deserialize, Serialize};
-use std::time::Instant;
 
 /// Grid search (no settings).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -53,48 +51,64 @@ pub fn grid_value(space: &SearchSpace, i: usize, j: usize, m: usize) -> f64 {
     }
 }
 
+/// Where the sweep is: points per variable and the odometer of the next point (`None` once
+/// the whole grid is done).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Sweep {
+    points: usize,
+    index: Option<Vec<usize>>,
+}
+
 #[typetag::serde(name = "grid_search")]
-impl Optimizer for GridSearch {
+impl Optimizer for GridSearch {}
+
+impl Solver for GridSearch {
+    type State = Sweep;
+
     fn name(&self) -> String {
         NAME.into()
     }
 
-    fn minimize(
-        &self,
-        objective: &dyn Objective,
-        space: &SearchSpace,
-        budget: Budget,
-        seed: u64,
-    ) -> Result<OptimizationResult, CoreError> {
-        check_space(objective, space)?;
-        let started = Instant::now();
-        let d = space.dimension();
-        let (m, cap) = match budget {
-            Budget::Evaluations(n) => (points_per_variable(n, d), Some(n)),
-            Budget::Iterations(m) => (m.max(1), None),
+    /// `Budget::Iterations(m)` is `m` points per variable: the sweep ends itself.
+    fn iteration_limit(&self, _budget: Budget) -> Option<usize> {
+        None
+    }
+
+    fn init(&self, run: &Run<'_>) -> Result<Sweep, CoreError> {
+        let d = run.dimension();
+        let points = match run.budget() {
+            Budget::Evaluations(n) => points_per_variable(n, d),
+            Budget::Iterations(m) => m.max(1),
         };
-        let counted = CountedObjective::new(objective, cap);
-        let mut index = vec![0usize; d];
-        let mut x = vec![0.0; d];
-        'grid: loop {
-            for i in 0..d {
-                x[i] = grid_value(space, i, index[i], m);
-            }
-            let best = counted.best().map(|(_, f)| f);
-            if counted.try_evaluate_against(&x, best.as_ref()).is_none() {
-                break;
-            }
-            // Odometer step over the m^d grid.
-            for digit in index.iter_mut() {
-                *digit += 1;
-                if *digit < m {
-                    continue 'grid;
-                }
-                *digit = 0;
-            }
-            break;
+        Ok(Sweep {
+            points,
+            index: Some(vec![0; d]),
+        })
+    }
+
+    /// Evaluates one grid point, then moves the odometer to the next.
+    fn next_iter(&self, run: &Run<'_>, sweep: &mut Sweep) -> Result<Step, CoreError> {
+        let m = sweep.points;
+        let Some(index) = &mut sweep.index else {
+            return Ok(Step::Done);
+        };
+        let space = run.space();
+        let x: Vec<f64> = (0..index.len())
+            .map(|i| grid_value(space, i, index[i], m))
+            .collect();
+        let best = run.best().map(|(_, f)| f);
+        if run.evaluate_against(&x, best.as_ref()).is_none() {
+            return Ok(Step::Done);
         }
-        let fallback = space.lower.clone();
-        Ok(counted.finish(NAME, counted.evaluations(), seed, started, fallback))
+        // Odometer step over the m^d grid.
+        for digit in index.iter_mut() {
+            *digit += 1;
+            if *digit < m {
+                return Ok(Step::Continue);
+            }
+            *digit = 0;
+        }
+        sweep.index = None;
+        Ok(Step::Continue)
     }
 }

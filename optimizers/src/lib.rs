@@ -3,20 +3,31 @@
 //! Search methods behind [`reform_core::optimizer::Optimizer`]: the paper's particle swarm
 //! ([`pso`], docs/model.md (14), (15)), comparators over argmin's solvers ([`argmin_pso`], [`nelder_mead`],
 //! [`simulated_annealing`]), and untuned references ([`random_search`], [`grid_search`]).
-//! Every run goes through [`counted::CountedObjective`], which counts evaluations, enforces the
-//! evaluation budget and records the best value per evaluation in the same form for all.
+//! Each is a [`Solver`](reform_core::executor::Solver) (`init` and `next_iter`) run by the one
+//! [`Executor`](reform_core::executor::Executor) of reform-core, which counts every
+//! evaluation, enforces the budget, keeps the history and the time, tells the observers
+//! ([`observers::CsvLog`], a progress bar, Ctrl-C) and builds the result; and each is
+//! registered with typetag ([`Optimizer`](reform_core::optimizer::Optimizer)) so that scenario
+//! files name it by `type`. The structured solver ([`structured`]) also needs the problem, so
+//! it is called directly rather than named in scenario files.
 #![warn(missing_docs)]
 
 pub mod argmin_cost;
 pub mod argmin_pso;
-pub mod counted;
+pub mod argmin_step;
 pub mod grid_search;
 pub mod nelder_mead;
+pub mod observers;
 pub mod pso;
 pub mod random_search;
 pub mod run;
 pub mod simulated_annealing;
 pub mod structured;
+
+/// The evaluation counter of reform-core's executor, re-exported for the crates that wrap objectives in it.
+pub mod counted {
+    pub use reform_core::counted::{CountedObjective, EXHAUSTED};
+}
 
 pub use argmin_pso::ArgminPso;
 pub use grid_search::GridSearch;

@@ -7,14 +7,15 @@
 //! the cost (see [`ArgminCost`]), so the simplex may cross the wrap.
 
 use crate::argmin_cost::ArgminCost;
-use crate::counted::CountedObjective;
-use crate::run::{argmin_outcome, check_at_least, check_space, random_point, rng_of};
-use argmin::core::{Executor, State};
+use crate::argmin_step::ArgminStep;
+use crate::run::{check_at_least, random_point, rng_of};
+use argmin::core::{IterState, State};
 use argmin::solver::neldermead::NelderMead as ArgminNelderMead;
-use reform_core::optimizer::{Budget, Objective, OptimizationResult, Optimizer, SearchSpace};
+use rand_chacha::ChaCha8Rng;
+use reform_core::executor::{Run, Solver, Step};
+use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::CoreError;
 use serde::{Deserialize, Serialize};
-use std::time::Instant;
 
 /// Default number of starts: enough to cover a few basins of the placement angle on the
 /// default budget, while leaving each start several hundred evaluations to converge.
@@ -54,21 +55,36 @@ impl Default for NelderMead {
 /// The name under which this optimiser is registered.
 pub const NAME: &str = "nelder_mead";
 
+/// One argmin simplex between iterations.
+type Simplex = ArgminStep<ArgminNelderMead<Vec<f64>, f64>, IterState<Vec<f64>, (), (), (), (), f64>>;
+
+/// The multi-start state: the generator of the starts, how many were made, and the simplex of
+/// the current one with the evaluation count at which its share of the budget ends.
+#[derive(Debug)]
+pub struct Starts {
+    rng: ChaCha8Rng,
+    started: usize,
+    current: Option<(Simplex, usize)>,
+}
+
 #[typetag::serde(name = "nelder_mead")]
-impl Optimizer for NelderMead {
+impl Optimizer for NelderMead {}
+
+impl Solver for NelderMead {
+    type State = Starts;
+
     fn name(&self) -> String {
         NAME.into()
     }
 
-    fn minimize(
-        &self,
-        objective: &dyn Objective,
-        space: &SearchSpace,
-        budget: Budget,
-        seed: u64,
-    ) -> Result<OptimizationResult, CoreError> {
-        check_space(objective, space)?;
-        let starts = check_at_least("optimizer.starts", self.starts, 1)?;
+    /// Under `Budget::Iterations(k)` each start runs at most `k` simplex iterations and the
+    /// solver ends itself after its `starts` starts.
+    fn iteration_limit(&self, _budget: Budget) -> Option<usize> {
+        None
+    }
+
+    fn init(&self, run: &Run<'_>) -> Result<Starts, CoreError> {
+        check_at_least("optimizer.starts", self.starts, 1)?;
         if !(self.simplex_fraction > 0.0 && self.simplex_fraction.is_finite()) {
             return Err(CoreError::invalid(
                 "optimizer.simplex_fraction",
@@ -83,56 +99,64 @@ impl Optimizer for NelderMead {
                 "must be >= 0",
             ));
         }
-        let started = Instant::now();
-        let cap = CountedObjective::<dyn Objective>::cap_of(budget);
-        let counted = CountedObjective::new(objective, cap);
-        let max_iters = match budget {
+        Ok(Starts {
+            rng: rng_of(run.seed()),
+            started: 0,
+            current: None,
+        })
+    }
+
+    /// One simplex iteration of the current start, or the next start (its initial simplex)
+    /// when the current one has converged or spent its share.
+    fn next_iter(&self, run: &Run<'_>, s: &mut Starts) -> Result<Step, CoreError> {
+        let space = run.space();
+        if let Some((simplex, stop_at)) = &mut s.current {
+            let cost = ArgminCost::new(run.objective(), space).with_stop_at(*stop_at);
+            if simplex.step(NAME, cost)? == Step::Continue {
+                return Ok(Step::Continue);
+            }
+            s.current = None;
+        }
+        let capped = matches!(run.budget(), Budget::Evaluations(_));
+        // Further starts while the budget lasts (the first `starts` share it; a start that
+        // converges early leaves its rest to the next ones).
+        if run.exhausted() || !(s.started < self.starts || capped) {
+            return Ok(Step::Done);
+        }
+        let x0 = random_point(space, &mut s.rng);
+        let mut simplex = vec![x0.clone()];
+        for i in 0..space.dimension() {
+            let mut v = x0.clone();
+            let step = self.simplex_fraction * (space.upper[i] - space.lower[i]);
+            // Step inwards so the vertex stays in the box for a bounded variable.
+            v[i] += if v[i] + step <= space.upper[i] || space.periodic[i] {
+                step
+            } else {
+                -step
+            };
+            simplex.push(v);
+        }
+        let share = run.remaining() / self.starts.saturating_sub(s.started).max(1);
+        s.started += 1;
+        if share <= space.dimension() {
+            // argmin's Nelder-Mead unwraps the costs of its initial simplex, so a start that
+            // cannot afford them evaluates its vertices directly instead.
+            for v in simplex.iter().take(share.max(1)) {
+                let _ = run.evaluate(v);
+            }
+            return Ok(Step::Continue);
+        }
+        let max_iters = match run.budget() {
             Budget::Evaluations(_) => u64::MAX,
             Budget::Iterations(k) => k as u64,
         };
-        let mut rng = rng_of(seed);
-        let mut iterations = 0u64;
-        let mut start = 0;
-        // Further starts while the budget lasts (the first `starts` share it; a start that
-        // converges early leaves its rest to the next ones).
-        while !counted.exhausted() && (start < starts || cap.is_some()) {
-            let x0 = random_point(space, &mut rng);
-            let mut simplex = vec![x0.clone()];
-            for i in 0..space.dimension() {
-                let mut v = x0.clone();
-                let step = self.simplex_fraction * (space.upper[i] - space.lower[i]);
-                // Step inwards so the vertex stays in the box for a bounded variable.
-                v[i] += if v[i] + step <= space.upper[i] || space.periodic[i] {
-                    step
-                } else {
-                    -step
-                };
-                simplex.push(v);
-            }
-            let share = counted.remaining() / starts.saturating_sub(start).max(1);
-            start += 1;
-            if share <= space.dimension() {
-                // argmin's Nelder-Mead unwraps the costs of its initial simplex, so a start
-                // that cannot afford them evaluates its vertices directly instead.
-                for v in simplex.iter().take(share.max(1)) {
-                    let _ = counted.try_evaluate(v);
-                }
-                continue;
-            }
-            let cost = ArgminCost::new(&counted, space).with_share(share);
-            let solver = ArgminNelderMead::new(simplex)
-                .with_sd_tolerance(self.sd_tolerance)
-                .map_err(|e| {
-                    CoreError::invalid("optimizer.sd_tolerance", self.sd_tolerance, e.to_string())
-                })?;
-            let outcome = Executor::new(cost, solver)
-                .configure(|state| state.max_iters(max_iters))
-                .timer(false)
-                .run()
-                .map(|r| r.state().get_iter());
-            iterations += argmin_outcome(NAME, outcome)?.unwrap_or(0);
-        }
-        let fallback = space.lower.clone();
-        Ok(counted.finish(NAME, iterations as usize, seed, started, fallback))
+        let stop_at = run.objective().requested().saturating_add(share);
+        let solver = ArgminNelderMead::new(simplex)
+            .with_sd_tolerance(self.sd_tolerance)
+            .map_err(|e| CoreError::invalid("optimizer.sd_tolerance", self.sd_tolerance, e.to_string()))?;
+        let cost = ArgminCost::new(run.objective(), space).with_stop_at(stop_at);
+        let simplex = ArgminStep::init(NAME, solver, IterState::new().max_iters(max_iters), cost)?;
+        s.current = Some((simplex, stop_at));
+        Ok(Step::Continue)
     }
 }

@@ -16,12 +16,10 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use reform_core::optimizer::{
-    Budget, Fitness, HistoryPoint, Objective, OptimizationResult, Optimizer, SearchSpace,
-};
+use reform_core::executor::{Run, Solver, Step, EXHAUSTED};
+use reform_core::optimizer::{Budget, Fitness, Optimizer, SearchSpace};
 use reform_core::CoreError;
 use serde::{Deserialize, Serialize};
-use std::time::Instant;
 
 /// Default swarm size: 30 particles, the usual size for problems of a few to a dozen
 /// variables (Kennedy and Eberhart; the paper does not state its own).
@@ -103,15 +101,7 @@ struct Particle {
 }
 
 impl Pso {
-    fn check(&self, objective: &dyn Objective, space: &SearchSpace) -> Result<(), CoreError> {
-        space.validate()?;
-        if space.dimension() != objective.dimension() {
-            return Err(CoreError::Dimension {
-                field: "search_space".into(),
-                expected: objective.dimension(),
-                got: space.dimension(),
-            });
-        }
+    fn check(&self) -> Result<(), CoreError> {
         if self.particles == 0 {
             return Err(CoreError::invalid("optimizer.particles", 0, "must be at least 1"));
         }
@@ -180,83 +170,6 @@ impl Pso {
         }
     }
 
-    /// The swarm's run: initial evaluation, then `q_max` synchronous iterations; returns the
-    /// global best point, its fitness, the number of evaluations and the history.
-    fn run_swarm(
-        &self,
-        objective: &dyn Objective,
-        space: &SearchSpace,
-        q_max: usize,
-        clamp: &[f64],
-        seed: u64,
-    ) -> (Vec<f64>, Fitness, usize, Vec<HistoryPoint>) {
-        let mut swarm: Vec<Particle> = (0..self.particles)
-            .map(|k| self.initial(k, space, clamp, seed))
-            .collect();
-        swarm.par_iter_mut().for_each(|p| {
-            p.best = objective.evaluate(&p.x);
-        });
-        let mut evaluations = self.particles;
-        let mut g = global_best(&swarm);
-        let mut g_x = swarm[g].best_x.clone();
-        let mut g_f = swarm[g].best;
-        let mut history = vec![HistoryPoint {
-            iteration: 0,
-            evaluations,
-            best: g_f,
-        }];
-        // The iteration of the feasibility restart: a tenth into the run, so that a swarm that
-        // finds its way out of an infeasible start on its own is left alone.
-        let restart_at = (q_max / RESTART_FRACTION).max(1);
-        for q in 1..=q_max {
-            let w = if q_max > 1 {
-                self.w_max - (self.w_max - self.w_min) * (q - 1) as f64 / (q_max - 1) as f64
-            } else {
-                self.w_max
-            };
-            let g_ref = &g_x;
-            // Feasibility restart: a swarm that starts at the minimum radii can lie entirely
-            // in an infeasible basin (a vehicle that arrives too early even when slowest: the
-            // paper's circle-to-triangle case, where every seed ended at an infeasible 55.9 s
-            // instead of the feasible 66.5 s). If the swarm is still infeasible at
-            // `restart_at`, the odd particles start again, once, anywhere in the box (every
-            // variable uniform, personal best forgotten); within the budget, from their own
-            // random streams.
-            let restart = q == restart_at && !g_f.is_feasible() && self.bounded_init == BoundedInit::Lower;
-            swarm.par_iter_mut().enumerate().for_each(|(k, p)| {
-                let restarted = restart && k % 2 == 1;
-                if restarted {
-                    restart_particle(p, space);
-                } else {
-                    self.step(p, g_ref, w, space, clamp);
-                }
-                let f = if restarted {
-                    Some(objective.evaluate(&p.x))
-                } else {
-                    objective.evaluate_against(&p.x, Some(&p.best))
-                };
-                if let Some(f) = f {
-                    if f.better_than(&p.best) {
-                        p.best = f;
-                        p.best_x.clone_from(&p.x);
-                    }
-                }
-            });
-            evaluations += self.particles;
-            g = global_best(&swarm);
-            if swarm[g].best.better_than(&g_f) {
-                g_f = swarm[g].best;
-                g_x.clone_from(&swarm[g].best_x);
-            }
-            history.push(HistoryPoint {
-                iteration: q,
-                evaluations,
-                best: g_f,
-            });
-        }
-        (g_x, g_f, evaluations, history)
-    }
-
     /// One move of a particle, (14) with inertia `w`, then clamping and wrapping.
     fn step(&self, p: &mut Particle, g: &[f64], w: f64, space: &SearchSpace, clamp: &[f64]) {
         for d in 0..p.x.len() {
@@ -276,7 +189,6 @@ impl Pso {
     }
 }
 
-/// Index of the best personal best, the lowest index among equals.
 /// Starts a particle again anywhere in the box, every variable uniform and the personal best
 /// forgotten (the feasibility restart of [`Pso`]).
 fn restart_particle(p: &mut Particle, space: &SearchSpace) {
@@ -292,6 +204,7 @@ fn restart_particle(p: &mut Particle, space: &SearchSpace) {
     };
 }
 
+/// Index of the best personal best, the lowest index among equals.
 fn global_best(swarm: &[Particle]) -> usize {
     let mut g = 0;
     for (k, p) in swarm.iter().enumerate().skip(1) {
@@ -302,53 +215,137 @@ fn global_best(swarm: &[Particle]) -> usize {
     g
 }
 
+/// The swarm between iterations.
+pub struct Swarm {
+    particles: Vec<Particle>,
+    /// Global best point and fitness (of the previous iteration, during an iteration).
+    g_x: Vec<f64>,
+    g_f: Fitness,
+    /// Velocity limit per variable.
+    clamp: Vec<f64>,
+    /// Iterations done, and allowed by the budget.
+    q: usize,
+    q_max: usize,
+    /// The iteration of the feasibility restart.
+    restart_at: usize,
+}
+
+impl std::fmt::Debug for Swarm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Swarm")
+            .field("particles", &self.particles.len())
+            .field("g_f", &self.g_f)
+            .field("q", &self.q)
+            .field("q_max", &self.q_max)
+            .finish_non_exhaustive()
+    }
+}
+
 #[typetag::serde(name = "pso")]
-impl Optimizer for Pso {
+impl Optimizer for Pso {}
+
+impl Solver for Pso {
+    type State = Swarm;
+
     fn name(&self) -> String {
         "pso".into()
     }
 
-    fn minimize(
-        &self,
-        objective: &dyn Objective,
-        space: &SearchSpace,
-        budget: Budget,
-        seed: u64,
-    ) -> Result<OptimizationResult, CoreError> {
-        let started = Instant::now();
-        self.check(objective, space)?;
-        let q_max = self.iterations(budget)?;
+    /// The initial swarm, every particle evaluated (iteration 0 of (15)).
+    fn init(&self, run: &Run<'_>) -> Result<Swarm, CoreError> {
+        self.check()?;
+        let space = run.space();
+        let q_max = self.iterations(run.budget())?;
+        // A zero-width variable (lower = upper) never moves.
         let clamp: Vec<f64> = (0..space.dimension())
-            .map(|d| {
-                let range = space.upper[d] - space.lower[d];
-                // A zero-width variable (lower = upper) never moves.
-                self.velocity_clamp * range
-            })
+            .map(|d| self.velocity_clamp * (space.upper[d] - space.lower[d]))
             .collect();
-        // The whole run on a worker of the current rayon pool: each iteration's parallel
-        // evaluation then starts from a worker thread (its jobs are picked up by the other
-        // workers while they still look for work) instead of being injected from outside the
-        // pool, which costs two thread wake-ups per iteration (futex; about 4 ms of system
-        // time per three-vehicle plan, more than half of its wall time). The same work in the
-        // same order: the result does not depend on where it runs.
-        let (g_x, g_f, evaluations, history) =
-            rayon::scope(|_| self.run_swarm(objective, space, q_max, &clamp, seed));
-        Ok(OptimizationResult {
-            optimizer: self.name(),
-            best_x: g_x,
-            best: g_f,
-            evaluations,
-            iterations: q_max,
-            history,
-            seed,
-            wall_time_s: started.elapsed().as_secs_f64(),
+        let mut particles: Vec<Particle> = (0..self.particles)
+            .map(|k| self.initial(k, space, &clamp, run.seed()))
+            .collect();
+        particles.par_iter_mut().for_each(|p| {
+            p.best = run.evaluate(&p.x).unwrap_or(EXHAUSTED);
+        });
+        let g = global_best(&particles);
+        Ok(Swarm {
+            g_x: particles[g].best_x.clone(),
+            g_f: particles[g].best,
+            particles,
+            clamp,
+            q: 0,
+            q_max,
+            // A tenth into the run, so that a swarm that finds its way out of an infeasible
+            // start on its own is left alone.
+            restart_at: (q_max / RESTART_FRACTION).max(1),
         })
+    }
+
+    /// One synchronous iteration: every particle moves by (14) against the global best of the
+    /// previous iteration and is evaluated, in parallel; then the global best is reduced in
+    /// particle order.
+    fn next_iter(&self, run: &Run<'_>, s: &mut Swarm) -> Result<Step, CoreError> {
+        if s.q >= s.q_max {
+            return Ok(Step::Done);
+        }
+        s.q += 1;
+        let (q, q_max) = (s.q, s.q_max);
+        let space = run.space();
+        let w = if q_max > 1 {
+            self.w_max - (self.w_max - self.w_min) * (q - 1) as f64 / (q_max - 1) as f64
+        } else {
+            self.w_max
+        };
+        // Feasibility restart: a swarm that starts at the minimum radii can lie entirely in an
+        // infeasible basin (a vehicle that arrives too early even when slowest: the paper's
+        // circle-to-triangle case, where every seed ended at an infeasible 55.9 s instead of
+        // the feasible 66.5 s). If the swarm is still infeasible at `restart_at`, the odd
+        // particles start again, once, anywhere in the box (every variable uniform, personal
+        // best forgotten); within the budget, from their own random streams.
+        let restart = q == s.restart_at && !s.g_f.is_feasible() && self.bounded_init == BoundedInit::Lower;
+        let (g_ref, clamp) = (&s.g_x, &s.clamp);
+        s.particles.par_iter_mut().enumerate().for_each(|(k, p)| {
+            let restarted = restart && k % 2 == 1;
+            if restarted {
+                restart_particle(p, space);
+            } else {
+                self.step(p, g_ref, w, space, clamp);
+            }
+            let f = if restarted {
+                Some(run.evaluate(&p.x).unwrap_or(EXHAUSTED))
+            } else {
+                run.evaluate_against(&p.x, Some(&p.best))
+                    .unwrap_or(Some(EXHAUSTED))
+            };
+            if let Some(f) = f {
+                if f.better_than(&p.best) {
+                    p.best = f;
+                    p.best_x.clone_from(&p.x);
+                }
+            }
+        });
+        let g = global_best(&s.particles);
+        if s.particles[g].best.better_than(&s.g_f) {
+            s.g_f = s.particles[g].best;
+            s.g_x.clone_from(&s.particles[g].best_x);
+        }
+        Ok(Step::Continue)
+    }
+
+    /// The whole run on a worker of the current rayon pool: each iteration's parallel
+    /// evaluation then starts from a worker thread (its jobs are picked up by the other workers
+    /// while they still look for work) instead of being injected from outside the pool, which
+    /// costs two thread wake-ups per iteration (futex; about 4 ms of system time per
+    /// three-vehicle plan, more than half of its wall time). The same work in the same order:
+    /// the result does not depend on where it runs.
+    fn within<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        rayon::scope(|_| f())
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use reform_core::optimizer::{Minimizer, Objective};
 
     /// A shifted sphere with a periodic first variable whose optimum sits across the wrap.
     struct Sphere;
@@ -436,7 +433,10 @@ mod tests {
         assert!(r.best.value < 1e-6, "{:?}", r.best);
         assert!((r.best_x[0] - 6.2).abs() < 1e-3, "{:?}", r.best_x);
         assert_eq!(r.evaluations, 30 * 151);
-        assert_eq!(r.history.len(), 151);
+        assert_eq!(r.iterations, 150);
+        // The history starts with the initial swarm and ends at the best.
+        assert_eq!((r.history[0].iteration, r.history[0].evaluations), (0, 30));
+        assert_eq!(r.history.last().unwrap().best, r.best);
         // The history is monotone: the global best never gets worse.
         for w in r.history.windows(2) {
             assert!(!w[0].best.better_than(&w[1].best));

@@ -7,17 +7,17 @@
 //! variables wrapping (see [`ArgminCost`]). One iteration costs one evaluation.
 
 use crate::argmin_cost::ArgminCost;
-use crate::counted::CountedObjective;
-use crate::run::{argmin_outcome, check_space, random_point, rng_of};
-use argmin::core::{CostFunction, Error, Executor, State};
+use crate::argmin_step::ArgminStep;
+use crate::run::{random_point, rng_of};
+use argmin::core::{CostFunction, Error, IterState, State};
 use argmin::solver::simulatedannealing::{Anneal, SimulatedAnnealing as ArgminSa};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
-use reform_core::optimizer::{Budget, Objective, OptimizationResult, Optimizer, SearchSpace};
+use reform_core::executor::{Run, Solver, Step};
+use reform_core::optimizer::{Budget, Objective, Optimizer};
 use reform_core::CoreError;
 use serde::{Deserialize, Serialize};
 use std::sync::Mutex;
-use std::time::Instant;
 
 /// Default initial temperature, in units of the objective (seconds of forming time for the
 /// planner): a few seconds of worse T are accepted early, none late.
@@ -55,7 +55,7 @@ pub const NAME: &str = "simulated_annealing";
 /// The argmin problem of simulated annealing: our cost plus the seeded move.
 struct Annealed<'c, 'o, O: Objective + ?Sized> {
     cost: ArgminCost<'c, 'o, O>,
-    rng: Mutex<ChaCha8Rng>,
+    rng: &'c Mutex<ChaCha8Rng>,
     initial_temperature: f64,
     step_fraction: f64,
 }
@@ -95,57 +95,71 @@ impl<O: Objective + ?Sized> Anneal for Annealed<'_, '_, O> {
     }
 }
 
+/// argmin's annealing state: the point, no gradient, Hessian or Jacobian, a cost.
+type SaState = IterState<Vec<f64>, (), (), (), (), f64>;
+
+/// The annealing between iterations: argmin's solver and state, and the move generator.
+#[derive(Debug)]
+pub struct Annealing {
+    step: ArgminStep<ArgminSa<f64, ChaCha8Rng>, SaState>,
+    rng: Mutex<ChaCha8Rng>,
+}
+
+impl SimulatedAnnealing {
+    fn problem<'c, 'o>(
+        &self,
+        run: &'c Run<'o>,
+        rng: &'c Mutex<ChaCha8Rng>,
+    ) -> Annealed<'c, 'o, dyn Objective + 'o> {
+        Annealed {
+            cost: ArgminCost::new(run.objective(), run.space()),
+            rng,
+            initial_temperature: self.initial_temperature,
+            step_fraction: self.step_fraction,
+        }
+    }
+}
+
 #[typetag::serde(name = "simulated_annealing")]
-impl Optimizer for SimulatedAnnealing {
+impl Optimizer for SimulatedAnnealing {}
+
+impl Solver for SimulatedAnnealing {
+    type State = Annealing;
+
     fn name(&self) -> String {
         NAME.into()
     }
 
-    fn minimize(
-        &self,
-        objective: &dyn Objective,
-        space: &SearchSpace,
-        budget: Budget,
-        seed: u64,
-    ) -> Result<OptimizationResult, CoreError> {
-        check_space(objective, space)?;
+    fn init(&self, run: &Run<'_>) -> Result<Annealing, CoreError> {
         for (field, v) in [
             ("optimizer.initial_temperature", self.initial_temperature),
             ("optimizer.step_fraction", self.step_fraction),
         ] {
             CoreError::check_positive(field, v)?;
         }
-        let started = Instant::now();
-        let counted = CountedObjective::new(objective, CountedObjective::<dyn Objective>::cap_of(budget));
-        let max_iters = match budget {
+        let max_iters = match run.budget() {
             Budget::Evaluations(n) => n.saturating_sub(1) as u64,
             Budget::Iterations(k) => k as u64,
         };
-        let mut rng = rng_of(seed);
-        let x0 = random_point(space, &mut rng);
-        let solver =
-            ArgminSa::new_with_rng(self.initial_temperature, rng_of(seed ^ SOLVER_STREAM)).map_err(|e| {
+        let mut rng = rng_of(run.seed());
+        let x0 = random_point(run.space(), &mut rng);
+        let solver = ArgminSa::new_with_rng(self.initial_temperature, rng_of(run.seed() ^ SOLVER_STREAM))
+            .map_err(|e| {
                 CoreError::invalid(
                     "optimizer.initial_temperature",
                     self.initial_temperature,
                     e.to_string(),
                 )
             })?;
-        let problem = Annealed {
-            cost: ArgminCost::new(&counted, space),
-            rng: Mutex::new(rng),
-            initial_temperature: self.initial_temperature,
-            step_fraction: self.step_fraction,
-        };
-        let outcome = Executor::new(problem, solver)
-            .configure(|state| state.param(x0).max_iters(max_iters))
-            .timer(false)
-            .run()
-            .map(|r| r.state().get_iter());
-        let iterations =
-            argmin_outcome(NAME, outcome)?.unwrap_or(counted.evaluations().saturating_sub(1) as u64);
-        let fallback = space.lower.clone();
-        Ok(counted.finish(NAME, iterations as usize, seed, started, fallback))
+        let rng = Mutex::new(rng);
+        let state = IterState::new().param(x0).max_iters(max_iters);
+        let step = ArgminStep::init(NAME, solver, state, self.problem(run, &rng))?;
+        Ok(Annealing { step, rng })
+    }
+
+    fn next_iter(&self, run: &Run<'_>, a: &mut Annealing) -> Result<Step, CoreError> {
+        let problem = self.problem(run, &a.rng);
+        a.step.step(NAME, problem)
     }
 }
 

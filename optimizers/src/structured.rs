@@ -24,17 +24,15 @@
 //! vehicle `i` in slot `i` (the fixed assignment; with the optimal assignment the objective
 //! reassigns, and the fitting, done for the identity, is a heuristic).
 
-use crate::counted::{CountedObjective, EXHAUSTED};
-use crate::run::{check_space, rng_of};
+use crate::run::{check_at_least, rng_of};
 use rand::Rng;
 use reform_core::dubins::shortest_in;
-use reform_core::optimizer::{Fitness, HistoryPoint, Objective, OptimizationResult, SearchSpace};
+use reform_core::executor::{Executor, Run, Solver, Step, EXHAUSTED};
+use reform_core::optimizer::{Budget, Fitness, Objective, OptimizationResult, SearchSpace};
 use reform_core::problem::Problem;
 use reform_core::{CoreError, Pose};
 use serde::{Deserialize, Serialize};
-use std::cell::RefCell;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::time::Instant;
+use std::collections::VecDeque;
 
 /// The name under which the bench lists this solver.
 pub const NAME: &str = "structured";
@@ -100,48 +98,30 @@ impl Default for StructuredSearch {
     }
 }
 
-/// The inner problem of one run: counts, problem structure, and the full objective.
-struct Inner<'a> {
-    problem: &'a Problem,
-    objective: &'a CountedObjective<'a, dyn Objective + 'a>,
-    space: &'a SearchSpace,
-    template: Vec<f64>,
-    free: Vec<usize>,
+/// The inner problem of one run: the run (which counts), the problem's structure, the
+/// placement layout.
+struct Inner<'r, 'a> {
+    problem: &'r Problem,
+    run: &'r Run<'a>,
+    template: &'r [f64],
+    free: &'r [usize],
     k: usize,
-    dubins_calls: AtomicUsize,
-    budget: usize,
     rho_samples: usize,
-    /// Improvements of the best fitness, indexed by evaluations spent (equivalents).
-    history: RefCell<Vec<HistoryPoint>>,
 }
 
-impl Inner<'_> {
-    fn note(&self, f: Fitness) {
-        let mut h = self.history.borrow_mut();
-        if f.value.is_nan() || h.last().is_some_and(|p| !f.better_than(&p.best)) {
-            return;
-        }
-        let spent = self.spent();
-        h.push(HistoryPoint {
-            iteration: spent,
-            evaluations: spent,
-            best: f,
-        });
-    }
-
-    /// Evaluations spent: full ones plus Dubins calls at `1 / n` each.
-    fn spent(&self) -> usize {
-        let n = self.problem.vehicles.len().max(1);
-        self.objective.evaluations() + self.dubins_calls.load(Ordering::SeqCst).div_ceil(n)
+impl Inner<'_, '_> {
+    /// Evaluations spent: full ones plus Dubins calls at `1 / n` each (the run's count).
+    fn spent_all(&self) -> bool {
+        self.run.exhausted()
     }
 
     /// Length of vehicle `i`'s path to `slot` with radius `rho`; NaN once the budget is spent
     /// (NaN compares false, so a fit stops at once and the placement is dropped).
     fn length(&self, i: usize, slot: Pose, rho: f64) -> f64 {
-        if self.spent() >= self.budget {
+        if self.spent_all() {
             return f64::NAN;
         }
-        self.dubins_calls.fetch_add(1, Ordering::SeqCst);
+        self.run.charge_partial(self.problem.vehicles.len().max(1));
         let v = &self.problem.vehicles[i];
         shortest_in(v.start, slot, rho, self.problem.options.words).map_or(f64::INFINITY, |p| p.length())
     }
@@ -233,16 +213,17 @@ impl Inner<'_> {
     /// Full decision vector and fitness for a placement (free variables), trying the window
     /// targets in turn until the candidate is feasible.
     fn solve_placement(&self, placement: &[f64]) -> Option<(Vec<f64>, Fitness)> {
-        if self.spent() >= self.budget {
+        if self.spent_all() {
             return None;
         }
         let n = self.problem.vehicles.len();
-        let mut full = self.template.clone();
+        let space = self.run.space();
+        let mut full = self.template.to_vec();
         for (j, &idx) in self.free.iter().enumerate() {
             full[idx] = placement[j];
         }
         let slots = self.problem.target.slots(&full, n).ok()?;
-        let bounds = |i: usize| (self.space.lower[self.k + i], self.space.upper[self.k + i]);
+        let bounds = |i: usize| (space.lower[self.k + i], space.upper[self.k + i]);
         let mut scans: Vec<Scan> = (0..n)
             .map(|i| {
                 let (lo, hi) = bounds(i);
@@ -264,7 +245,7 @@ impl Inner<'_> {
             scans[i] = sc;
             t = t.max(time(i, &scans));
         }
-        if self.spent() >= self.budget || !t.is_finite() {
+        if self.spent_all() || !t.is_finite() {
             return None;
         }
         let critical = order[0];
@@ -285,11 +266,10 @@ impl Inner<'_> {
                 };
                 x.push(rho);
             }
-            if self.spent() >= self.budget {
+            if self.spent_all() {
                 break;
             }
-            let f = self.objective.evaluate(&x);
-            self.note(f);
+            let f = self.run.evaluate(&x).unwrap_or(EXHAUSTED);
             if best.as_ref().is_none_or(|(_, b)| f.better_than(b)) {
                 best = Some((x, f));
             }
@@ -313,7 +293,8 @@ struct Scan {
 
 impl StructuredSearch {
     /// Minimises the planner's `objective` of `problem` over `space` (free placement
-    /// variables first, then one radius per vehicle) within `budget` evaluations.
+    /// variables first, then one radius per vehicle) within `budget` evaluations, run by the
+    /// executor ([`StructuredSolver`]).
     ///
     /// # Errors
     /// [`CoreError`] when the space does not match the objective or the problem's layout, or a
@@ -326,14 +307,68 @@ impl StructuredSearch {
         budget: usize,
         seed: u64,
     ) -> Result<OptimizationResult, CoreError> {
-        check_space(objective, space)?;
+        let solver = StructuredSolver {
+            search: self.clone(),
+            problem,
+        };
+        Executor::new(&solver, objective, space, Budget::Evaluations(budget), seed).run()
+    }
+}
+
+/// The structured search of one problem, as a [`Solver`]: one iteration is one placement of
+/// the outer grid, then one round of the compass search.
+#[derive(Debug, Clone)]
+pub struct StructuredSolver<'p> {
+    /// The settings.
+    pub search: StructuredSearch,
+    /// The problem whose planner objective is minimised.
+    pub problem: &'p Problem,
+}
+
+/// Where the structured search is.
+#[derive(Debug)]
+pub struct Structured {
+    free: Vec<usize>,
+    template: Vec<f64>,
+    /// Grid points per placement variable, and the grid's random offset.
+    m: usize,
+    offset: Vec<f64>,
+    phase: Phase,
+}
+
+/// The phases of the structured search.
+#[derive(Debug)]
+enum Phase {
+    /// The outer grid, at point `next`, with the placements scored so far.
+    Grid {
+        next: usize,
+        scored: Vec<(Vec<f64>, Fitness)>,
+    },
+    /// The compass search: the starts left, and the current one (point, fitness, steps).
+    Refine {
+        starts: VecDeque<(Vec<f64>, Fitness)>,
+        current: Option<(Vec<f64>, Fitness, Vec<f64>)>,
+    },
+    /// Nothing left to do.
+    Finished,
+}
+
+impl Solver for StructuredSolver<'_> {
+    type State = Structured;
+
+    fn name(&self) -> String {
+        NAME.into()
+    }
+
+    fn init(&self, run: &Run<'_>) -> Result<Structured, CoreError> {
         for (field, v) in [
-            ("optimizer.grid_points", self.grid_points),
-            ("optimizer.refine_starts", self.refine_starts),
-            ("optimizer.rho_samples", self.rho_samples),
+            ("optimizer.grid_points", self.search.grid_points),
+            ("optimizer.refine_starts", self.search.refine_starts),
+            ("optimizer.rho_samples", self.search.rho_samples),
         ] {
-            crate::run::check_at_least(field, v, 1)?;
+            check_at_least(field, v, 1)?;
         }
+        let (problem, space) = (self.problem, run.space());
         let n = problem.vehicles.len();
         let vars = problem.target.variables();
         let free: Vec<usize> = (0..vars.len()).filter(|&j| vars[j].is_free()).collect();
@@ -346,91 +381,126 @@ impl StructuredSearch {
                 got: space.dimension(),
             });
         }
-        let started = Instant::now();
-        let counted: CountedObjective<'_, dyn Objective> = CountedObjective::new(objective, Some(budget));
-        let inner = Inner {
-            problem,
-            objective: &counted,
-            space,
-            template,
-            free,
-            k,
-            dubins_calls: AtomicUsize::new(0),
-            budget,
-            rho_samples: self.rho_samples,
-            history: RefCell::new(vec![]),
+        let budget = match run.budget() {
+            Budget::Evaluations(b) | Budget::Iterations(b) => b,
         };
-        let mut rng = rng_of(seed);
+        let mut rng = rng_of(run.seed());
         // Outer grid: points^k, at most a third of the budget's worth of placements (each
         // placement costs several evaluations).
-        let mut m = self.grid_points;
+        let mut m = self.search.grid_points;
         while m > 1 && m.checked_pow(k as u32).is_none_or(|p| p > budget / 3) {
             m -= 1;
         }
         let offset: Vec<f64> = (0..k).map(|_| rng.random::<f64>()).collect();
-        let grid_value = |j: usize, idx: usize| {
-            let (lo, hi) = (space.lower[j], space.upper[j]);
-            if space.periodic[j] {
-                lo + (hi - lo) * (idx as f64 + offset[j]) / m as f64
-            } else {
-                lo + (hi - lo) * (idx as f64 + 0.5) / m as f64
-            }
+        Ok(Structured {
+            free,
+            template,
+            m,
+            offset,
+            phase: Phase::Grid {
+                next: 0,
+                scored: vec![],
+            },
+        })
+    }
+
+    fn next_iter(&self, run: &Run<'_>, st: &mut Structured) -> Result<Step, CoreError> {
+        let space = run.space();
+        let k = st.free.len();
+        let m = st.m;
+        let inner = Inner {
+            problem: self.problem,
+            run,
+            template: &st.template,
+            free: &st.free,
+            k,
+            rho_samples: self.search.rho_samples,
         };
-        let mut scored: Vec<(Vec<f64>, Fitness)> = vec![];
-        let total = m.pow(k as u32);
-        for g in 0..total {
-            let mut rest = g;
-            let p: Vec<f64> = (0..k)
-                .map(|j| {
-                    let idx = rest % m;
-                    rest /= m;
-                    grid_value(j, idx)
-                })
-                .collect();
-            match inner.solve_placement(&p) {
-                Some((_, f)) => scored.push((p, f)),
-                None => break,
-            }
-        }
-        scored.sort_by(|a, b| a.1.compare(&b.1));
-        let mut iterations = 1;
-        // Compass search from the best grid points.
-        for (p0, f0) in scored.into_iter().take(self.refine_starts) {
-            let (mut p, mut f) = (p0, f0);
-            let mut step: Vec<f64> = (0..k)
-                .map(|j| 0.5 * (space.upper[j] - space.lower[j]) / m as f64)
-                .collect();
-            'refine: while (0..k).any(|j| step[j] > STEP_TOLERANCE * (space.upper[j] - space.lower[j])) {
-                iterations += 1;
-                let mut improved = false;
-                for j in 0..k {
-                    for sign in [1.0, -1.0] {
-                        let mut q = p.clone();
-                        q[j] += sign * step[j];
-                        space.project(&mut q);
-                        let Some((_, fq)) = inner.solve_placement(&q) else {
-                            break 'refine;
-                        };
-                        if fq.better_than(&f) {
-                            (p, f) = (q, fq);
-                            improved = true;
-                        }
+        match &mut st.phase {
+            Phase::Grid { next, scored } => {
+                let total = m.pow(k as u32);
+                if *next < total {
+                    let mut rest = *next;
+                    *next += 1;
+                    let p: Vec<f64> = (0..k)
+                        .map(|j| {
+                            let idx = rest % m;
+                            rest /= m;
+                            let (lo, hi) = (space.lower[j], space.upper[j]);
+                            if space.periodic[j] {
+                                lo + (hi - lo) * (idx as f64 + st.offset[j]) / m as f64
+                            } else {
+                                lo + (hi - lo) * (idx as f64 + 0.5) / m as f64
+                            }
+                        })
+                        .collect();
+                    if let Some((_, f)) = inner.solve_placement(&p) {
+                        scored.push((p, f));
+                        return Ok(Step::Continue);
                     }
                 }
-                if !improved {
-                    step.iter_mut().for_each(|s| *s *= 0.5);
+                // The grid is done (or the budget ended it): refine from its best points.
+                let mut scored = std::mem::take(scored);
+                scored.sort_by(|a, b| a.1.compare(&b.1));
+                scored.truncate(self.search.refine_starts);
+                st.phase = Phase::Refine {
+                    starts: scored.into(),
+                    current: None,
+                };
+                Ok(Step::Continue)
+            }
+            Phase::Refine { starts, current } => {
+                // Compass search from the best grid points: one round of steps per iteration.
+                loop {
+                    if current.is_none() {
+                        let Some((p0, f0)) = starts.pop_front() else {
+                            st.phase = Phase::Finished;
+                            return Ok(Step::Done);
+                        };
+                        let step: Vec<f64> = (0..k)
+                            .map(|j| 0.5 * (space.upper[j] - space.lower[j]) / m as f64)
+                            .collect();
+                        *current = Some((p0, f0, step));
+                    }
+                    let Some((p, f, step)) = current.as_mut() else {
+                        continue;
+                    };
+                    if !(0..k).any(|j| step[j] > STEP_TOLERANCE * (space.upper[j] - space.lower[j])) {
+                        // This start has converged; the next one if the budget is left.
+                        *current = None;
+                        if inner.spent_all() {
+                            st.phase = Phase::Finished;
+                            return Ok(Step::Done);
+                        }
+                        continue;
+                    }
+                    let mut improved = false;
+                    for j in 0..k {
+                        for sign in [1.0, -1.0] {
+                            let mut q = p.clone();
+                            q[j] += sign * step[j];
+                            space.project(&mut q);
+                            let Some((_, fq)) = inner.solve_placement(&q) else {
+                                // Cut short: this start ends; the next one if the budget is left.
+                                *current = None;
+                                if inner.spent_all() {
+                                    st.phase = Phase::Finished;
+                                }
+                                return Ok(Step::Continue);
+                            };
+                            if fq.better_than(f) {
+                                (*p, *f) = (q, fq);
+                                improved = true;
+                            }
+                        }
+                    }
+                    if !improved {
+                        step.iter_mut().for_each(|s| *s *= 0.5);
+                    }
+                    return Ok(Step::Continue);
                 }
             }
-            if inner.spent() >= budget {
-                break;
-            }
+            Phase::Finished => Ok(Step::Done),
         }
-        let mut result = counted.finish(NAME, iterations, seed, started, space.lower.clone());
-        result.evaluations = inner.spent();
-        result.history = inner.history.into_inner();
-        if result.best_x.len() != space.dimension() {
-            result.best = EXHAUSTED;
-        }
-        Ok(result)
     }
 }

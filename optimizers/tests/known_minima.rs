@@ -2,10 +2,11 @@
 //! shifted sphere in a box, and a periodic function whose minimum sits next to the wrap. Also:
 //! every evaluated point lies in the box (periodicity respected), the evaluation budget is
 //! never exceeded (counted by the test objective itself, not taken from settings), and the
-//! same seed gives the same result.
+//! same seed gives the same result. The paper's particle swarm is held to the same tests as
+//! the comparators.
 
 use reform_core::optimizer::{Budget, Fitness, Objective, Optimizer, SearchSpace};
-use reform_optimizers::{ArgminPso, GridSearch, NelderMead, RandomSearch, SimulatedAnnealing};
+use reform_optimizers::{ArgminPso, GridSearch, NelderMead, Pso, RandomSearch, SimulatedAnnealing};
 use std::f64::consts::TAU;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -53,6 +54,7 @@ impl<F: Fn(&[f64]) -> f64 + Sync> Objective for Probe<F> {
 
 fn optimizers() -> Vec<Box<dyn Optimizer>> {
     vec![
+        Box::new(Pso::default()),
         Box::new(ArgminPso::default()),
         Box::new(NelderMead::default()),
         Box::new(SimulatedAnnealing {
@@ -187,7 +189,7 @@ fn every_optimizer_finds_the_minimum_across_the_wrap_and_stays_in_the_box() {
 #[test]
 fn convergent_methods_cross_the_wrap() {
     let space = periodic_space();
-    for opt in optimizers().into_iter().take(3) {
+    for opt in optimizers().into_iter().take(4) {
         for seed in 0..4 {
             let probe = Probe::new(periodic, periodic_space());
             let r = opt
@@ -210,9 +212,17 @@ fn budgets_are_enforced_by_counting() {
     for budget in [1, 40, 257] {
         for opt in optimizers() {
             let probe = Probe::new(sphere, sphere_space());
-            let r = opt
-                .minimize(&probe, &sphere_space(), Budget::Evaluations(budget), 3)
-                .unwrap();
+            let run = opt.minimize(&probe, &sphere_space(), Budget::Evaluations(budget), 3);
+            let particles = reform_optimizers::pso::DEFAULT_PARTICLES;
+            if opt.name() == "pso" && budget < particles {
+                // Below one evaluation per particle the swarm refuses the budget, naming it,
+                // before evaluating anything.
+                let e = run.unwrap_err();
+                assert!(e.to_string().contains("budget.evaluations"), "{e}");
+                assert_eq!(probe.calls.load(Ordering::SeqCst), 0);
+                continue;
+            }
+            let r = run.unwrap();
             let calls = probe.calls.load(Ordering::SeqCst);
             assert!(
                 calls <= budget,

@@ -4,7 +4,7 @@
 
 use reform_core::arrival::constant_speed_window_s;
 use reform_core::optimizer::Budget;
-use reform_core::optimizer::Optimizer;
+use reform_core::optimizer::Minimizer;
 use reform_core::planner::Planner;
 use reform_core::problem::SpeedModel;
 use reform_core::problem::{PlannerOptions, Problem};

@@ -110,20 +110,17 @@ pub fn constant_speed_plan(
         min_separation_m: min_separation.distance_m,
         vehicles: vehicle_plans,
         separation_margin_m: 0.0,
-        optimizer: OptimizationResult {
-            optimizer: "none".into(),
-            best_x: radii_m.to_vec(),
-            best: Fitness {
+        optimizer: OptimizationResult::new(
+            "none",
+            radii_m.to_vec(),
+            Fitness {
                 value: t,
                 violation,
                 tie_break: 0.0,
             },
-            evaluations: 1,
-            iterations: 0,
-            history: Vec::new(),
-            seed,
-            wall_time_s: 0.0,
-        },
+        )
+        .with_counts(1, 0)
+        .with_seed(seed),
         seed,
     })
 }

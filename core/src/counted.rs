@@ -1,8 +1,12 @@
-//! The evaluation-counting objective: every optimiser run goes through it, so evaluations are
-//! counted rather than trusted from settings, the evaluation budget is enforced, and the best
-//! point and the convergence history are recorded in the same form for every method.
+//! The evaluation-counting objective: the [`Executor`](crate::executor::Executor) runs every
+//! solver through it, so evaluations are counted rather than trusted from settings, the
+//! evaluation budget is enforced, and the best point is recorded in the same form for every
+//! method. The bench wraps objectives in one too, to credit any [`Minimizer`] only with what it
+//! really spent.
+//!
+//! [`Minimizer`]: crate::optimizer::Minimizer
 
-use reform_core::optimizer::{Budget, Fitness, HistoryPoint, Objective, OptimizationResult};
+use crate::optimizer::{Budget, Fitness, HistoryPoint, Objective, OptimizationResult};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -135,16 +139,11 @@ impl<'a, O: Objective + ?Sized> CountedObjective<'a, O> {
     ) -> OptimizationResult {
         let rec = self.record.lock().unwrap_or_else(|e| e.into_inner());
         let (best_x, best) = rec.best.clone().unwrap_or((fallback_x, EXHAUSTED));
-        OptimizationResult {
-            optimizer: optimizer.to_string(),
-            best_x,
-            best,
-            evaluations: self.evaluations(),
-            iterations,
-            history: rec.history.clone(),
-            seed,
-            wall_time_s: started.elapsed().as_secs_f64(),
-        }
+        OptimizationResult::new(optimizer, best_x, best)
+            .with_counts(self.evaluations(), iterations)
+            .with_history(rec.history.clone())
+            .with_seed(seed)
+            .with_wall_time_s(started.elapsed().as_secs_f64())
     }
 }
 
