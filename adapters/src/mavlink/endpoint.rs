@@ -14,6 +14,7 @@
 
 use super::channel::{ChannelStats, MavChannel};
 use super::command::{self, Requested};
+use super::mission_protocol::{ReceiverAction, ReceiverConfig, UploadReceiver};
 use super::mission_trajectory::MissionTrajectory;
 use super::mission_wire::{from_wire, to_item_float, to_item_int};
 use super::params::ParamTable;
@@ -137,15 +138,6 @@ struct Peer {
 }
 
 #[derive(Debug)]
-struct Receiving {
-    peer: Peer,
-    count: usize,
-    items: Vec<MissionItem>,
-    deadline: Instant,
-    resends: u32,
-}
-
-#[derive(Debug)]
 struct Serving {
     peer: Peer,
     requested_any: bool,
@@ -160,9 +152,9 @@ struct Endpoint<L> {
     peers: Vec<Peer>,
     mission: Arc<Mutex<Vec<MissionItem>>>,
     stats: Arc<Mutex<EndpointStats>>,
-    receiving: Option<Receiving>,
+    /// The upload protocol's vehicle side (one upload at a time), peers known by address.
+    upload: UploadReceiver<SocketAddr>,
     serving: Option<Serving>,
-    last_accepted: Option<(SocketAddr, usize)>,
     last_reached: Option<u16>,
     /// Whether the source's mission progress belongs to the stored mission (false after an
     /// upload it does not fly, or a clear).
@@ -270,6 +262,11 @@ pub fn spawn_endpoint<L: Link + 'static>(
         })
         .collect();
     let system_id = config.system_id;
+    let upload = UploadReceiver::new(ReceiverConfig {
+        capacity: config.capacity,
+        resend_timeout: config.resend_timeout,
+        max_resends: config.max_resends,
+    });
     let mut ep = Endpoint {
         channel,
         config,
@@ -277,9 +274,8 @@ pub fn spawn_endpoint<L: Link + 'static>(
         peers,
         mission: Arc::clone(&mission),
         stats: Arc::clone(&stats),
-        receiving: None,
+        upload,
         serving: None,
-        last_accepted: None,
         last_reached: None,
         progress_valid: true,
         started: Instant::now(),
@@ -606,18 +602,8 @@ impl<L: Link> Endpoint<L> {
     fn check_timeouts(&mut self) -> Result<(), AdapterError> {
         let now = Instant::now();
         let timeout = self.config.resend_timeout;
-        if let Some(r) = &mut self.receiving {
-            if now >= r.deadline {
-                if r.resends >= self.config.max_resends {
-                    self.receiving = None;
-                    self.stats_mut().uploads_abandoned += 1;
-                } else {
-                    r.resends += 1;
-                    r.deadline = now + timeout;
-                    let (next, peer) = (r.items.len(), r.peer);
-                    self.request(next, peer)?;
-                }
-            }
+        for action in self.upload.on_tick(now) {
+            self.act(action, None)?;
         }
         if let Some(s) = &mut self.serving {
             if now >= s.deadline {
@@ -793,71 +779,63 @@ impl<L: Link> Endpoint<L> {
             };
             return self.ack(r, mission_type, peer);
         }
-        if let Some(r) = &self.receiving {
-            if r.peer.addr == peer.addr && r.count == n {
-                // A re-sent MISSION_COUNT: our request was lost; ask again.
-                let next = r.items.len();
-                return self.request(next, peer);
+        let actions = self.upload.on_count(Instant::now(), peer.addr, n);
+        for action in actions {
+            self.act(action, Some(peer))?;
+        }
+        Ok(())
+    }
+
+    /// The peer at `addr`: `hint` when it is that one, else the one heard from there (the
+    /// upload's peer may have been heard from again since).
+    fn peer_at(&self, addr: SocketAddr, hint: Option<Peer>) -> Option<Peer> {
+        hint.filter(|p| p.addr == addr)
+            .or_else(|| self.peers.iter().find(|p| p.addr == addr).copied())
+    }
+
+    /// Does what the upload protocol asks.
+    fn act(&mut self, action: ReceiverAction<SocketAddr>, hint: Option<Peer>) -> Result<(), AdapterError> {
+        let mission = MavMissionType::MAV_MISSION_TYPE_MISSION;
+        match action {
+            ReceiverAction::Request { peer, seq } => match self.peer_at(peer, hint) {
+                Some(p) => self.request(usize::from(seq), p),
+                None => Ok(()),
+            },
+            ReceiverAction::Accept { peer, items } => {
+                if !self.fly(&items, 0) {
+                    // Stored but not flown: the source's progress is that of the old mission.
+                    self.progress_valid = false;
+                }
+                *self.mission.lock().unwrap_or_else(|e| e.into_inner()) = items;
+                self.stats_mut().uploads_accepted += 1;
+                match self.peer_at(peer, hint) {
+                    Some(p) => self.ack(MavMissionResult::MAV_MISSION_ACCEPTED, mission, p),
+                    None => Ok(()),
+                }
+            }
+            ReceiverAction::AckAgain { peer } => match self.peer_at(peer, hint) {
+                Some(p) => self.ack(MavMissionResult::MAV_MISSION_ACCEPTED, mission, p),
+                None => Ok(()),
+            },
+            ReceiverAction::Refuse { peer, result } => {
+                self.stats_mut().uploads_refused += 1;
+                match self.peer_at(peer, hint) {
+                    Some(p) => self.ack(result, mission, p),
+                    None => Ok(()),
+                }
+            }
+            ReceiverAction::Abandoned { .. } => {
+                self.stats_mut().uploads_abandoned += 1;
+                Ok(())
             }
         }
-        if n > self.config.capacity {
-            self.stats_mut().uploads_refused += 1;
-            return self.ack(MavMissionResult::MAV_MISSION_NO_SPACE, mission_type, peer);
-        }
-        if n == 0 {
-            self.mission.lock().unwrap_or_else(|e| e.into_inner()).clear();
-            self.stats_mut().uploads_accepted += 1;
-            return self.ack(MavMissionResult::MAV_MISSION_ACCEPTED, mission_type, peer);
-        }
-        self.last_accepted = None;
-        self.receiving = Some(Receiving {
-            peer,
-            count: n,
-            items: Vec::with_capacity(n),
-            deadline: Instant::now() + self.config.resend_timeout,
-            resends: 0,
-        });
-        self.request(0, peer)
     }
 
     fn receive_item(&mut self, seq: usize, item: MissionItem, peer: Peer) -> Result<(), AdapterError> {
-        let Some(r) = &mut self.receiving else {
-            // The last item again after we accepted: our ACK was lost; send it again.
-            if self.last_accepted == Some((peer.addr, seq + 1)) {
-                return self.ack(
-                    MavMissionResult::MAV_MISSION_ACCEPTED,
-                    MavMissionType::MAV_MISSION_TYPE_MISSION,
-                    peer,
-                );
-            }
-            return Ok(());
-        };
-        if r.peer.addr != peer.addr {
-            return Ok(());
+        let actions = self.upload.on_item(Instant::now(), peer.addr, seq, item);
+        for action in actions {
+            self.act(action, Some(peer))?;
         }
-        if seq == r.items.len() {
-            r.items.push(item);
-            r.resends = 0;
-            r.deadline = Instant::now() + self.config.resend_timeout;
-        }
-        if r.items.len() == r.count {
-            let items = std::mem::take(&mut r.items);
-            let count = r.count;
-            self.receiving = None;
-            if !self.fly(&items, 0) {
-                // Stored but not flown: the source's progress is that of the old mission.
-                self.progress_valid = false;
-            }
-            *self.mission.lock().unwrap_or_else(|e| e.into_inner()) = items;
-            self.last_accepted = Some((peer.addr, count));
-            self.stats_mut().uploads_accepted += 1;
-            return self.ack(
-                MavMissionResult::MAV_MISSION_ACCEPTED,
-                MavMissionType::MAV_MISSION_TYPE_MISSION,
-                peer,
-            );
-        }
-        let next = r.items.len();
-        self.request(next, peer)
+        Ok(())
     }
 }

@@ -1,5 +1,6 @@
 //! Live MAVLink (common dialect, the `mavlink` crate for every byte on the wire): datagram
-//! codec, UDP transports (with a seeded lossy wrapper for tests), the mission upload client,
+//! codec, UDP transports (with a seeded lossy wrapper for tests), the mission upload protocol as
+//! socket-free state machines ([`mission_protocol`]) and its client ([`upload`]),
 //! and simulated vehicles as MAVLink endpoints that a ground station can watch.
 //!
 //! Each vehicle endpoint owns its own UDP socket and answers every peer at the address it
@@ -17,6 +18,9 @@ pub mod command;
 // the endpoint and the upload client must understand.
 #[allow(deprecated)]
 pub mod endpoint;
+// MISSION_REQUEST is deprecated (2020) but still sent by older peers.
+#[allow(deprecated)]
+pub mod mission_protocol;
 #[allow(deprecated)]
 pub mod mission_wire;
 // The `_INT` frames are superseded (2024) but older ground stations still send them.
