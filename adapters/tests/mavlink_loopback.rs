@@ -275,14 +275,29 @@ fn mavlink1_peer_gets_telemetry_and_the_mission_in_mavlink1() {
         .unwrap();
     let mut seen = std::collections::BTreeSet::new();
     let deadline = Instant::now() + Duration::from_secs(3);
-    while seen.len() < 4 && Instant::now() < deadline {
+    while seen.len() < 5 && Instant::now() < deadline {
         if let Some((m, _)) = ch.recv(Duration::from_millis(100)).unwrap() {
             assert_eq!(m.version, MavlinkVersion::V1);
             assert_eq!(m.header.system_id, 1);
             match &m.message {
                 MavMessage::HEARTBEAT(h) => {
                     assert_eq!(h.mavtype, MavType::MAV_TYPE_FIXED_WING);
+                    // What MAVSDK reads as flight mode MISSION: the custom-mode flag and
+                    // PX4's AUTO (main mode 4, bits 16-23) / MISSION (sub mode 4, bits 24-31).
+                    assert!(h
+                        .base_mode
+                        .contains(mavlink::dialects::common::MavModeFlag::MAV_MODE_FLAG_CUSTOM_MODE_ENABLED));
+                    assert_eq!((h.custom_mode >> 16) & 0xff, 4);
+                    assert_eq!(h.custom_mode >> 24, 4);
                     seen.insert("HEARTBEAT");
+                }
+                MavMessage::EXTENDED_SYS_STATE(e) => {
+                    // MAVSDK's in-air state.
+                    assert_eq!(
+                        e.landed_state,
+                        mavlink::dialects::common::MavLandedState::MAV_LANDED_STATE_IN_AIR
+                    );
+                    seen.insert("EXTENDED_SYS_STATE");
                 }
                 MavMessage::GLOBAL_POSITION_INT(g) => {
                     // Near home (the sample flies within 1 km), 100 m above it.
@@ -302,7 +317,7 @@ fn mavlink1_peer_gets_telemetry_and_the_mission_in_mavlink1() {
             }
         }
     }
-    assert_eq!(seen.len(), 4, "{seen:?}");
+    assert_eq!(seen.len(), 5, "{seen:?}");
     let items = download(
         &mut ch,
         ep.local_addr(),

@@ -8,9 +8,10 @@ use reform_adapters::mission::{
     csv_table, file_stem, geojson, plan_missions, qgc_plan, wpl, LoiterCircle, MissionOptions,
 };
 use reform_core::plan::Plan;
-use reform_core::planner::{Planner, DEFAULT_BUDGET};
+use reform_core::planner::{Planner, DEFAULT_BUDGET, DEFAULT_SEED};
 use reform_core::scenario::Scenario;
 use reform_core::vehicle::Vehicle;
+use reform_formations::paper_cases;
 use reform_optimizers::Pso;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -28,13 +29,15 @@ pub enum ExportFormat {
     Csv,
 }
 
-/// How a plan becomes missions: the options shared by `export` and `mavlink upload`.
+/// The home point `serve-sim` uses when none is given: the default home of PX4's and
+/// ArduPilot's software-in-the-loop simulators (Zurich, 488 m above mean sea level), so that
+/// simulated vehicles appear where ground stations expect SITL vehicles.
+pub const SITL_HOME: &str = "47.397742,8.545594,488";
+
+/// How a plan becomes missions: the options shared by `export`, `mavlink upload` and
+/// `mavlink serve-sim` (each command adds its own `--home`).
 #[derive(Debug, Args)]
 pub struct MissionArgs {
-    /// Home point `LAT,LON,ALT` (degrees, degrees, metres above mean sea level): the origin of
-    /// the plan's local frame.
-    #[arg(long, allow_hyphen_values = true)]
-    pub home: String,
     /// Flight altitude above home, metres.
     #[arg(long, default_value_t = 100.0)]
     pub alt_m: f64,
@@ -58,6 +61,10 @@ pub struct MissionArgs {
 pub struct ExportArgs {
     /// A plan (`reform plan --json` output) or a scenario (planned first).
     pub input: PathBuf,
+    /// Home point `LAT,LON,ALT` (degrees, degrees, metres above mean sea level): the origin of
+    /// the plan's local frame.
+    #[arg(long, allow_hyphen_values = true)]
+    pub home: String,
     /// Mission options.
     #[command(flatten)]
     pub mission: MissionArgs,
@@ -106,6 +113,22 @@ pub fn load_plan_with_vehicles(path: &Path) -> anyhow::Result<(Plan, Option<Vec<
     Ok((plan, Some(planner.problem().vehicles.clone())))
 }
 
+/// As [`load_plan_with_vehicles`] for `Some(path)`; with `None`, the paper's triangle-to-circle
+/// case planned as `reform plan` plans it with no scenario (PSO, the default budget and seed).
+///
+/// # Errors
+/// As [`load_plan`].
+pub fn load_plan_or_paper_case(path: Option<&Path>) -> anyhow::Result<(Plan, Option<Vec<Vehicle>>)> {
+    match path {
+        Some(p) => load_plan_with_vehicles(p),
+        None => {
+            let planner = Planner::new(paper_cases::triangle_to_circle())?;
+            let plan = planner.plan(&Pso::default(), DEFAULT_BUDGET, DEFAULT_SEED)?;
+            Ok((plan, Some(planner.problem().vehicles.clone())))
+        }
+    }
+}
+
 fn parse_loiter(s: &str) -> anyhow::Result<LoiterCircle> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     if parts.len() != 4 {
@@ -130,12 +153,13 @@ fn parse_loiter(s: &str) -> anyhow::Result<LoiterCircle> {
     Ok(c)
 }
 
-/// The mission options the arguments describe, for `plan`.
+/// The mission options the arguments describe, for `plan`, about the home point `home`
+/// (`LAT,LON,ALT`, as `--home` gives it).
 ///
 /// # Errors
 /// When `--home` or `--loiter` does not parse.
-pub fn mission_options(a: &MissionArgs, plan: &Plan) -> anyhow::Result<MissionOptions> {
-    let home = GeoPoint::parse(&a.home, "--home")?;
+pub fn mission_options(a: &MissionArgs, home: &str, plan: &Plan) -> anyhow::Result<MissionOptions> {
+    let home = GeoPoint::parse(home, "--home")?;
     let loiter = match (&a.loiter, a.no_loiter) {
         (_, true) => None,
         (Some(s), false) => Some(parse_loiter(s)?),
@@ -161,7 +185,7 @@ fn write(path: &Path, text: &str) -> anyhow::Result<()> {
 /// Runs `reform export`.
 pub fn run(a: ExportArgs) -> anyhow::Result<ExitCode> {
     let plan = load_plan(&a.input)?;
-    let options = mission_options(&a.mission, &plan)?;
+    let options = mission_options(&a.mission, &a.home, &plan)?;
     let missions = plan_missions(&plan, &options)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     match a.format {

@@ -1,7 +1,7 @@
 //! `reform mavlink`: upload a plan's missions to vehicles (`upload`), or serve the plan's
 //! vehicles as simulated MAVLink endpoints (`serve-sim`).
 
-use super::export::{load_plan, load_plan_with_vehicles, mission_options, MissionArgs};
+use super::export::{load_plan, load_plan_or_paper_case, mission_options, MissionArgs, SITL_HOME};
 use anyhow::{bail, Context};
 use clap::{Args, Subcommand};
 use reform_adapters::geodesy::LocalFrame;
@@ -20,6 +20,8 @@ use std::io::Write;
 use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// System id of `reform` as a ground station (255: the conventional GCS id).
@@ -49,6 +51,10 @@ pub enum MavlinkCommand {
 pub struct UploadArgs {
     /// A plan (`reform plan --json` output) or a scenario (planned first).
     pub input: PathBuf,
+    /// Home point `LAT,LON,ALT` (degrees, degrees, metres above mean sea level): the origin of
+    /// the plan's local frame.
+    #[arg(long, allow_hyphen_values = true)]
+    pub home: String,
     /// Mission options.
     #[command(flatten)]
     pub mission: MissionArgs,
@@ -75,8 +81,13 @@ pub struct UploadArgs {
 /// Arguments of `reform mavlink serve-sim`.
 #[derive(Debug, Args)]
 pub struct ServeSimArgs {
-    /// A plan (`reform plan --json` output) or a scenario (planned first).
-    pub input: PathBuf,
+    /// A plan (`reform plan --json` output) or a scenario (planned first); none: the paper's
+    /// triangle-to-circle case, planned as `reform plan` plans it.
+    pub input: Option<PathBuf>,
+    /// Home point `LAT,LON,ALT` (degrees, degrees, metres above mean sea level): the origin of
+    /// the plan's local frame; by default PX4's and ArduPilot's SITL home.
+    #[arg(long, allow_hyphen_values = true, default_value = SITL_HOME)]
+    pub home: String,
     /// Mission options (the served mission and the telemetry's home).
     #[command(flatten)]
     pub mission: MissionArgs,
@@ -127,7 +138,7 @@ pub fn run(a: MavlinkArgs) -> anyhow::Result<ExitCode> {
 
 fn upload(a: UploadArgs) -> anyhow::Result<ExitCode> {
     let plan = load_plan(&a.input)?;
-    let options = mission_options(&a.mission, &plan)?;
+    let options = mission_options(&a.mission, &a.home, &plan)?;
     let missions = plan_missions(&plan, &options)?;
     if !(a.total_timeout_s.is_finite() && a.total_timeout_s > 0.0) {
         bail!(
@@ -226,8 +237,8 @@ fn upload(a: UploadArgs) -> anyhow::Result<ExitCode> {
 }
 
 fn serve_sim(a: ServeSimArgs) -> anyhow::Result<ExitCode> {
-    let (plan, vehicles) = load_plan_with_vehicles(&a.input)?;
-    let options = mission_options(&a.mission, &plan)?;
+    let (plan, vehicles) = load_plan_or_paper_case(a.input.as_deref())?;
+    let options = mission_options(&a.mission, &a.home, &plan)?;
     let missions = plan_missions(&plan, &options)?;
     let mut sources: Vec<Box<dyn StateSource>> = match a.source {
         StateSourceKind::Planned => plan
@@ -299,9 +310,21 @@ fn serve_sim(a: ServeSimArgs) -> anyhow::Result<ExitCode> {
         handles.push((v.id.clone(), h));
     }
     std::io::stdout().flush()?;
+    // SIGINT (Ctrl-C), SIGTERM and SIGHUP end the run like `--duration-s` does: the endpoints
+    // stop and their counts are printed.
+    let interrupted = Arc::new(AtomicBool::new(false));
+    {
+        let flag = Arc::clone(&interrupted);
+        if let Err(e) = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst)) {
+            eprintln!("warning: an interrupt will end serve-sim without its counts: {e}");
+        }
+    }
     let start = Instant::now();
     loop {
         if a.duration_s.is_some_and(|d| start.elapsed().as_secs_f64() >= d) {
+            break;
+        }
+        if interrupted.load(Ordering::SeqCst) {
             break;
         }
         if handles.iter().any(|(_, h)| h.is_finished()) {

@@ -26,7 +26,7 @@ use ::mavlink::dialects::common::{
 pub enum Requested {
     /// HEARTBEAT (id 0).
     Heartbeat,
-    /// ATTITUDE (30), GLOBAL_POSITION_INT (33) or VFR_HUD (74): one of the telemetry
+    /// ATTITUDE (30), GLOBAL_POSITION_INT (33), VFR_HUD (74) or EXTENDED_SYS_STATE (245): one of the telemetry
     /// messages, by id.
     Telemetry(u32),
     /// AUTOPILOT_VERSION (148).
@@ -40,7 +40,7 @@ impl Requested {
     pub fn from_message_id(id: u32) -> Option<Requested> {
         match id {
             0 => Some(Requested::Heartbeat),
-            30 | 33 | 74 => Some(Requested::Telemetry(id)),
+            30 | 33 | 74 | 245 => Some(Requested::Telemetry(id)),
             148 => Some(Requested::AutopilotVersion),
             242 => Some(Requested::HomePosition),
             _ => None,

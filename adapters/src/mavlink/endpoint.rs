@@ -1,5 +1,6 @@
 //! A simulated vehicle as a MAVLink endpoint on its own UDP socket: HEARTBEAT at 1 Hz (fixed
-//! wing), GLOBAL_POSITION_INT, ATTITUDE and VFR_HUD at 5 Hz, the mission download protocol for
+//! wing, armed, in the air, custom mode AUTO.MISSION), GLOBAL_POSITION_INT, ATTITUDE, VFR_HUD and
+//! EXTENDED_SYS_STATE at 5 Hz, the mission download protocol for
 //! its mission, mission upload (which replaces it, and which the vehicle then flies when
 //! `turn_radius_m` is set: [`super::mission_trajectory`], with MISSION_CURRENT at 1 Hz and
 //! MISSION_ITEM_REACHED), the parameter protocol for a read-only
@@ -24,7 +25,7 @@ use crate::error::AdapterError;
 use crate::geodesy::LocalFrame;
 use crate::mission::MissionItem;
 use ::mavlink::dialects::common::{
-    MavAutopilot, MavMessage, MavMissionResult, MavMissionType, MavModeFlag, MavSeverity, MavState, MavType,
+    MavAutopilot, MavLandedState, MavMessage, MavMissionResult, MavVtolState, EXTENDED_SYS_STATE_DATA, MavMissionType, MavModeFlag, MavSeverity, MavState, MavType,
     MissionState, ATTITUDE_DATA, GLOBAL_POSITION_INT_DATA, HEARTBEAT_DATA, MISSION_ACK_DATA,
     MISSION_COUNT_DATA, MISSION_CURRENT_DATA, MISSION_ITEM_REACHED_DATA, MISSION_REQUEST_INT_DATA,
     STATUSTEXT_DATA, VFR_HUD_DATA,
@@ -40,6 +41,12 @@ use std::time::{Duration, Instant};
 /// Longest single wait of the endpoint's loop: bounds how late it sees the stop flag and how
 /// late a telemetry tick may be (a tenth of the 200 ms telemetry period).
 const LOOP_WAIT: Duration = Duration::from_millis(20);
+
+/// HEARTBEAT `custom_mode` of a vehicle flying its mission, in PX4's layout (main mode in bits
+/// 16-23, sub mode in bits 24-31): AUTO (4), MISSION (4). MAVSDK decodes the custom mode of
+/// every autopilot that is not ArduPilot this way, and reports no flight mode without it;
+/// with `MAV_MODE_FLAG_CUSTOM_MODE_ENABLED` it reports MISSION.
+const CUSTOM_MODE_AUTO_MISSION: u32 = (4 << 16) | (4 << 24);
 
 /// Most peers streamed to; the oldest is forgotten past this (a vehicle has a few ground
 /// stations, not a crowd; bounds the work of a flood of spoofed senders).
@@ -332,12 +339,13 @@ impl<L: Link> Endpoint<L> {
 
     fn heartbeat(&self) -> MavMessage {
         MavMessage::HEARTBEAT(HEARTBEAT_DATA {
-            custom_mode: 0,
+            custom_mode: CUSTOM_MODE_AUTO_MISSION,
             mavtype: MavType::MAV_TYPE_FIXED_WING,
             autopilot: MavAutopilot::MAV_AUTOPILOT_GENERIC,
             base_mode: MavModeFlag::MAV_MODE_FLAG_AUTO_ENABLED
                 | MavModeFlag::MAV_MODE_FLAG_SAFETY_ARMED
-                | MavModeFlag::MAV_MODE_FLAG_STABILIZE_ENABLED,
+                | MavModeFlag::MAV_MODE_FLAG_STABILIZE_ENABLED
+                | MavModeFlag::MAV_MODE_FLAG_CUSTOM_MODE_ENABLED,
             system_status: MavState::MAV_STATE_ACTIVE,
             mavlink_version: 3,
         })
@@ -461,8 +469,10 @@ impl<L: Link> Endpoint<L> {
         Ok(())
     }
 
-    /// GLOBAL_POSITION_INT, ATTITUDE and VFR_HUD of the vehicle's state now.
-    fn telemetry(&self) -> [MavMessage; 3] {
+    /// GLOBAL_POSITION_INT, ATTITUDE, VFR_HUD and EXTENDED_SYS_STATE of the vehicle's state
+    /// now. EXTENDED_SYS_STATE says the vehicle is in the air, which is where MAVSDK's in-air
+    /// state comes from (pymavlink needs none of it).
+    fn telemetry(&self) -> [MavMessage; 4] {
         let elapsed = self.started.elapsed();
         let t_s = elapsed.as_secs_f64() * self.config.speed_up;
         let time_boot_ms = u32::try_from(elapsed.as_millis()).unwrap_or(u32::MAX);
@@ -508,6 +518,10 @@ impl<L: Link> Endpoint<L> {
                 climb: 0.0,
                 heading: compass_deg.round() as i16 % 360,
                 throttle: 50,
+            }),
+            MavMessage::EXTENDED_SYS_STATE(EXTENDED_SYS_STATE_DATA {
+                vtol_state: MavVtolState::MAV_VTOL_STATE_UNDEFINED,
+                landed_state: MavLandedState::MAV_LANDED_STATE_IN_AIR,
             }),
         ]
     }
