@@ -195,3 +195,53 @@ fn the_json_of_reform_plan_is_flown() {
     assert!(v["max_cross_track_m"].as_f64().unwrap() < 2.0);
     assert!(v["arrival_spread_s"].as_f64().unwrap() < 1.0);
 }
+
+/// Runs `reform simulate ARGS` with `REFORM_PYTHON` set to `python`.
+fn run_with_python(python: &str, args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_reform"))
+        .arg("simulate")
+        .args(args)
+        .env("REFORM_PYTHON", python)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn jsbsim_engine_without_python_or_jsbsim_is_a_clear_error() {
+    // No interpreter at all.
+    let (code, _, err) = run_with_python("/nonexistent/python3", &["--engine", "jsbsim"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("cannot start the Python interpreter") && err.contains("pip install jsbsim==1.3.3"), "{err}");
+    // An interpreter without the jsbsim module: Python with its site-packages switched off
+    // (-S), which is where pip puts jsbsim.
+    if std::process::Command::new("python3").arg("-c").arg("1").output().is_err() {
+        eprintln!("notice: no python3 on this machine, the missing-module case is not checked");
+        return;
+    }
+    let wrapper = temp_path("python-without-site");
+    std::fs::write(&wrapper, "#!/bin/sh\nexec python3 -S \"$@\"\n").unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&wrapper, std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
+    let (code, out, err) = run_with_python(wrapper.to_str().unwrap(), &["--engine", "jsbsim"]);
+    assert_eq!(code, 2, "{out}\n{err}");
+    assert!(err.contains("jsbsim-missing") && err.contains("python3 -m pip install jsbsim==1.3.3"), "{err}");
+}
+
+#[test]
+fn wind_takes_an_optional_gust_sigma() {
+    let (code, out, err) = run_reform(&["simulate", "--wind", "3,90,0", "--json"], None);
+    assert!(code == 0 || code == 1, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["wind"]["gust_sigma_mps"], 0.0, "{}", v["wind"]);
+    let (code, _, err) = run_reform(&["simulate", "--wind", "3,90,-1"], None);
+    assert_eq!(code, 2);
+    assert!(err.contains("gust sigma -1"), "{err}");
+}

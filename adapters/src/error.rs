@@ -46,6 +46,15 @@ pub enum AdapterError {
         /// The operating system's error, as text.
         reason: String,
     },
+    /// An external flight dynamics engine (JSBSim through its bridge process) could not be
+    /// started or stopped answering.
+    #[error("{engine} engine: {reason}")]
+    Engine {
+        /// The engine, e.g. "jsbsim".
+        engine: &'static str,
+        /// What went wrong, and what to do about it when known.
+        reason: String,
+    },
     /// A MAVLink message could not be encoded.
     #[error("MAVLink encoding of {message}: {reason}")]
     Encode {

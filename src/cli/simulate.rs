@@ -4,7 +4,10 @@
 
 use anyhow::{bail, Context};
 use clap::Args;
-use reform_adapters::sim::{plot, simulate, AircraftParams, SimConfig, SimOutcome, WindConfig};
+use reform_adapters::sim::jsbsim::JsbsimFleet;
+use reform_adapters::sim::{
+    plot, simulate, simulate_with, AircraftParams, SimConfig, SimOutcome, SimReport, WindConfig,
+};
 use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::plan::Plan;
 use reform_core::planner::{Planner, DEFAULT_BUDGET, DEFAULT_SEED};
@@ -21,8 +24,9 @@ pub struct SimulateArgs {
     /// `plan`) or a scenario file (TOML, or JSON with a `formation`), planned first; none: the
     /// paper's triangle-to-circle case, planned first.
     pub input: Option<String>,
-    /// Wind `SPEED_MPS,FROM_DEG`: mean speed and the direction it comes from (degrees
-    /// counter-clockwise from east), plus seeded gusts of 20 % of the speed.
+    /// Wind `SPEED_MPS,FROM_DEG[,GUST_SIGMA_MPS]`: mean speed and the direction it comes from
+    /// (degrees counter-clockwise from east), plus seeded gusts of standard deviation
+    /// GUST_SIGMA_MPS (default 20 % of the speed; 0 for a steady wind).
     #[arg(long, allow_hyphen_values = true)]
     pub wind: Option<String>,
     /// Print the report as JSON.
@@ -34,6 +38,27 @@ pub struct SimulateArgs {
     /// Write planned against flown paths, cross-track and separation over time to this SVG.
     #[arg(long)]
     pub svg: Option<String>,
+    /// Flight dynamics: `kinematic` (reform's own point-mass model) or `jsbsim` (6-DOF JSBSim
+    /// on the `reform_aerosonde` airframe, through `python3` with `jsbsim` installed).
+    #[arg(long, value_enum, default_value_t = Engine::Kinematic)]
+    pub engine: Engine,
+    /// Fly the plan on both engines and print their figures side by side (with `--json`: an
+    /// object with both reports); the exit code is that of the `--engine` run.
+    #[arg(long)]
+    pub compare: bool,
+    /// Flight altitude of the JSBSim engine, metres above the ground (the kinematic model is
+    /// planar).
+    #[arg(long, default_value_t = 100.0)]
+    pub alt_m: f64,
+}
+
+/// The flight dynamics of `reform simulate`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Engine {
+    /// reform's kinematic model: coordinated turns, first-order bank lag, bounded acceleration.
+    Kinematic,
+    /// JSBSim 6-DOF on the `reform_aerosonde` airframe (Aerosonde data, Beard and McLain 2012).
+    Jsbsim,
 }
 
 /// What the input file holds.
@@ -46,8 +71,8 @@ enum Input {
 
 fn parse_wind(s: &str) -> anyhow::Result<WindConfig> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    if parts.len() != 2 {
-        bail!("--wind: expected SPEED_MPS,FROM_DEG, got {s:?}");
+    if !(2..=3).contains(&parts.len()) {
+        bail!("--wind: expected SPEED_MPS,FROM_DEG[,GUST_SIGMA_MPS], got {s:?}");
     }
     let speed: f64 = parts[0]
         .parse()
@@ -61,7 +86,17 @@ fn parse_wind(s: &str) -> anyhow::Result<WindConfig> {
     if !from.is_finite() {
         bail!("--wind: direction {from} is not a finite number");
     }
-    Ok(WindConfig::gusty(speed, from.to_radians()))
+    let mut wind = WindConfig::gusty(speed, from.to_radians());
+    if let Some(g) = parts.get(2) {
+        let sigma: f64 = g
+            .parse()
+            .with_context(|| format!("--wind: gust sigma {g:?} is not a number"))?;
+        if !(sigma.is_finite() && sigma >= 0.0) {
+            bail!("--wind: gust sigma {sigma} must be a finite number >= 0");
+        }
+        wind.gust_sigma_mps = sigma;
+    }
+    Ok(wind)
 }
 
 /// Plans `problem` with the scenario's optimiser and budget (PSO and the planner's default
@@ -129,10 +164,10 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "-".to_string(), |x| format!("{x:.digits$}"))
 }
 
-fn print_text(out: &SimOutcome) -> std::io::Result<()> {
+fn print_text(out: &SimOutcome, engine: &str) -> std::io::Result<()> {
     let r = &out.report;
     outln!(
-        "simulated {:.1} s at {:.0} Hz, formation time {:.2} s, hold speed {:.2} m/s, wind {:.1} m/s from {:.0} deg",
+        "simulated {:.1} s at {:.0} Hz, formation time {:.2} s, hold speed {:.2} m/s, wind {:.1} m/s from {:.0} deg, engine {engine}",
         r.duration_s,
         1.0 / r.step_s,
         r.formation_time_s,
@@ -184,8 +219,103 @@ fn print_text(out: &SimOutcome) -> std::io::Result<()> {
     Ok(())
 }
 
+/// What one engine's run gave.
+struct EngineRun {
+    name: &'static str,
+    outcome: SimOutcome,
+    /// Largest altitude error (JSBSim only; the kinematic model is planar), metres.
+    max_altitude_error_m: Option<f64>,
+    wall_s: f64,
+}
+
+fn fly(
+    engine: Engine,
+    plan: &Plan,
+    aircraft: &[AircraftParams],
+    config: &SimConfig,
+    alt_m: f64,
+) -> anyhow::Result<EngineRun> {
+    let started = std::time::Instant::now();
+    Ok(match engine {
+        Engine::Kinematic => EngineRun {
+            name: "kinematic",
+            outcome: simulate(plan, aircraft, config)?,
+            max_altitude_error_m: None,
+            wall_s: started.elapsed().as_secs_f64(),
+        },
+        Engine::Jsbsim => {
+            let mut fleet = JsbsimFleet::new();
+            let outcome = simulate_with(plan, aircraft, config, &mut fleet, alt_m)?;
+            EngineRun {
+                name: "jsbsim",
+                outcome,
+                max_altitude_error_m: Some(fleet.max_altitude_error_m()),
+                wall_s: started.elapsed().as_secs_f64(),
+            }
+        }
+    })
+}
+
+/// Prints two engines' group figures side by side.
+fn print_comparison(a: &EngineRun, b: &EngineRun) -> std::io::Result<()> {
+    let (ra, rb): (&SimReport, &SimReport) = (&a.outcome.report, &b.outcome.report);
+    outln!("{:<34} {:>12} {:>12}", "figure", a.name, b.name)?;
+    let row = |name: &str, x: String, y: String| outln!("{name:<34} {x:>12} {y:>12}");
+    row(
+        "max cross-track m",
+        format!("{:.3}", ra.max_cross_track_m),
+        format!("{:.3}", rb.max_cross_track_m),
+    )?;
+    row(
+        "arrival spread s",
+        opt(ra.arrival_spread_s, 3),
+        opt(rb.arrival_spread_s, 3),
+    )?;
+    row(
+        "min separation flown m",
+        opt(ra.min_separation.as_ref().map(|m| m.distance_m), 2),
+        opt(rb.min_separation.as_ref().map(|m| m.distance_m), 2),
+    )?;
+    for (k, (va, vb)) in ra.vehicles.iter().zip(&rb.vehicles).enumerate() {
+        row(
+            &format!("{} max cross-track m", va.id),
+            format!("{:.3}", va.max_cross_track_m),
+            format!("{:.3}", vb.max_cross_track_m),
+        )?;
+        row(
+            &format!("{} arrival error s", va.id),
+            opt(va.arrival_error_s, 3),
+            opt(vb.arrival_error_s, 3),
+        )?;
+        row(
+            &format!("{} max bank deg", ra.vehicles[k].id),
+            format!("{:.1}", va.max_bank_deg),
+            format!("{:.1}", vb.max_bank_deg),
+        )?;
+    }
+    row(
+        "max altitude error m",
+        opt(a.max_altitude_error_m, 3),
+        opt(b.max_altitude_error_m, 3),
+    )?;
+    row(
+        "faster than real time x",
+        format!("{:.0}", ra.duration_s / a.wall_s.max(1e-9)),
+        format!("{:.0}", rb.duration_s / b.wall_s.max(1e-9)),
+    )?;
+    row(
+        "success",
+        (if ra.success { "yes" } else { "no" }).to_string(),
+        (if rb.success { "yes" } else { "no" }).to_string(),
+    )?;
+    Ok(())
+}
+
 /// Runs `reform simulate`: exit code 0 when the run meets every threshold, 1 when not.
 pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
+    if !(a.alt_m.is_finite() && a.alt_m > 0.0) {
+        bail!("--alt-m must be a finite height above 0, got {}", a.alt_m);
+    }
     let mut config = SimConfig::default();
     if let Some(w) = &a.wind {
         config.wind = parse_wind(w)?;
@@ -243,18 +373,44 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
         );
     }
     config.seed = plan.seed;
-    let out = simulate(&plan, &aircraft, &config)?;
+    let main = fly(a.engine, &plan, &aircraft, &config, a.alt_m)?;
+    let other = if a.compare {
+        let e = match a.engine {
+            Engine::Kinematic => Engine::Jsbsim,
+            Engine::Jsbsim => Engine::Kinematic,
+        };
+        Some(fly(e, &plan, &aircraft, &config, a.alt_m)?)
+    } else {
+        None
+    };
+    let out = &main.outcome;
     if let Some(path) = &a.csv {
-        write_csv(path, &out)?;
+        write_csv(path, out)?;
     }
     if let Some(path) = &a.svg {
         let svg = plot::svg(&plan, &out.trace, &out.report)?;
         std::fs::write(path, svg).with_context(|| format!("cannot write {path}"))?;
     }
-    if a.json {
-        outln!("{}", serde_json::to_string_pretty(&out.report)?)?;
-    } else {
-        print_text(&out)?;
+    match (&other, a.json) {
+        (None, true) => outln!("{}", serde_json::to_string_pretty(&out.report)?)?,
+        (None, false) => {
+            print_text(out, main.name)?;
+            if let Some(e) = main.max_altitude_error_m {
+                outln!("max altitude error {e:.3} m (commanded {} m)", a.alt_m)?;
+            }
+        }
+        (Some(o), true) => {
+            let both = serde_json::json!({
+                main.name: &out.report,
+                o.name: &o.outcome.report,
+                "max_altitude_error_m": { main.name: main.max_altitude_error_m, o.name: o.max_altitude_error_m },
+            });
+            outln!("{}", serde_json::to_string_pretty(&both)?)?;
+        }
+        (Some(o), false) => {
+            let (k, j) = if main.name == "kinematic" { (&main, o) } else { (o, &main) };
+            print_comparison(k, j)?;
+        }
     }
     Ok(if out.report.success {
         ExitCode::SUCCESS

@@ -15,6 +15,8 @@
 //!   along-track time error;
 //! - [`config`]: step, hold time, thresholds, wind and gains;
 //! - [`runner`]: the [`Simulation`](runner::Simulation) that steps all vehicles together;
+//! - [`dynamics`]: the interface of other flight dynamics engines, and [`jsbsim`] the 6-DOF
+//!   one: JSBSim through a Python bridge process, on a small airframe of its own;
 //! - [`trace`]: the recorded time series;
 //! - [`report`]: the figures measured from a trace;
 //! - [`plot`]: the SVG of planned against flown paths, cross-track and separation;
@@ -22,9 +24,11 @@
 
 pub mod aircraft;
 pub mod config;
+pub mod dynamics;
 pub mod guidance;
 pub mod hand_plan;
 pub mod hold;
+pub mod jsbsim;
 pub mod plot;
 pub mod reference;
 pub mod report;
@@ -37,6 +41,6 @@ pub use aircraft::{AircraftParams, AircraftState};
 pub use config::{SimConfig, Thresholds};
 pub use hold::HoldPattern;
 pub use report::{SimReport, VehicleReport};
-pub use runner::{simulate, SimOutcome, Simulation};
+pub use runner::{simulate, simulate_with, SimOutcome, Simulation};
 pub use trace::Trace;
 pub use wind::WindConfig;

@@ -12,6 +12,7 @@
 
 use super::aircraft::{AircraftParams, AircraftState, Command};
 use super::config::SimConfig;
+use super::dynamics::FleetDynamics;
 use super::hold::HoldPattern;
 use super::reference::{Projection, ReferencePath};
 use super::report::{build_report, SimReport, VehicleFacts};
@@ -228,46 +229,73 @@ impl Simulation {
         self.hold_speed_mps
     }
 
-    /// Advances every vehicle by one step (also past the set duration, for live use).
+    /// The guidance's command for flyer `f` at time `t`: the L1 bank and the time keeping's
+    /// airspeed.
+    fn command_of(&self, f: &Flyer, t: f64) -> Command {
+        let wind = self.wind.current();
+        let bank_rad =
+            self.config
+                .guidance
+                .bank_command(&f.reference, &f.proj, &f.state, wind, f.params.bank_max_rad);
+        let (s_ref, v_ref) = f.reference_at(t, self.hold_speed_mps);
+        let airspeed_mps = self.config.time_keeping.airspeed_command(
+            v_ref,
+            s_ref - f.proj.s_m,
+            f.proj.foot.heading,
+            self.wind.mean(),
+            f.params.v_min_mps,
+            f.params.v_max_mps,
+        );
+        Command {
+            bank_rad,
+            airspeed_mps,
+        }
+    }
+
+    /// Advances every vehicle by one step of the kinematic model (also past the set duration,
+    /// for live use).
     pub fn step(&mut self) {
         let t = self.time_s();
         let dt = self.config.step_s;
         let wind = self.wind.current();
-        let wind_estimate = self.wind.mean();
-        let guidance = self.config.guidance;
-        let keeping = self.config.time_keeping;
-        let hold_speed = self.hold_speed_mps;
-        let update = |f: &mut Flyer| {
-            let bank_rad =
-                guidance.bank_command(&f.reference, &f.proj, &f.state, wind, f.params.bank_max_rad);
-            let (s_ref, v_ref) = f.reference_at(t, hold_speed);
-            let airspeed_mps = keeping.airspeed_command(
-                v_ref,
-                s_ref - f.proj.s_m,
-                f.proj.foot.heading,
-                wind_estimate,
-                f.params.v_min_mps,
-                f.params.v_max_mps,
-            );
-            f.state = f.state.step(
-                &f.params,
-                &Command {
-                    bank_rad,
-                    airspeed_mps,
-                },
-                wind,
-                dt,
-            );
-            f.proj = f.reference.project(f.state.x_m, f.state.y_m, f.proj.s_m);
+        let this = &*self;
+        let advance = |f: &Flyer| -> (AircraftState, Projection) {
+            let command = this.command_of(f, t);
+            let state = f.state.step(&f.params, &command, wind, dt);
+            (state, f.reference.project(state.x_m, state.y_m, f.proj.s_m))
         };
-        if self.flyers.len() >= self.config.parallel_min_vehicles {
-            self.flyers.par_iter_mut().for_each(update);
+        let next: Vec<(AircraftState, Projection)> = if self.flyers.len() >= self.config.parallel_min_vehicles {
+            self.flyers.par_iter().map(advance).collect()
         } else {
-            self.flyers.iter_mut().for_each(update);
+            self.flyers.iter().map(advance).collect()
+        };
+        for (f, (state, proj)) in self.flyers.iter_mut().zip(next) {
+            f.state = state;
+            f.proj = proj;
         }
         self.steps_done += 1;
         self.wind.advance();
         self.record();
+    }
+
+    /// Advances every vehicle by one step of `dynamics` instead of the kinematic model: the
+    /// same guidance commands, flown by the engine.
+    ///
+    /// # Errors
+    /// The engine's error, after which the simulation stays where it was.
+    pub fn step_with(&mut self, dynamics: &mut dyn FleetDynamics) -> Result<(), AdapterError> {
+        let t = self.time_s();
+        let commands: Vec<Command> = self.flyers.iter().map(|f| self.command_of(f, t)).collect();
+        let mut states = self.states();
+        dynamics.step(&mut states, &commands, self.wind.current(), self.config.step_s)?;
+        for (f, state) in self.flyers.iter_mut().zip(states) {
+            f.state = state;
+            f.proj = f.reference.project(state.x_m, state.y_m, f.proj.s_m);
+        }
+        self.steps_done += 1;
+        self.wind.advance();
+        self.record();
+        Ok(())
     }
 
     /// Appends the current sample to the trace.
@@ -342,6 +370,26 @@ impl Simulation {
         }
         self.finish()
     }
+}
+
+/// Flies `plan` with `aircraft` (one per vehicle) under `config` on the engine `dynamics`,
+/// which holds the altitude `altitude_m`: the same guidance and report as [`simulate`].
+///
+/// # Errors
+/// As [`Simulation::new`], and the engine's error.
+pub fn simulate_with(
+    plan: &Plan,
+    aircraft: &[AircraftParams],
+    config: &SimConfig,
+    dynamics: &mut dyn FleetDynamics,
+    altitude_m: f64,
+) -> Result<SimOutcome, AdapterError> {
+    let mut sim = Simulation::new(plan, aircraft, config)?;
+    dynamics.start(&sim.states(), config.wind.mean_mps(), altitude_m)?;
+    while !sim.is_finished() {
+        sim.step_with(dynamics)?;
+    }
+    Ok(sim.finish())
 }
 
 /// Flies `plan` with `aircraft` (one per vehicle) under `config`.
