@@ -86,7 +86,13 @@ fn upload_to_served_vehicles_is_accepted_and_a_silent_one_times_out() {
 
 /// Starts `reform mavlink serve-sim` with `args` (stdout piped) and reads the lines that name
 /// the served vehicles: (id, address).
-fn start_serve_sim(args: &[&str]) -> (std::process::Child, Vec<(String, String)>, impl Iterator<Item = String>) {
+fn start_serve_sim(
+    args: &[&str],
+) -> (
+    std::process::Child,
+    Vec<(String, String)>,
+    impl Iterator<Item = String>,
+) {
     let mut server = Command::new(env!("CARGO_BIN_EXE_reform"))
         .args(["mavlink", "serve-sim"])
         .args(args)
@@ -146,11 +152,18 @@ fn serve_sim_without_input_serves_the_paper_case_about_the_sitl_home() {
     assert_eq!(ids, ["uav1", "uav2", "uav3"], "the paper's three vehicles");
     // uav1 starts at the local origin, which is the home point: PX4/ArduPilot SITL's default.
     let (lat, lon, home_alt) = first_position(&served[0].1);
-    assert!((lat - 47.397742).abs() < 0.01 && (lon - 8.545594).abs() < 0.01, "{lat} {lon}");
+    assert!(
+        (lat - 47.397742).abs() < 0.01 && (lon - 8.545594).abs() < 0.01,
+        "{lat} {lon}"
+    );
     assert!((home_alt - 488.0).abs() < 1e-3, "{home_alt}");
     let rest: Vec<String> = rest.collect();
     assert!(server.wait().unwrap().success());
-    assert_eq!(rest.iter().filter(|l| l.contains("\"heartbeats_sent\"")).count(), 3, "{rest:?}");
+    assert_eq!(
+        rest.iter().filter(|l| l.contains("\"heartbeats_sent\"")).count(),
+        3,
+        "{rest:?}"
+    );
 }
 
 /// SIGINT (Ctrl-C) and SIGTERM end serve-sim with its counts printed and exit code 0.
@@ -176,8 +189,14 @@ fn serve_sim_prints_its_counts_on_sigint_and_sigterm() {
             "{signal}: ended by --duration-s, not the signal"
         );
         assert!(status.success(), "{signal}: {status:?}");
-        let counts: Vec<&String> = rest.iter().filter(|l| l.contains("\"heartbeats_sent\"")).collect();
+        let counts: Vec<&String> = rest
+            .iter()
+            .filter(|l| l.contains("\"heartbeats_sent\""))
+            .collect();
         assert_eq!(counts.len(), 3, "{signal}: {rest:?}");
-        assert!(counts[1].starts_with("uav2: ") && counts[1].contains("\"uploads_accepted\":0"), "{counts:?}");
+        assert!(
+            counts[1].starts_with("uav2: ") && counts[1].contains("\"uploads_accepted\":0"),
+            "{counts:?}"
+        );
     }
 }

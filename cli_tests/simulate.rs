@@ -216,10 +216,18 @@ fn jsbsim_engine_without_python_or_jsbsim_is_a_clear_error() {
     // No interpreter at all.
     let (code, _, err) = run_with_python("/nonexistent/python3", &["--engine", "jsbsim"]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("cannot start the Python interpreter") && err.contains("pip install jsbsim==1.3.3"), "{err}");
+    assert!(
+        err.contains("cannot start the Python interpreter") && err.contains("pip install jsbsim==1.3.3"),
+        "{err}"
+    );
     // An interpreter without the jsbsim module: Python with its site-packages switched off
     // (-S), which is where pip puts jsbsim.
-    if std::process::Command::new("python3").arg("-c").arg("1").output().is_err() {
+    if std::process::Command::new("python3")
+        .arg("-c")
+        .arg("1")
+        .output()
+        .is_err()
+    {
         eprintln!("notice: no python3 on this machine, the missing-module case is not checked");
         return;
     }
@@ -232,7 +240,10 @@ fn jsbsim_engine_without_python_or_jsbsim_is_a_clear_error() {
     }
     let (code, out, err) = run_with_python(wrapper.to_str().unwrap(), &["--engine", "jsbsim"]);
     assert_eq!(code, 2, "{out}\n{err}");
-    assert!(err.contains("jsbsim-missing") && err.contains("python3 -m pip install jsbsim==1.3.3"), "{err}");
+    assert!(
+        err.contains("jsbsim-missing") && err.contains("python3 -m pip install jsbsim==1.3.3"),
+        "{err}"
+    );
 }
 
 #[test]

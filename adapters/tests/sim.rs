@@ -260,3 +260,85 @@ fn a_plan_with_speed_profiles_is_flown_on_time() {
         assert!(v.arrival_error_s.unwrap().abs() < 0.5, "{v:?}");
     }
 }
+
+/// The kinematic model behind the engine interface: what `step_with` must reproduce.
+struct KinematicEngine {
+    params: Vec<AircraftParams>,
+    started: bool,
+    fail_at_step: Option<usize>,
+    steps: usize,
+}
+
+impl reform_adapters::sim::dynamics::FleetDynamics for KinematicEngine {
+    fn name(&self) -> &'static str {
+        "kinematic-through-the-interface"
+    }
+
+    fn start(
+        &mut self,
+        states: &[reform_adapters::sim::AircraftState],
+        _wind_mps: reform_core::math::Vector2,
+        altitude_m: f64,
+    ) -> Result<(), reform_adapters::AdapterError> {
+        assert_eq!(states.len(), self.params.len());
+        assert_eq!(altitude_m, 100.0);
+        self.started = true;
+        Ok(())
+    }
+
+    fn step(
+        &mut self,
+        states: &mut [reform_adapters::sim::AircraftState],
+        commands: &[reform_adapters::sim::aircraft::Command],
+        wind_mps: reform_core::math::Vector2,
+        dt_s: f64,
+    ) -> Result<(), reform_adapters::AdapterError> {
+        assert!(self.started);
+        self.steps += 1;
+        if self.fail_at_step == Some(self.steps) {
+            return Err(reform_adapters::AdapterError::Engine {
+                engine: "test",
+                reason: "stopped answering".into(),
+            });
+        }
+        for ((s, c), p) in states.iter_mut().zip(commands).zip(&self.params) {
+            *s = s.step(p, c, wind_mps, dt_s);
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn an_engine_behind_the_interface_gets_the_same_commands_and_gives_the_same_run() {
+    // The kinematic model as an external engine must give the kinematic run exactly: the
+    // runner's guidance, wind and recording are the same for every engine.
+    let plan = paper_case::plan();
+    let config = SimConfig {
+        wind: WindConfig::gusty(4.0, 1.0),
+        seed: 5,
+        duration_s: Some(40.0),
+        ..SimConfig::default()
+    };
+    let direct = simulate(&plan, &paper_aircraft(), &config).unwrap();
+    let mut engine = KinematicEngine {
+        params: paper_aircraft(),
+        started: false,
+        fail_at_step: None,
+        steps: 0,
+    };
+    let through =
+        reform_adapters::sim::simulate_with(&plan, &paper_aircraft(), &config, &mut engine, 100.0).unwrap();
+    assert_eq!(engine.steps, 2000);
+    assert_eq!(direct.trace, through.trace);
+    assert_eq!(direct.report, through.report);
+    // An engine that fails is an error, not a report.
+    let mut failing = KinematicEngine {
+        params: paper_aircraft(),
+        started: false,
+        fail_at_step: Some(10),
+        steps: 0,
+    };
+    let e = reform_adapters::sim::simulate_with(&plan, &paper_aircraft(), &config, &mut failing, 100.0)
+        .unwrap_err();
+    assert!(e.to_string().contains("test engine: stopped answering"), "{e}");
+}

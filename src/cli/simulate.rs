@@ -408,7 +408,11 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
             outln!("{}", serde_json::to_string_pretty(&both)?)?;
         }
         (Some(o), false) => {
-            let (k, j) = if main.name == "kinematic" { (&main, o) } else { (o, &main) };
+            let (k, j) = if main.name == "kinematic" {
+                (&main, o)
+            } else {
+                (o, &main)
+            };
             print_comparison(k, j)?;
         }
     }

@@ -25,10 +25,10 @@ use crate::error::AdapterError;
 use crate::geodesy::LocalFrame;
 use crate::mission::MissionItem;
 use ::mavlink::dialects::common::{
-    MavAutopilot, MavLandedState, MavMessage, MavMissionResult, MavVtolState, EXTENDED_SYS_STATE_DATA, MavMissionType, MavModeFlag, MavSeverity, MavState, MavType,
-    MissionState, ATTITUDE_DATA, GLOBAL_POSITION_INT_DATA, HEARTBEAT_DATA, MISSION_ACK_DATA,
-    MISSION_COUNT_DATA, MISSION_CURRENT_DATA, MISSION_ITEM_REACHED_DATA, MISSION_REQUEST_INT_DATA,
-    STATUSTEXT_DATA, VFR_HUD_DATA,
+    MavAutopilot, MavLandedState, MavMessage, MavMissionResult, MavMissionType, MavModeFlag, MavSeverity,
+    MavState, MavType, MavVtolState, MissionState, ATTITUDE_DATA, EXTENDED_SYS_STATE_DATA,
+    GLOBAL_POSITION_INT_DATA, HEARTBEAT_DATA, MISSION_ACK_DATA, MISSION_COUNT_DATA, MISSION_CURRENT_DATA,
+    MISSION_ITEM_REACHED_DATA, MISSION_REQUEST_INT_DATA, STATUSTEXT_DATA, VFR_HUD_DATA,
 };
 use ::mavlink::MavlinkVersion;
 use serde::Serialize;

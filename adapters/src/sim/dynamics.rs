@@ -22,7 +22,12 @@ pub trait FleetDynamics {
     ///
     /// # Errors
     /// [`AdapterError::Engine`] when the engine cannot be started.
-    fn start(&mut self, states: &[AircraftState], wind_mps: Vector2, altitude_m: f64) -> Result<(), AdapterError>;
+    fn start(
+        &mut self,
+        states: &[AircraftState],
+        wind_mps: Vector2,
+        altitude_m: f64,
+    ) -> Result<(), AdapterError>;
 
     /// Advances every vehicle by `dt_s` under its command in the wind `wind_mps` (mean plus
     /// gust, uniform over the fleet) and writes the new states into `states`.

@@ -139,10 +139,7 @@ impl JsbsimFleet {
 
     /// Sends the request in `self.line` and reads the answer into `self.line`.
     fn exchange(&mut self) -> Result<(), AdapterError> {
-        let bridge = self
-            .bridge
-            .as_mut()
-            .ok_or_else(|| engine_error("not started"))?;
+        let bridge = self.bridge.as_mut().ok_or_else(|| engine_error("not started"))?;
         let sent = bridge
             .input
             .write_all(self.line.as_bytes())
@@ -173,7 +170,12 @@ impl FleetDynamics for JsbsimFleet {
         "jsbsim"
     }
 
-    fn start(&mut self, states: &[AircraftState], wind_mps: Vector2, altitude_m: f64) -> Result<(), AdapterError> {
+    fn start(
+        &mut self,
+        states: &[AircraftState],
+        wind_mps: Vector2,
+        altitude_m: f64,
+    ) -> Result<(), AdapterError> {
         AdapterError::check_positive("jsbsim.altitude_m", altitude_m)?;
         self.bridge = Some(self.spawn()?);
         self.altitude_m = altitude_m;
@@ -190,7 +192,10 @@ impl FleetDynamics for JsbsimFleet {
         let _ = writeln!(self.line, " {} {}", wind_mps.x, wind_mps.y);
         self.exchange()?;
         if self.line.trim_end() != "ready" {
-            return Err(engine_error(format!("unexpected answer to init: {:?}", self.line.trim_end())));
+            return Err(engine_error(format!(
+                "unexpected answer to init: {:?}",
+                self.line.trim_end()
+            )));
         }
         Ok(())
     }
@@ -205,13 +210,20 @@ impl FleetDynamics for JsbsimFleet {
         self.line.clear();
         let _ = write!(self.line, "step {dt_s} {} {}", wind_mps.x, wind_mps.y);
         for c in commands {
-            let _ = write!(self.line, " {} {} {}", c.bank_rad, c.airspeed_mps, self.altitude_m);
+            let _ = write!(
+                self.line,
+                " {} {} {}",
+                c.bank_rad, c.airspeed_mps, self.altitude_m
+            );
         }
         self.line.push('\n');
         self.exchange()?;
         let mut fields = self.line.split_ascii_whitespace();
         if fields.next() != Some("state") {
-            return Err(engine_error(format!("unexpected answer to step: {:?}", self.line.trim_end())));
+            return Err(engine_error(format!(
+                "unexpected answer to step: {:?}",
+                self.line.trim_end()
+            )));
         }
         let numbers: Result<Vec<f64>, _> = fields.map(str::parse::<f64>).collect();
         let numbers = numbers.map_err(|e| engine_error(format!("a state is not a number: {e}")))?;
@@ -224,9 +236,12 @@ impl FleetDynamics for JsbsimFleet {
             )));
         }
         for (s, v) in states.iter_mut().zip(numbers.chunks_exact(8)) {
-            let [x, y, alt, vgx, vgy, _airspeed_3d, bank, _yaw] = [v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]];
+            let [x, y, alt, vgx, vgy, _airspeed_3d, bank, _yaw] =
+                [v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]];
             if !v.iter().all(|x| x.is_finite()) {
-                return Err(engine_error(format!("the aircraft left the flight envelope: {v:?}")));
+                return Err(engine_error(format!(
+                    "the aircraft left the flight envelope: {v:?}"
+                )));
             }
             // The runner's state is the horizontal air-relative velocity (heading and speed)
             // that, with the wind, gives JSBSim's ground velocity.

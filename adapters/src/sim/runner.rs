@@ -264,7 +264,8 @@ impl Simulation {
             let state = f.state.step(&f.params, &command, wind, dt);
             (state, f.reference.project(state.x_m, state.y_m, f.proj.s_m))
         };
-        let next: Vec<(AircraftState, Projection)> = if self.flyers.len() >= self.config.parallel_min_vehicles {
+        let next: Vec<(AircraftState, Projection)> = if self.flyers.len() >= self.config.parallel_min_vehicles
+        {
             self.flyers.par_iter().map(advance).collect()
         } else {
             self.flyers.iter().map(advance).collect()
