@@ -23,6 +23,10 @@ ground station:
    which the vehicle then flies: MAVSDK's mission progress advances to the loiter, and a
    download gives back what was uploaded.
 
+And the other way round: MAVSDK plays the vehicle (an autopilot server component with
+`MissionRawServer` on udpin, port from the OS) and `reform mavlink upload` uploads uav1's
+mission to it; MAVSDK's incoming mission equals the exported WPL item by item.
+
 Prints one line per check and 'N passed, N failed'; exits non-zero on any failure.
 """
 import json
@@ -219,9 +223,16 @@ def check_telemetry(w):
           f"(within {SPEED_TOL_MPS})",
           speeds and all(abs(s - speed) <= SPEED_TOL_MPS for s in speeds)
           and abs(ground - speed) <= SPEED_TOL_MPS, (speeds, ground))
-    # Heading against the tangent at the latest position (both read within one period).
-    heading = telemetry.heading().heading_deg
-    p = telemetry.position()
+    # Heading against the tangent at the position of the same GLOBAL_POSITION_INT: read the
+    # position before and after the heading and keep a reading where they are the same
+    # message (at 10x a vehicle on a 150 m arc turns 15 deg between two messages).
+    for _ in range(50):
+        before = telemetry.position()
+        heading = telemetry.heading().heading_deg
+        p = telemetry.position()
+        if (before.latitude_deg, before.longitude_deg) == (p.latitude_deg, p.longitude_deg):
+            break
+        time.sleep(0.01)
     x, y = local_of(p.latitude_deg, p.longitude_deg)
     _, course = closest_on_reference(x, y, path, loiter)
     check(f"{name}: heading {heading:.1f} deg along the path's tangent {course:.1f} deg "
@@ -320,6 +331,57 @@ def check_mission_and_params(w, reform_out):
     mission.unsubscribe_mission_progress(sub)
 
 
+def free_udp_port():
+    import socket
+
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def check_upload_to_mavsdk_vehicle(mavsdk, reform, plan_path, reform_out):
+    """MAVSDK as the vehicle (an autopilot server component with MissionRawServer on udpin);
+    `reform mavlink upload` uploads uav1's mission to it."""
+    from mavsdk.plugins.mission_raw_server import MissionRawServer, MissionRawServerResult
+
+    port = free_udp_port()
+    vehicle = mavsdk.Mavsdk(mavsdk.Configuration.create_with_component_type(mavsdk.ComponentType.AUTOPILOT))
+    try:
+        vehicle.add_any_connection(f"udpin://127.0.0.1:{port}")
+        server = MissionRawServer(vehicle.server_component())
+        incoming, lock = [], threading.Lock()
+
+        def on_mission(result, plan, _):
+            with lock:
+                incoming.append((result, plan.mission_items))
+
+        server.subscribe_incoming_mission(on_mission, None)
+        home = ",".join(str(v) for v in SITL_HOME)
+        up = subprocess.run([reform, "mavlink", "upload", plan_path, "--home", home,
+                             "--vehicle", f"uav1=udpout:127.0.0.1:{port}",
+                             "--retry-timeout-ms", "300", "--total-timeout-s", "15"],
+                            capture_output=True, text=True, timeout=60)
+        check(f"reform mavlink upload to a MAVSDK vehicle (MissionRawServer, udpin :{port}) is accepted",
+              up.returncode == 0 and "uav1: accepted" in up.stdout, up.stdout + up.stderr)
+        deadline = time.time() + WAIT_S
+        while time.time() < deadline:
+            with lock:
+                if incoming:
+                    break
+            time.sleep(0.05)
+        with lock:
+            got = list(incoming)
+        exported = parse_wpl(os.path.join(reform_out, "uav1.waypoints"))
+        items = got[0][1] if got else []
+        check(f"the MAVSDK vehicle got {len(items)} items, exactly uav1.waypoints of reform export",
+              got and got[0][0] == MissionRawServerResult.SUCCESS and len(items) == len(exported)
+              and all(same_item(a, b) for a, b in zip(exported, items)), got[:1])
+    finally:
+        vehicle.destroy()
+
+
 def main():
     reform = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "target", "debug", "reform")
     import mavsdk
@@ -372,6 +434,7 @@ def main():
         except subprocess.TimeoutExpired:
             server.kill()
             sout, _ = server.communicate()
+    check_upload_to_mavsdk_vehicle(mavsdk, reform, plan_path, out)
     check("serve-sim ends on SIGTERM with its counts (exit 0)",
           server.returncode == 0 and sout.count('"uploads_accepted":1') == len(served),
           (server.returncode, sout))
