@@ -4,6 +4,7 @@ mod bench;
 mod check;
 mod dubins;
 mod export;
+mod hostile_input;
 mod mavlink;
 mod plan;
 mod plan_profile;

@@ -8,7 +8,8 @@
 //! transform of `SlotOffset`), and adds one variable of its own.
 //!
 //! It prints the formation's variables, then plans the reconfiguration with the planner of
-//! `reform_core::planner` and the scenario's optimiser (the PSO when the file names none),
+//! `reform_core::planner` and the scenario's optimiser (the PSO when the file names none,
+//! through `reform_scenario::Scenario::into_run`),
 //! exactly as `reform plan` does for the built-in formations, and prints each vehicle's slot,
 //! path and speed.
 //!
@@ -16,8 +17,7 @@
 //! it reads the scenario embedded below).
 
 use reform_core::formation::{Formation, PlacementVariable};
-use reform_core::planner::{Planner, DEFAULT_BUDGET};
-use reform_core::scenario::Scenario;
+use reform_scenario::Scenario;
 use reform_core::CoreError;
 use reform_formations::placement::{Placement, PLACEMENT_DIMENSION};
 use reform_formations::slot_patterns;
@@ -153,12 +153,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ),
         }
     }
-    let optimizer = scenario
-        .optimizer
-        .unwrap_or_else(|| Box::new(reform_optimizers::Pso::default()));
-    let budget = scenario.budget.unwrap_or(DEFAULT_BUDGET);
-    let planner = Planner::new(scenario.problem)?;
-    let plan = planner.plan(optimizer.as_ref(), budget, scenario.seed)?;
+    // The scenario's optimiser and budget, or the defaults (the PSO, the planner's budget).
+    let plan = scenario.into_run()?.plan()?;
     println!(
         "planned with {} ({} evaluations, seed {}): placement {:.4?}",
         plan.optimizer.optimizer, plan.optimizer.evaluations, plan.seed, plan.optimizer.best_x
@@ -196,8 +192,6 @@ mod tests {
     #[test]
     fn the_embedded_scenario_plans_a_v_whose_angle_is_in_range() {
         let scenario = Scenario::from_toml_str(SCENARIO).expect("the embedded scenario parses");
-        let budget = scenario.budget.unwrap_or(DEFAULT_BUDGET);
-        let seed = scenario.seed;
         // The decision vector holds the free placement variables (the angle last), then radii.
         let free = scenario
             .problem
@@ -206,9 +200,10 @@ mod tests {
             .iter()
             .filter(|v| v.pinned.is_none())
             .count();
-        let planner = Planner::new(scenario.problem).expect("valid problem");
-        let plan = planner
-            .plan(&reform_optimizers::Pso::default(), budget, seed)
+        let plan = scenario
+            .into_run()
+            .expect("valid problem")
+            .plan()
             .expect("plans");
         assert!(plan.success, "{:?}", plan.reason);
         assert!(plan.min_separation_m >= 40.0 - 1e-9, "{}", plan.min_separation_m);

@@ -195,25 +195,48 @@ impl Serialize for WordSet {
     }
 }
 
+/// What a word set may be written as, for error messages.
+const WORD_SET_FORMS: &str =
+    "\"all\", \"csc\" or a list of the Dubins words LSL, RSR, LSR, RSL, RLR, LRL";
+
 impl<'de> Deserialize<'de> for WordSet {
+    /// `"all"`, `"csc"` (any case) or a non-empty list of words; an unknown name or word is
+    /// refused with the allowed values.
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        #[derive(Deserialize)]
-        #[serde(untagged)]
-        enum Repr {
-            Name(String),
-            List(Vec<DubinsWord>),
+        struct WordSetVisitor;
+        impl<'de> serde::de::Visitor<'de> for WordSetVisitor {
+            type Value = WordSet;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(WORD_SET_FORMS)
+            }
+            fn visit_str<E: serde::de::Error>(self, n: &str) -> Result<WordSet, E> {
+                match n.to_ascii_lowercase().as_str() {
+                    "all" => Ok(WordSet::ALL),
+                    "csc" => Ok(WordSet::CSC),
+                    _ => Err(E::custom(format!(
+                        "unknown word set {n:?}: expected {WORD_SET_FORMS}"
+                    ))),
+                }
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<WordSet, A::Error> {
+                let mut set = WordSet(0);
+                while let Some(name) = seq.next_element::<String>()? {
+                    let word: DubinsWord = name.parse().map_err(|_| {
+                        serde::de::Error::custom(format!(
+                            "unknown Dubins word {name:?}: expected one of LSL, RSR, LSR, RSL, RLR, LRL"
+                        ))
+                    })?;
+                    set.0 |= word.bit();
+                }
+                if set.is_empty() {
+                    return Err(serde::de::Error::custom(format!(
+                        "the word set is empty: expected {WORD_SET_FORMS}"
+                    )));
+                }
+                Ok(set)
+            }
         }
-        match Repr::deserialize(d)? {
-            Repr::Name(n) => match n.to_ascii_lowercase().as_str() {
-                "all" => Ok(WordSet::ALL),
-                "csc" => Ok(WordSet::CSC),
-                other => Err(serde::de::Error::custom(format!(
-                    "unknown word set {other:?}: expected \"all\", \"csc\" or a list of words"
-                ))),
-            },
-            Repr::List(l) if l.is_empty() => Err(serde::de::Error::custom("the word set is empty")),
-            Repr::List(l) => Ok(WordSet::from_words(&l)),
-        }
+        d.deserialize_any(WordSetVisitor)
     }
 }
 

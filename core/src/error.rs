@@ -34,27 +34,6 @@ pub enum CoreError {
         /// Actual length.
         got: usize,
     },
-    /// A scenario file (TOML or JSON) that cannot be read: bad syntax, a wrong type, a missing
-    /// field or an unknown `type`. Carries the field path and, when known, the line and column.
-    #[error("{}{field}: {message}", location_prefix(*line, *column))]
-    Parse {
-        /// Path of the offending field (e.g. `vehicles[2].v_min_mps`); `.` for the document.
-        field: String,
-        /// Line of the error, 1-based, when known.
-        line: Option<usize>,
-        /// Column of the error, 1-based, when known.
-        column: Option<usize>,
-        /// What the parser said.
-        message: String,
-    },
-    /// A file that cannot be read.
-    #[error("{path}: {message}")]
-    Io {
-        /// The file.
-        path: String,
-        /// What the operating system said.
-        message: String,
-    },
     /// A request that the model cannot satisfy (for example an arrival time outside a window).
     #[error("infeasible: {0}")]
     Infeasible(String),
@@ -72,15 +51,6 @@ pub enum CoreError {
     /// The convex solver (Clarabel) did not return a solution.
     #[error("solver: {0}")]
     Solver(String),
-}
-
-/// `line L, column C: ` when the location is known, else nothing.
-fn location_prefix(line: Option<usize>, column: Option<usize>) -> String {
-    match (line, column) {
-        (Some(l), Some(c)) => format!("line {l}, column {c}: "),
-        (Some(l), None) => format!("line {l}: "),
-        _ => String::new(),
-    }
 }
 
 impl CoreError {

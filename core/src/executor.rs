@@ -95,6 +95,16 @@ pub trait Solver: Send + Sync + std::fmt::Debug {
         }
     }
 
+    /// Checks the settings and the budget without running (what [`Solver::init`] would
+    /// refuse before its first evaluation); [`crate::optimizer::Minimizer::validate`] of a
+    /// solver. The default checks the budget alone (`Budget::validate`).
+    ///
+    /// # Errors
+    /// [`CoreError`] naming the bad setting (`optimizer.<setting>`) or the budget.
+    fn validate(&self, budget: Budget) -> Result<(), CoreError> {
+        budget.validate()
+    }
+
     /// Checks the settings against the run and builds the starting state; may evaluate (an
     /// initial population).
     ///

@@ -147,8 +147,8 @@ impl<'a> ReconfigurationObjective<'a> {
     /// The objective of a validated problem.
     ///
     /// # Errors
-    /// [`CoreError`] when the problem does not validate, or when `rho_max_m` is below a
-    /// vehicle's `R_min`.
+    /// [`CoreError`] when the problem does not validate ([`Problem::validate`], which also
+    /// refuses a `rho_max_m` below a vehicle's `R_min`).
     pub fn new(problem: &'a Problem) -> Result<Self, CoreError> {
         problem.validate()?;
         let vars = problem.target.variables();
@@ -167,17 +167,10 @@ impl<'a> ReconfigurationObjective<'a> {
                 }
             }
         }
+        // Problem::validate has checked that every rho_max is at least its R_min.
         for (i, veh) in problem.vehicles.iter().enumerate() {
-            let rho_max = rho_max_m(problem, i);
-            if rho_max < veh.r_min_m {
-                return Err(CoreError::invalid(
-                    "rho_max_m",
-                    rho_max,
-                    format!("is below vehicles[{i}].r_min {}", veh.r_min_m),
-                ));
-            }
             lower.push(veh.r_min_m);
-            upper.push(rho_max);
+            upper.push(rho_max_m(problem, i));
             periodic.push(false);
         }
         // The radii start at R_min (the shortest paths) for optimisers that start at a point.

@@ -9,6 +9,7 @@
 
 use crate::error::CoreError;
 use crate::executor::{Executor, Solver};
+use crate::limits::{self, MAX_EVALUATIONS, MAX_ITERATIONS};
 use crate::observer::{NoObserver, Observer};
 use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
@@ -241,6 +242,26 @@ pub enum Budget {
     Iterations(usize),
 }
 
+impl Budget {
+    /// Checks the budget: at least one and at most [`MAX_EVALUATIONS`] evaluations, or at
+    /// least one and at most [`MAX_ITERATIONS`] iterations.
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidParameter`] naming `budget.evaluations` or `budget.iterations`, the
+    /// value and the allowed range.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        match *self {
+            Budget::Evaluations(n) => {
+                limits::check_count("budget.evaluations", n, 1, MAX_EVALUATIONS)?;
+            }
+            Budget::Iterations(n) => {
+                limits::check_count("budget.iterations", n, 1, MAX_ITERATIONS)?;
+            }
+        }
+        Ok(())
+    }
+}
+
 /// One entry of the convergence history.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct HistoryPoint {
@@ -338,6 +359,19 @@ pub trait Minimizer: Send + Sync + std::fmt::Debug {
     /// Short name, e.g. `pso`.
     fn name(&self) -> String;
 
+    /// Checks the settings and the budget without running: everything a run would refuse
+    /// before its first evaluation, so that a scenario is refused when it is read
+    /// (`reform check`) exactly as when it is planned. The planner calls it before every run.
+    /// The default checks the budget alone ([`Budget::validate`]); a [`Solver`] answers with
+    /// [`Solver::validate`].
+    ///
+    /// # Errors
+    /// [`CoreError`] naming the bad setting (`optimizer.<setting>`) or the budget, with the
+    /// value.
+    fn validate(&self, budget: Budget) -> Result<(), CoreError> {
+        budget.validate()
+    }
+
     /// Minimises `objective` over `space` within `budget`, telling `observer` after the
     /// initialisation and after each iteration (it may stop the run: the result is then the
     /// best so far, marked `interrupted`). Every random choice derives from `seed`, so the same
@@ -373,6 +407,10 @@ pub trait Minimizer: Send + Sync + std::fmt::Debug {
 impl<S: Solver> Minimizer for S {
     fn name(&self) -> String {
         Solver::name(self)
+    }
+
+    fn validate(&self, budget: Budget) -> Result<(), CoreError> {
+        Solver::validate(self, budget)
     }
 
     fn minimize_observed(

@@ -40,13 +40,23 @@ pub struct Planner {
 }
 
 impl Planner {
-    /// A planner for `problem`, validated once here.
+    /// A planner for `problem`, validated once here ([`Planner::validate`]).
     ///
     /// # Errors
     /// [`CoreError`] naming the first bad field of the problem.
     pub fn new(problem: Problem) -> Result<Self, CoreError> {
-        ReconfigurationObjective::new(&problem)?;
+        Self::validate(&problem)?;
         Ok(Planner { problem })
+    }
+
+    /// The planner's whole check of a problem, without planning: [`Problem::validate`] (every
+    /// number against [`crate::limits`]) and the search box it gives. A problem that passes is
+    /// accepted by [`Planner::new`]; `reform check` and `reform plan` refuse the same problems.
+    ///
+    /// # Errors
+    /// [`CoreError`] naming the first bad field of the problem.
+    pub fn validate(problem: &Problem) -> Result<(), CoreError> {
+        ReconfigurationObjective::new(problem).map(|_| ())
     }
 
     /// The problem.
@@ -73,7 +83,8 @@ impl Planner {
     /// (`Plan::separation_margin_m`); if none succeeds, the first plan is the answer.
     ///
     /// # Errors
-    /// [`CoreError`] when the optimiser rejects its settings or the budget.
+    /// [`CoreError`] when the optimiser rejects its settings or the budget
+    /// ([`Minimizer::validate`]).
     pub fn plan<M: Minimizer + ?Sized>(
         &self,
         optimizer: &M,
@@ -97,6 +108,7 @@ impl Planner {
         seed: u64,
         observer: &mut dyn Observer,
     ) -> Result<Plan, CoreError> {
+        optimizer.validate(budget)?;
         let profile = self.problem.options.speed_model == SpeedModel::Profile;
         let d_min = self.problem.options.d_min_m;
         let mut margin_m = 0.0;

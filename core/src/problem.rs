@@ -1,8 +1,9 @@
 //! The reconfiguration problem: vehicles, a target formation and the planner options.
 
 use crate::dubins::WordSet;
-use crate::error::CoreError;
+use crate::error::{compact_number, CoreError};
 use crate::formation::Formation;
+use crate::limits::{self, MAX_POSITION_M, MAX_VEHICLES};
 use crate::vehicle::Vehicle;
 use serde::{Deserialize, Serialize};
 
@@ -77,13 +78,25 @@ pub struct Problem {
 }
 
 impl Problem {
-    /// Checks every vehicle, the options and that the formation holds the vehicles.
+    /// Checks every vehicle, the options and that the formation holds the vehicles, each
+    /// number against its limit ([`crate::limits`]); then that the slots of the formation lie
+    /// in the frame ([`MAX_POSITION_M`]) at the lower corner, the middle and the upper corner
+    /// of its placement box, and that every turning-radius bound is at least the vehicle's
+    /// `R_min`. This is the whole check of [`crate::planner::Planner::new`]: what passes it
+    /// plans.
     ///
     /// # Errors
     /// [`CoreError`] naming the first bad field and its value.
     pub fn validate(&self) -> Result<(), CoreError> {
         if self.vehicles.is_empty() {
             return Err(CoreError::invalid("vehicles", "[]", "needs at least one vehicle"));
+        }
+        if self.vehicles.len() > MAX_VEHICLES {
+            return Err(CoreError::invalid(
+                "vehicles",
+                self.vehicles.len(),
+                format!("are more than the limit of {MAX_VEHICLES} vehicles"),
+            ));
         }
         let mut seen = std::collections::HashSet::new();
         for (i, v) in self.vehicles.iter().enumerate() {
@@ -96,9 +109,9 @@ impl Problem {
                 ));
             }
         }
-        CoreError::check_positive("d_min_m", self.options.d_min_m)?;
+        limits::check_length("d_min_m", self.options.d_min_m)?;
         if let Some(r) = self.options.rho_max_m {
-            CoreError::check_positive("rho_max_m", r)?;
+            limits::check_length("rho_max_m", r)?;
         }
         if let Some(v) = self.options.formation_speed_mps {
             CoreError::check_positive("formation_speed_mps", v)?;
@@ -114,6 +127,57 @@ impl Problem {
         if self.options.words.is_empty() {
             return Err(CoreError::invalid("words", "[]", "the word set is empty"));
         }
-        self.target.validate(self.vehicles.len())
+        for (i, veh) in self.vehicles.iter().enumerate() {
+            let rho_max = crate::objective::rho_max_m(self, i);
+            if rho_max < veh.r_min_m {
+                return Err(CoreError::invalid(
+                    "rho_max_m",
+                    rho_max,
+                    format!("is below vehicles[{i}].r_min {}", veh.r_min_m),
+                ));
+            }
+        }
+        let n = self.vehicles.len();
+        self.target.validate(n)?;
+        self.check_slots_in_frame()
+    }
+
+    /// Checks that the formation's slots lie within [`MAX_POSITION_M`] of the origin at three
+    /// placements: every free variable at its lower bound, at its midpoint, at its upper bound
+    /// (pinned ones at their value).
+    fn check_slots_in_frame(&self) -> Result<(), CoreError> {
+        let vars = self.target.variables();
+        for v in &vars {
+            let field = format!("formation.{}", v.name);
+            match v.pinned {
+                Some(p) => {
+                    CoreError::check_finite(field, p)?;
+                }
+                None => {
+                    CoreError::check_finite(format!("{field} lower bound"), v.lower)?;
+                    CoreError::check_finite(format!("{field} upper bound"), v.upper)?;
+                }
+            }
+        }
+        for (corner, weight) in [("lower", 0.0), ("middle", 0.5), ("upper", 1.0)] {
+            let x: Vec<f64> = vars
+                .iter()
+                .map(|v| v.pinned.unwrap_or(v.lower + weight * (v.upper - v.lower)))
+                .collect();
+            let slots = self.target.slots(&x, self.vehicles.len())?;
+            for (k, s) in slots.iter().enumerate() {
+                if !(s.x.abs() <= MAX_POSITION_M && s.y.abs() <= MAX_POSITION_M) {
+                    return Err(CoreError::invalid(
+                        "formation",
+                        format!("slot {} at ({}, {}) m", k + 1, compact_number(s.x), compact_number(s.y)),
+                        format!(
+                            "lies beyond the limit of +-{} m at the {corner} end of the placement",
+                            compact_number(MAX_POSITION_M)
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 }

@@ -1,6 +1,10 @@
 //! A vehicle: its start pose and its flight envelope.
 
 use crate::error::CoreError;
+use crate::limits::{
+    self, MAX_ACCEL_MPS2, MAX_ANGLE_DEG, MAX_ID_LEN, MAX_LENGTH_M, MAX_SPEED_MPS, MIN_ACCEL_MPS2,
+    MIN_SPEED_MPS, MIN_TURN_RADIUS_M,
+};
 use crate::math::GRAVITY_MPS2;
 use crate::pose::Pose;
 use serde::{Deserialize, Serialize};
@@ -51,14 +55,31 @@ impl Vehicle {
         speed_mps * speed_mps / (GRAVITY_MPS2 * bank_max_rad.tan())
     }
 
-    /// Checks every number; `field` prefixes error paths (e.g. `vehicles[2]`).
+    /// Checks every number against its limit ([`crate::limits`]); `field` prefixes error
+    /// paths (e.g. `vehicles[2]`).
     ///
     /// # Errors
-    /// [`CoreError`] naming the field and value, e.g. `vehicles[2].v_min: 25 is above v_max 20`.
+    /// [`CoreError`] naming the field and value, e.g. `vehicles[2].v_min: 25 is above v_max 20`
+    /// or `vehicles[0].start.x: -1e9 is beyond the limit of +-100000 m`.
     pub fn validate(&self, field: &str) -> Result<(), CoreError> {
+        if self.id.len() > MAX_ID_LEN {
+            return Err(CoreError::invalid(
+                format!("{field}.id"),
+                format!("{:?}...", self.id.chars().take(16).collect::<String>()),
+                format!("is {} bytes long, above the limit of {MAX_ID_LEN}", self.id.len()),
+            ));
+        }
         self.start.validated(&format!("{field}.start"))?;
-        CoreError::check_positive(format!("{field}.v_min"), self.v_min_mps)?;
-        CoreError::check_positive(format!("{field}.v_max"), self.v_max_mps)?;
+        limits::check_position(format!("{field}.start.x"), self.start.x)?;
+        limits::check_position(format!("{field}.start.y"), self.start.y)?;
+        limits::check_magnitude(
+            format!("{field}.start.heading"),
+            self.start.heading,
+            MAX_ANGLE_DEG.to_radians(),
+            "rad",
+        )?;
+        limits::check_range(format!("{field}.v_min"), self.v_min_mps, MIN_SPEED_MPS, MAX_SPEED_MPS, "m/s")?;
+        limits::check_range(format!("{field}.v_max"), self.v_max_mps, MIN_SPEED_MPS, MAX_SPEED_MPS, "m/s")?;
         if self.v_min_mps > self.v_max_mps {
             return Err(CoreError::invalid(
                 format!("{field}.v_min"),
@@ -66,10 +87,16 @@ impl Vehicle {
                 format!("is above v_max {}", self.v_max_mps),
             ));
         }
-        CoreError::check_positive(format!("{field}.r_min"), self.r_min_m)?;
-        CoreError::check_positive(format!("{field}.accel_max"), self.accel_max_mps2)?;
+        limits::check_range(format!("{field}.r_min"), self.r_min_m, MIN_TURN_RADIUS_M, MAX_LENGTH_M, "m")?;
+        limits::check_range(
+            format!("{field}.accel_max"),
+            self.accel_max_mps2,
+            MIN_ACCEL_MPS2,
+            MAX_ACCEL_MPS2,
+            "m/s^2",
+        )?;
         if let Some(v) = self.speed_mps {
-            CoreError::check_positive(format!("{field}.speed"), v)?;
+            limits::check_range(format!("{field}.speed"), v, 0.0, MAX_SPEED_MPS, "m/s")?;
         }
         if let Some(b) = self.bank_max_rad {
             CoreError::check_positive(format!("{field}.bank_max"), b)?;

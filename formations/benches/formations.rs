@@ -1,12 +1,12 @@
 //! Cost of the formation layer inside the planner's loop: `slots()` is called once per
 //! objective evaluation, so it must be negligible next to the Dubins paths it feeds (a Dubins
-//! query costs on the order of a microsecond). Also the cost of reading a scenario file.
+//! query costs on the order of a microsecond). (The cost of reading a scenario
+//! file is measured in reform-scenario's bench.)
 //!
 //! Run: `cargo bench -p reform-formations --bench formations -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{black_box, criterion_main, Criterion};
 use reform_core::formation::Formation;
-use reform_core::scenario::Scenario;
 use reform_formations::*;
 
 fn placement() -> Placement {
@@ -55,25 +55,14 @@ fn bench_slots(c: &mut Criterion) {
     }
 }
 
-fn bench_parse(c: &mut Criterion) {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../scenarios/ten_circle_to_circle.toml"
-    );
-    let text = std::fs::read_to_string(path).unwrap();
-    c.bench_function("scenario/parse+validate/ten_circle_to_circle", |b| {
-        b.iter(|| Scenario::from_toml_str(black_box(&text)).unwrap())
-    });
-}
-
 /// The group (in a private module: `criterion_group!` makes an undocumented `pub fn`).
 mod group {
-    use super::{bench_parse, bench_slots};
+    use super::bench_slots;
     use criterion::{criterion_group, Criterion};
     criterion_group! {
         name = benches;
         config = Criterion::default();
-        targets = bench_slots, bench_parse
+        targets = bench_slots
     }
 }
 criterion_main!(group::benches);

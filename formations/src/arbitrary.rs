@@ -3,6 +3,7 @@
 use crate::placement::Placement;
 use crate::rigid::{rigid_formation, RigidShape};
 use crate::slot_offset::SlotOffset;
+use reform_core::limits::MAX_VEHICLES;
 use reform_core::CoreError;
 use serde::{Deserialize, Serialize};
 
@@ -35,6 +36,13 @@ impl RigidShape for Arbitrary {
                 "formation.slots",
                 "[]",
                 "needs at least one slot",
+            ));
+        }
+        if self.slots.len() > MAX_VEHICLES {
+            return Err(CoreError::invalid(
+                "formation.slots",
+                self.slots.len(),
+                format!("are more than the limit of {MAX_VEHICLES} slots (one per vehicle at most)"),
             ));
         }
         for (i, s) in self.slots.iter().enumerate() {

@@ -1,6 +1,7 @@
 //! The circular (observation) formation of the paper, docs/model.md (8), (9).
 
 use reform_core::formation::{Formation, PlacementVariable};
+use reform_core::limits::{self, MAX_ANGLE_DEG};
 use reform_core::{CoreError, Pose};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, TAU};
@@ -40,11 +41,11 @@ pub struct Circle {
 #[typetag::serde(name = "circle")]
 impl Formation for Circle {
     fn validate(&self, n: usize) -> Result<(), CoreError> {
-        CoreError::check_finite("formation.centre_x_m", self.centre_x_m)?;
-        CoreError::check_finite("formation.centre_y_m", self.centre_y_m)?;
-        CoreError::check_positive("formation.radius_m", self.radius_m)?;
+        limits::check_position("formation.centre_x_m", self.centre_x_m)?;
+        limits::check_position("formation.centre_y_m", self.centre_y_m)?;
+        limits::check_length("formation.radius_m", self.radius_m)?;
         if let Some(t) = self.theta_o1_rad {
-            CoreError::check_finite("formation.theta_o1_rad", t)?;
+            limits::check_magnitude("formation.theta_o1_rad", t, MAX_ANGLE_DEG.to_radians(), "rad")?;
         }
         if n == 0 {
             return Err(CoreError::invalid(

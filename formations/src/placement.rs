@@ -13,6 +13,7 @@
 
 use crate::slot_offset::SlotOffset;
 use reform_core::formation::PlacementVariable;
+use reform_core::limits::{self, MAX_ANGLE_DEG, MAX_POSITION_M};
 use reform_core::{CoreError, Pose};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
@@ -49,9 +50,10 @@ pub struct Placement {
 /// Number of placement variables of a rigid formation: x, y, heading.
 pub const PLACEMENT_DIMENSION: usize = 3;
 
-fn check_range(field: &str, r: [f64; 2]) -> Result<(), CoreError> {
-    CoreError::check_finite(format!("{field}[0]"), r[0])?;
-    CoreError::check_finite(format!("{field}[1]"), r[1])?;
+/// Checks a `[lo, hi]` range whose ends are within `limit` (a position or an angle).
+fn check_range(field: &str, r: [f64; 2], limit: f64, unit: &str) -> Result<(), CoreError> {
+    limits::check_magnitude(format!("{field}[0]"), r[0], limit, unit)?;
+    limits::check_magnitude(format!("{field}[1]"), r[1], limit, unit)?;
     if r[0] > r[1] {
         return Err(CoreError::invalid(
             format!("{field}[0]"),
@@ -92,10 +94,10 @@ impl Placement {
     pub fn validate(&self, field: &str) -> Result<(), CoreError> {
         for (name, pin, range) in [("x", self.x_m, self.x_range_m), ("y", self.y_m, self.y_range_m)] {
             if let Some(v) = pin {
-                CoreError::check_finite(format!("{field}.{name}_m"), v)?;
+                limits::check_position(format!("{field}.{name}_m"), v)?;
             }
             if let Some(r) = range {
-                check_range(&format!("{field}.{name}_range_m"), r)?;
+                check_range(&format!("{field}.{name}_range_m"), r, MAX_POSITION_M, "m")?;
             }
             if pin.is_none() && range.is_none() {
                 return Err(CoreError::invalid(
@@ -106,11 +108,11 @@ impl Placement {
             }
         }
         if let Some(h) = self.heading_deg {
-            CoreError::check_finite(format!("{field}.heading_deg"), h)?;
+            limits::check_magnitude(format!("{field}.heading_deg"), h, MAX_ANGLE_DEG, "deg")?;
         }
         if let Some(r) = self.heading_range_deg {
             let f = format!("{field}.heading_range_deg");
-            check_range(&f, r)?;
+            check_range(&f, r, MAX_ANGLE_DEG, "deg")?;
             if r[1] - r[0] > 360.0 {
                 return Err(CoreError::invalid(
                     f,

@@ -38,12 +38,13 @@ pub trait RigidShape {
     fn placement(&self) -> &Placement;
 }
 
-/// Returns `Err` unless `value` is finite and strictly positive: a spacing or a length.
+/// Returns `Err` unless `value` is finite, strictly positive and at most
+/// [`reform_core::limits::MAX_LENGTH_M`]: a spacing or a length.
 ///
 /// # Errors
-/// As [`CoreError::check_positive`], with the field under `formation.`.
+/// As [`reform_core::limits::check_length`], with the field under `formation.`.
 pub fn check_spacing(name: &str, value: f64) -> Result<(), CoreError> {
-    CoreError::check_positive(format!("formation.{name}"), value).map(|_| ())
+    reform_core::limits::check_length(format!("formation.{name}"), value).map(|_| ())
 }
 
 fn check_count<S: RigidShape + ?Sized>(shape: &S, n: usize) -> Result<(), CoreError> {

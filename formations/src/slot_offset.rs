@@ -5,6 +5,7 @@
 //! formation placed at `(x, y)` with heading `psi` puts the slot `(dx, dy, dheading)` at
 //! `(x + dx cos psi - dy sin psi, y + dx sin psi + dy cos psi, psi + dheading)`.
 
+use reform_core::limits::{self, MAX_ANGLE_DEG, MAX_LENGTH_M};
 use reform_core::{CoreError, Pose};
 use serde::{Deserialize, Serialize};
 
@@ -38,9 +39,9 @@ impl SlotOffset {
     /// # Errors
     /// [`CoreError::NotFinite`] naming `{field}.dx_m`, `{field}.dy_m` or `{field}.dheading_deg`.
     pub fn validate(&self, field: &str) -> Result<(), CoreError> {
-        CoreError::check_finite(format!("{field}.dx_m"), self.dx_m)?;
-        CoreError::check_finite(format!("{field}.dy_m"), self.dy_m)?;
-        CoreError::check_finite(format!("{field}.dheading_deg"), self.dheading_deg)?;
+        limits::check_magnitude(format!("{field}.dx_m"), self.dx_m, MAX_LENGTH_M, "m")?;
+        limits::check_magnitude(format!("{field}.dy_m"), self.dy_m, MAX_LENGTH_M, "m")?;
+        limits::check_magnitude(format!("{field}.dheading_deg"), self.dheading_deg, MAX_ANGLE_DEG, "deg")?;
         Ok(())
     }
 

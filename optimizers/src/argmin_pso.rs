@@ -8,7 +8,8 @@
 
 use crate::argmin_cost::ArgminCost;
 use crate::argmin_step::ArgminStep;
-use crate::run::{check_at_least, rng_of};
+use crate::run::rng_of;
+use reform_core::limits::{self, MAX_PARTICLES};
 use argmin::core::{PopulationState, State};
 use argmin::solver::particleswarm::{Particle, ParticleSwarm};
 use rand_chacha::ChaCha8Rng;
@@ -63,8 +64,14 @@ impl Solver for ArgminPso {
         NAME.into()
     }
 
+    fn validate(&self, budget: Budget) -> Result<(), CoreError> {
+        budget.validate()?;
+        limits::check_count("optimizer.particles", self.particles, 1, MAX_PARTICLES)?;
+        Ok(())
+    }
+
     fn init(&self, run: &Run<'_>) -> Result<Swarm, CoreError> {
-        let particles = check_at_least("optimizer.particles", self.particles, 1)?;
+        let particles = limits::check_count("optimizer.particles", self.particles, 1, MAX_PARTICLES)?;
         let space = run.space();
         let max_iters = match run.budget() {
             Budget::Evaluations(n) => (n.saturating_sub(particles) / particles) as u64,

@@ -83,7 +83,8 @@ impl Solver for NelderMead {
         None
     }
 
-    fn init(&self, run: &Run<'_>) -> Result<Starts, CoreError> {
+    fn validate(&self, budget: Budget) -> Result<(), CoreError> {
+        budget.validate()?;
         check_at_least("optimizer.starts", self.starts, 1)?;
         if !(self.simplex_fraction > 0.0 && self.simplex_fraction.is_finite()) {
             return Err(CoreError::invalid(
@@ -92,13 +93,18 @@ impl Solver for NelderMead {
                 "must be finite and > 0",
             ));
         }
-        if self.sd_tolerance.is_nan() || self.sd_tolerance < 0.0 {
+        if !(self.sd_tolerance.is_finite() && self.sd_tolerance >= 0.0) {
             return Err(CoreError::invalid(
                 "optimizer.sd_tolerance",
                 self.sd_tolerance,
-                "must be >= 0",
+                "must be finite and >= 0",
             ));
         }
+        Ok(())
+    }
+
+    fn init(&self, run: &Run<'_>) -> Result<Starts, CoreError> {
+        Solver::validate(self, run.budget())?;
         Ok(Starts {
             rng: rng_of(run.seed()),
             started: 0,

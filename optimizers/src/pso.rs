@@ -16,6 +16,7 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
+use reform_core::limits::{self, MAX_PARTICLES};
 use reform_core::executor::{Run, Solver, Step, EXHAUSTED};
 use reform_core::optimizer::{Budget, Fitness, Optimizer, SearchSpace};
 use reform_core::CoreError;
@@ -102,9 +103,7 @@ struct Particle {
 
 impl Pso {
     fn check(&self) -> Result<(), CoreError> {
-        if self.particles == 0 {
-            return Err(CoreError::invalid("optimizer.particles", 0, "must be at least 1"));
-        }
+        limits::check_count("optimizer.particles", self.particles, 1, MAX_PARTICLES)?;
         for (name, value) in [
             ("optimizer.c1", self.c1),
             ("optimizer.c2", self.c2),
@@ -249,6 +248,12 @@ impl Solver for Pso {
 
     fn name(&self) -> String {
         "pso".into()
+    }
+
+    fn validate(&self, budget: Budget) -> Result<(), CoreError> {
+        budget.validate()?;
+        self.check()?;
+        self.iterations(budget).map(|_| ())
     }
 
     /// The initial swarm, every particle evaluated (iteration 0 of (15)).

@@ -130,13 +130,19 @@ impl Solver for SimulatedAnnealing {
         NAME.into()
     }
 
-    fn init(&self, run: &Run<'_>) -> Result<Annealing, CoreError> {
+    fn validate(&self, budget: Budget) -> Result<(), CoreError> {
+        budget.validate()?;
         for (field, v) in [
             ("optimizer.initial_temperature", self.initial_temperature),
             ("optimizer.step_fraction", self.step_fraction),
         ] {
             CoreError::check_positive(field, v)?;
         }
+        Ok(())
+    }
+
+    fn init(&self, run: &Run<'_>) -> Result<Annealing, CoreError> {
+        Solver::validate(self, run.budget())?;
         let max_iters = match run.budget() {
             Budget::Evaluations(n) => n.saturating_sub(1) as u64,
             Budget::Iterations(k) => k as u64,

@@ -57,7 +57,7 @@ pub struct SweepArgs {
     #[arg(long, default_value_t = 20)]
     pub problems: usize,
     /// Base seed: random problem i is drawn with seed + i and solved with that seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = super::seed_value)]
     pub seed: u64,
     /// Objective evaluations per run, the same for every method.
     #[arg(long, default_value_t = DEFAULT_BUDGET)]
@@ -72,22 +72,22 @@ pub struct SweepArgs {
     #[arg(long, default_value_t = 3)]
     pub vehicles: usize,
     /// Side of the square start region, metres.
-    #[arg(long, default_value_t = 400.0)]
+    #[arg(long, default_value_t = 400.0, allow_negative_numbers = true)]
     pub region_m: f64,
     /// Target formations: circle, triangle or mixed.
     #[arg(long, default_value = "circle")]
     pub target: String,
     /// Minimum speed, m/s.
-    #[arg(long, default_value_t = 15.0)]
+    #[arg(long, default_value_t = 15.0, allow_negative_numbers = true)]
     pub v_min_mps: f64,
     /// Maximum speed, m/s.
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
     pub v_max_mps: f64,
     /// Minimum turning radius, metres.
-    #[arg(long, default_value_t = 150.0)]
+    #[arg(long, default_value_t = 150.0, allow_negative_numbers = true)]
     pub r_min_m: f64,
     /// Safety distance, metres.
-    #[arg(long, default_value_t = 40.0)]
+    #[arg(long, default_value_t = 40.0, allow_negative_numbers = true)]
     pub d_min_m: f64,
     /// Run only share K of N of the problems (K/N, 1-based).
     #[arg(long, default_value = "1/1")]
@@ -162,7 +162,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
     if let Some(BenchAction::Merge { dirs, out }) = args.action {
         let inputs: Vec<&std::path::Path> = dirs.iter().map(PathBuf::as_path).collect();
         let records = merge(&inputs, &out)?;
-        print!("{}", summary_markdown(&records, ""));
+        out!("{}", summary_markdown(&records, ""))?;
         return Ok(ExitCode::SUCCESS);
     }
     let a = args.sweep;
@@ -179,7 +179,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
     {
         let cancel = Arc::clone(&cancel);
         if let Err(e) = ctrlc::set_handler(move || cancel.store(true, Ordering::SeqCst)) {
-            eprintln!("warning: Ctrl-C will not stop the sweep cleanly: {e}");
+            errln!("warning: Ctrl-C will not stop the sweep cleanly: {e}");
         }
     }
     let total = cases
@@ -211,10 +211,10 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
         notes.push_str(&format!("Error: {m} on {p}: {e}\n"));
     }
     let mut records = sweep.records;
-    print!("{}", summary_markdown(&records, &notes));
+    out!("{}", summary_markdown(&records, &notes))?;
     if let Some(dir) = &a.out {
         write_sweep(dir, &mut records, &sweep.traces, &notes)?;
-        eprintln!("wrote {}", dir.display());
+        errln!("wrote {}", dir.display());
     }
     Ok(if sweep.cancelled {
         ExitCode::from(130)

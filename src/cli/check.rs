@@ -7,12 +7,8 @@
 use anyhow::Context;
 use clap::Args;
 use reform_core::optimizer::Budget;
-use reform_core::scenario::Scenario;
+use reform_scenario::Scenario;
 use std::process::ExitCode;
-// The typetag registrations of the built-in formations and optimisers must be linked in for
-// `type = "..."` to be known.
-use reform_formations as _;
-use reform_optimizers as _;
 
 /// Arguments of `reform check`.
 #[derive(Debug, Args)]
@@ -25,7 +21,7 @@ pub struct CheckArgs {
 pub fn run(a: CheckArgs) -> anyhow::Result<ExitCode> {
     let s = Scenario::from_path(&a.scenario)
         .with_context(|| format!("{} is not a valid scenario", a.scenario.display()))?;
-    print!("{}", describe(&a.scenario.display().to_string(), &s)?);
+    out!("{}", describe(&a.scenario.display().to_string(), &s)?)?;
     Ok(ExitCode::SUCCESS)
 }
 

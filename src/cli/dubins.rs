@@ -168,13 +168,13 @@ fn run_batch(src: &str) -> anyhow::Result<ExitCode> {
             Err(e) => {
                 failed += 1;
                 writeln!(out, ",")?;
-                eprintln!("error: {e:#}");
+                errln!("error: {e:#}");
             }
         }
     }
     out.flush()?;
     if failed > 0 {
-        eprintln!("error: {failed} bad row(s)");
+        errln!("error: {failed} bad row(s)");
     }
     Ok(if failed == 0 {
         ExitCode::SUCCESS

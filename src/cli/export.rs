@@ -8,11 +8,9 @@ use reform_adapters::mission::{
     csv_table, file_stem, geojson, plan_missions, qgc_plan, wpl, LoiterCircle, MissionOptions,
 };
 use reform_core::plan::Plan;
-use reform_core::planner::{Planner, DEFAULT_BUDGET, DEFAULT_SEED};
-use reform_core::scenario::Scenario;
 use reform_core::vehicle::Vehicle;
 use reform_formations::paper_cases;
-use reform_optimizers::Pso;
+use reform_scenario::{InputFile, Scenario};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -38,14 +36,14 @@ pub const SITL_HOME: &str = "47.397742,8.545594,488";
 /// `mavlink serve-sim` (each command adds its own `--home`).
 #[derive(Debug, Args)]
 pub struct MissionArgs {
-    /// Flight altitude above home, metres.
-    #[arg(long, default_value_t = 100.0)]
+    /// Flight altitude above home, metres, in (0, 20000].
+    #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
     pub alt_m: f64,
-    /// Largest spacing of waypoints along an arc, metres.
-    #[arg(long, default_value_t = 50.0)]
+    /// Largest spacing of waypoints along an arc, metres, in [1, 100000].
+    #[arg(long, default_value_t = 50.0, allow_negative_numbers = true)]
     pub arc_spacing_m: f64,
-    /// Waypoint acceptance radius, metres.
-    #[arg(long, default_value_t = 10.0)]
+    /// Waypoint acceptance radius, metres, in (0, 100000].
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
     pub acceptance_radius_m: f64,
     /// Loiter circle at the end, `EAST_M,NORTH_M,RADIUS_M,cw|ccw` in the local frame; by
     /// default the target circle recovered from the plan's slots, when they lie on one.
@@ -91,26 +89,40 @@ pub fn load_plan(path: &Path) -> anyhow::Result<Plan> {
 /// # Errors
 /// As [`load_plan`].
 pub fn load_plan_with_vehicles(path: &Path) -> anyhow::Result<(Plan, Option<Vec<Vehicle>>)> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let is_toml = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
-    if !is_toml {
-        if let Ok(plan) = serde_json::from_str::<Plan>(&text) {
-            return Ok((plan, None));
-        }
-    }
-    let s = Scenario::from_path(path)
-        .with_context(|| format!("{}: neither a plan (JSON) nor a scenario", path.display()))?;
-    let planner = Planner::new(s.problem)?;
-    let optimizer = s.optimizer.unwrap_or_else(|| Box::new(Pso::default()));
-    let plan = planner.plan(optimizer.as_ref(), s.budget.unwrap_or(DEFAULT_BUDGET), s.seed)?;
+    let s = match InputFile::from_path(path) {
+        Ok(InputFile::Plan(plan)) => return Ok((*plan, None)),
+        Ok(InputFile::Scenario(s)) => s,
+        Err(e) => bail!("{}: {}: {e}", path.display(), input_kind(path)),
+    };
+    let run = s.into_run()?;
+    let plan = run.plan()?;
     if !plan.success {
-        eprintln!(
+        errln!(
             "warning: {}: the plan does not meet every constraint: {}",
             path.display(),
             plan.reason.as_deref().unwrap_or("no reason given")
         );
     }
-    Ok((plan, Some(planner.problem().vehicles.clone())))
+    Ok((plan, Some(run.planner.problem().vehicles.clone())))
+}
+
+/// What [`InputFile::from_path`] reads `path` as, for error messages.
+pub fn input_kind(path: &Path) -> &'static str {
+    let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let text = if is_json {
+        std::fs::read_to_string(path).unwrap_or_default()
+    } else {
+        String::new()
+    };
+    let scenario = !is_json
+        || serde_json::from_str::<serde_json::Value>(&text)
+            .ok()
+            .is_some_and(|v| v.get(reform_scenario::input_file::SCENARIO_KEY).is_some());
+    if scenario {
+        "not a valid scenario"
+    } else {
+        "not a valid plan (a JSON file without a `formation` key is read as a plan)"
+    }
 }
 
 /// As [`load_plan_with_vehicles`] for `Some(path)`; with `None`, the paper's triangle-to-circle
@@ -122,9 +134,9 @@ pub fn load_plan_or_paper_case(path: Option<&Path>) -> anyhow::Result<(Plan, Opt
     match path {
         Some(p) => load_plan_with_vehicles(p),
         None => {
-            let planner = Planner::new(paper_cases::triangle_to_circle())?;
-            let plan = planner.plan(&Pso::default(), DEFAULT_BUDGET, DEFAULT_SEED)?;
-            Ok((plan, Some(planner.problem().vehicles.clone())))
+            let run = Scenario::from_problem(paper_cases::triangle_to_circle()).into_run()?;
+            let plan = run.plan()?;
+            Ok((plan, Some(run.planner.problem().vehicles.clone())))
         }
     }
 }
@@ -172,7 +184,8 @@ pub fn mission_options(a: &MissionArgs, home: &str, plan: &Plan) -> anyhow::Resu
         acceptance_radius_m: a.acceptance_radius_m,
         loiter,
     };
-    o.validate()?;
+    o.validate()
+        .context("mission options (--home, --alt-m, --arc-spacing-m, --acceptance-radius-m, --loiter)")?;
     Ok(o)
 }
 
@@ -182,9 +195,38 @@ fn write(path: &Path, text: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The file stem of every vehicle ([`file_stem`]), refusing two vehicles whose ids are the
+/// same or map to the same file name (`a/b` and `a_b`, or `UAV1` and `uav1` on a
+/// case-insensitive file system): one would overwrite the other.
+///
+/// # Errors
+/// Naming both vehicles, their ids and the shared stem.
+pub fn distinct_file_stems(plan: &Plan) -> anyhow::Result<Vec<String>> {
+    let mut seen: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+    let mut stems = Vec::with_capacity(plan.vehicles.len());
+    for (i, v) in plan.vehicles.iter().enumerate() {
+        let stem = file_stem(&v.id);
+        // Case folded: `UAV1` and `uav1` are one file on a case-insensitive file system.
+        let key = stem.to_ascii_lowercase();
+        if let Some(&j) = seen.get(&key) {
+            bail!(
+                "vehicles[{i}].id {:?}: same file name {stem:?} as vehicles[{j}].id {:?}; \
+                 every vehicle needs an id of its own, distinct (ignoring case) after \
+                 replacing characters other than letters, digits, '-' and '_' by '_'",
+                v.id,
+                plan.vehicles[j].id
+            );
+        }
+        seen.insert(key, i);
+        stems.push(stem);
+    }
+    Ok(stems)
+}
+
 /// Runs `reform export`.
 pub fn run(a: ExportArgs) -> anyhow::Result<ExitCode> {
     let plan = load_plan(&a.input)?;
+    let stems = distinct_file_stems(&plan)?;
     let options = mission_options(&a.mission, &a.home, &plan)?;
     let missions = plan_missions(&plan, &options)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
@@ -199,8 +241,7 @@ pub fn run(a: ExportArgs) -> anyhow::Result<ExitCode> {
             write(&a.out.join("plan.geojson"), &serde_json::to_string_pretty(&g)?)?;
         }
         f => {
-            for (m, v) in missions.iter().zip(&plan.vehicles) {
-                let stem = file_stem(&m.vehicle_id);
+            for ((m, v), stem) in missions.iter().zip(&plan.vehicles).zip(&stems) {
                 let (name, text) = match f {
                     ExportFormat::Wpl => (format!("{stem}.waypoints"), wpl::to_wpl(m)),
                     ExportFormat::Plan => (
@@ -214,7 +255,7 @@ pub fn run(a: ExportArgs) -> anyhow::Result<ExitCode> {
         }
     }
     if options.loiter.is_none() && !a.mission.no_loiter {
-        eprintln!("note: the slots are not on one circle; the missions end without a loiter");
+        errln!("note: the slots are not on one circle; the missions end without a loiter");
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -71,7 +71,7 @@ pub struct UploadArgs {
     #[arg(long, default_value_t = 10)]
     pub max_retries: u32,
     /// Bound of each vehicle's whole upload, seconds.
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
     pub total_timeout_s: f64,
     /// Send MAVLink 1 frames (for peers that only speak v1).
     #[arg(long)]
@@ -99,10 +99,10 @@ pub struct ServeSimArgs {
     #[arg(long, default_value = "127.0.0.1")]
     pub bind: String,
     /// Simulated seconds per wall-clock second.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub speed_up: f64,
     /// Stop after this many wall-clock seconds (default: run until interrupted).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub duration_s: Option<f64>,
     /// What the endpoints stream: `sim` flies the plan with the fixed-wing simulator (L1
     /// guidance, then the hold on the target circle for 30 min), `planned` streams the planned
@@ -316,7 +316,7 @@ fn serve_sim(a: ServeSimArgs) -> anyhow::Result<ExitCode> {
     {
         let flag = Arc::clone(&interrupted);
         if let Err(e) = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst)) {
-            eprintln!("warning: an interrupt will end serve-sim without its counts: {e}");
+            errln!("warning: an interrupt will end serve-sim without its counts: {e}");
         }
     }
     let start = Instant::now();

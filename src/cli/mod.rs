@@ -1,11 +1,34 @@
 //! The subcommands of `reform`, one module each.
+//!
+//! Every command writes to stdout through `outln!` and `out!` and to stderr through
+//! `errln!`, never through `print!` or `eprintln!`, which panic (exit 101) when the stream is
+//! a closed pipe or a full disk: a closed pipe then ends the command quietly and a full disk
+//! with an error (see `main`).
 
 /// `println!` that returns the write error instead of panicking, so that a closed pipe
-/// (`reform plan | head -1`) ends the command quietly (see `main`).
+/// (`reform plan | head -1`) ends the command quietly and a full disk (`> /dev/full`) with an
+/// error (see `main`).
 macro_rules! outln {
     ($($arg:tt)*) => {{
         use std::io::Write as _;
         writeln!(std::io::stdout(), $($arg)*)
+    }};
+}
+
+/// `print!` that returns the write error instead of panicking, as `outln!`.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout(), $($arg)*)
+    }};
+}
+
+/// `eprintln!` that cannot panic: a warning or an error report that cannot be written (stderr
+/// closed or full) is dropped, since there is nowhere left to report it.
+macro_rules! errln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
     }};
 }
 
@@ -46,6 +69,17 @@ pub enum Command {
     Export(export::ExportArgs),
     /// MAVLink: upload missions to vehicles, or serve simulated vehicles.
     Mavlink(mavlink::MavlinkArgs),
+}
+
+/// Parses a seed: a whole number in `[0, u64::MAX]`; a negative number is read as a value
+/// (not an option) and refused with the allowed range.
+///
+/// # Errors
+/// The message clap prints after `invalid value '-1' for '--seed <SEED>'`.
+pub fn seed_value(s: &str) -> Result<u64, String> {
+    s.trim().parse::<u64>().map_err(|_| {
+        format!("a seed is a whole number in [0, {}], got {s:?}", u64::MAX)
+    })
 }
 
 /// Runs the parsed command line.

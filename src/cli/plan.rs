@@ -3,13 +3,10 @@
 
 use anyhow::Context;
 use clap::Args;
-use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::plan::Plan;
-use reform_core::planner::{Planner, DEFAULT_BUDGET, DEFAULT_SEED};
 use reform_core::problem::{Problem, SpeedModel};
-use reform_core::scenario::Scenario;
 use reform_formations::paper_cases;
-use reform_optimizers::Pso;
+use reform_scenario::Scenario;
 use std::io::Write;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -27,8 +24,9 @@ pub struct PlanArgs {
     /// separation into this SVG file.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<String>,
-    /// Seed of every random choice (overrides the scenario's).
-    #[arg(long)]
+    /// Seed of every random choice (overrides the scenario's), a whole number in
+    /// [0, 18446744073709551615].
+    #[arg(long, allow_negative_numbers = true, value_parser = super::seed_value)]
     pub seed: Option<u64>,
     /// Speed model (overrides the scenario's `planner.speed_model`): `constant`, one speed
     /// `l / T` per vehicle (the paper), or `profile`, a smooth speed profile per vehicle from
@@ -37,33 +35,24 @@ pub struct PlanArgs {
     pub speed_model: Option<String>,
 }
 
-/// What to plan: the problem, the optimiser, the budget, the seed and a title.
+/// What to plan: a scenario and a title.
 struct Job {
     title: String,
-    problem: Problem,
-    optimizer: Box<dyn Optimizer>,
-    budget: Budget,
-    seed: u64,
+    scenario: Scenario,
 }
 
 fn default_job() -> Job {
     Job {
         title: "the paper's triangle -> circle case (built-in default)".into(),
-        problem: paper_cases::triangle_to_circle(),
-        optimizer: Box::new(Pso::default()),
-        budget: DEFAULT_BUDGET,
-        seed: DEFAULT_SEED,
+        scenario: Scenario::from_problem(paper_cases::triangle_to_circle()),
     }
 }
 
 fn job_of(path: &str) -> anyhow::Result<Job> {
-    let s = Scenario::from_path(path).with_context(|| format!("scenario {path}"))?;
+    let scenario = Scenario::from_path(path).with_context(|| format!("scenario {path}"))?;
     Ok(Job {
         title: path.to_string(),
-        problem: s.problem,
-        optimizer: s.optimizer.unwrap_or_else(|| Box::new(Pso::default())),
-        budget: s.budget.unwrap_or(DEFAULT_BUDGET),
-        seed: s.seed,
+        scenario,
     })
 }
 
@@ -75,16 +64,17 @@ pub fn run(a: PlanArgs) -> anyhow::Result<ExitCode> {
         None => default_job(),
     };
     if let Some(seed) = a.seed {
-        job.seed = seed;
+        job.scenario.seed = seed;
     }
     match a.speed_model.as_deref() {
-        Some("profile") => job.problem.options.speed_model = SpeedModel::Profile,
-        Some("constant") => job.problem.options.speed_model = SpeedModel::Constant,
+        Some("profile") => job.scenario.problem.options.speed_model = SpeedModel::Profile,
+        Some("constant") => job.scenario.problem.options.speed_model = SpeedModel::Constant,
         _ => {}
     }
     let started = Instant::now();
-    let planner = Planner::new(job.problem)?;
-    let plan = planner.plan(job.optimizer.as_ref(), job.budget, job.seed)?;
+    let run = job.scenario.into_run()?;
+    let planner = &run.planner;
+    let plan = run.plan()?;
     let planning_s = started.elapsed().as_secs_f64();
     if let Some(file) = &a.svg {
         let svg = reform_adapters::plot_plan::plan_svg(&plan, planner.problem())?;

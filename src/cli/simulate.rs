@@ -8,13 +8,9 @@ use reform_adapters::sim::jsbsim::JsbsimFleet;
 use reform_adapters::sim::{
     plot, simulate, simulate_with, AircraftParams, SimConfig, SimOutcome, SimReport, WindConfig,
 };
-use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::plan::Plan;
-use reform_core::planner::{Planner, DEFAULT_BUDGET, DEFAULT_SEED};
-use reform_core::problem::Problem;
-use reform_core::scenario::Scenario;
 use reform_formations::paper_cases;
-use reform_optimizers::Pso;
+use reform_scenario::{InputFile, Scenario};
 use std::process::ExitCode;
 
 /// Arguments of `reform simulate`.
@@ -48,7 +44,7 @@ pub struct SimulateArgs {
     pub compare: bool,
     /// Flight altitude of the JSBSim engine, metres above the ground (the kinematic model is
     /// planar).
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
     pub alt_m: f64,
 }
 
@@ -59,14 +55,6 @@ pub enum Engine {
     Kinematic,
     /// JSBSim 6-DOF on the `reform_aerosonde` airframe (Aerosonde data, Beard and McLain 2012).
     Jsbsim,
-}
-
-/// What the input file holds.
-enum Input {
-    /// A plan, flown as it is.
-    Plan(Plan),
-    /// A scenario, planned first.
-    Scenario(Scenario),
 }
 
 fn parse_wind(s: &str) -> anyhow::Result<WindConfig> {
@@ -99,30 +87,18 @@ fn parse_wind(s: &str) -> anyhow::Result<WindConfig> {
     Ok(wind)
 }
 
-/// Plans `problem` with the scenario's optimiser and budget (PSO and the planner's default
-/// budget when it names none); returns the plan, the aircraft of its vehicles and `d_min_m`.
-fn plan_problem(
-    problem: Problem,
-    optimizer: Option<Box<dyn Optimizer>>,
-    budget: Option<Budget>,
-    seed: u64,
-) -> anyhow::Result<(Plan, Vec<AircraftParams>, f64)> {
-    let planner = Planner::new(problem)?;
-    let optimizer = optimizer.unwrap_or_else(|| Box::new(Pso::default()));
-    let plan = planner.plan(optimizer.as_ref(), budget.unwrap_or(DEFAULT_BUDGET), seed)?;
-    let problem = planner.problem();
+/// Plans a scenario (with the defaults of [`Scenario::into_run`]); returns the plan, the
+/// aircraft of its vehicles and `d_min_m`.
+fn plan_scenario(scenario: Scenario) -> anyhow::Result<(Plan, Vec<AircraftParams>, f64)> {
+    let run = scenario.into_run()?;
+    let plan = run.plan()?;
+    let problem = run.planner.problem();
     let aircraft = problem
         .vehicles
         .iter()
         .map(AircraftParams::from_vehicle)
         .collect();
     Ok((plan, aircraft, problem.options.d_min_m))
-}
-
-/// Reads a plan from JSON: a `Plan` itself or an object holding one under `plan`.
-fn read_plan(path: &str, value: serde_json::Value) -> anyhow::Result<Plan> {
-    let inner = value.get("plan").cloned().unwrap_or(value);
-    serde_json::from_value(inner).with_context(|| format!("{path}: not a plan"))
 }
 
 fn write_csv(path: &str, out: &SimOutcome) -> anyhow::Result<()> {
@@ -322,52 +298,36 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     }
     let scenario = match &a.input {
         None => None,
-        Some(path) => {
-            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {path}"))?;
-            let json: Option<serde_json::Value> = if path.ends_with(".json") {
-                Some(serde_json::from_str(&text).with_context(|| format!("{path}: not JSON"))?)
-            } else {
-                None
-            };
-            match json {
-                Some(v) if v.get("formation").is_none() => Some(Input::Plan(read_plan(path, v)?)),
-                _ => Some(Input::Scenario(
-                    if json.is_some() {
-                        Scenario::from_json_str(&text)
-                    } else {
-                        Scenario::from_toml_str(&text)
-                    }
-                    .map_err(|e| anyhow::anyhow!("{path}: {e}"))?,
-                )),
-            }
-        }
+        Some(path) => Some(InputFile::from_path(path).map_err(|e| {
+            anyhow::anyhow!("{path}: {}: {e}", super::export::input_kind(path.as_ref()))
+        })?),
     };
     let (plan, aircraft) = match scenario {
         None => {
             let (plan, aircraft, d_min_m) =
-                plan_problem(paper_cases::triangle_to_circle(), None, None, DEFAULT_SEED)?;
+                plan_scenario(Scenario::from_problem(paper_cases::triangle_to_circle()))?;
             config.thresholds.d_min_m = d_min_m;
             (plan, aircraft)
         }
-        Some(Input::Plan(plan)) => {
+        Some(InputFile::Plan(plan)) => {
             // A plan carries no envelope: the paper's aircraft fly it.
             let aircraft = vec![AircraftParams::paper(); plan.vehicles.len()];
-            (plan, aircraft)
+            (*plan, aircraft)
         }
-        Some(Input::Scenario(s)) => {
+        Some(InputFile::Scenario(s)) => {
             if let Some(v) = s.simulation.cross_track_max_m {
                 config.thresholds.cross_track_max_m = v;
             }
             if let Some(v) = s.simulation.arrival_spread_max_s {
                 config.thresholds.arrival_spread_max_s = v;
             }
-            let (plan, aircraft, d_min_m) = plan_problem(s.problem, s.optimizer, s.budget, s.seed)?;
+            let (plan, aircraft, d_min_m) = plan_scenario(*s)?;
             config.thresholds.d_min_m = d_min_m;
             (plan, aircraft)
         }
     };
     if !plan.success {
-        eprintln!(
+        errln!(
             "warning: the plan does not meet its constraints ({}); flying it anyway",
             plan.reason.as_deref().unwrap_or("no reason given")
         );

@@ -6,9 +6,7 @@ use reform_adapters::geodesy::GeoPoint;
 use reform_adapters::mission::{plan_missions, wpl, MissionOptions};
 use reform_adapters::sim::{simulate, AircraftParams, SimConfig};
 use reform_core::plan::Plan;
-use reform_core::planner::{Planner, DEFAULT_BUDGET};
-use reform_core::scenario::Scenario;
-use reform_optimizers::Pso;
+use reform_scenario::{PlanRun, Scenario};
 use std::path::PathBuf;
 
 /// A path must end on its slot pose; 1e-6 m is far above the rounding of a closed-form Dubins
@@ -19,20 +17,12 @@ fn scenarios_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
 }
 
-fn plan_scenario(path: &std::path::Path) -> (Scenario, Plan) {
-    reform_formations::link();
-    let scenario = Scenario::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let default_optimizer = Pso::default();
-    let optimizer = scenario.optimizer.as_deref().unwrap_or(&default_optimizer);
-    let budget = scenario.budget.unwrap_or(DEFAULT_BUDGET);
-    let seed = scenario.seed;
-    // Planner::new takes the problem; rebuild it from the file so the scenario stays usable.
-    let again = Scenario::from_path(path).unwrap();
-    let plan = Planner::new(again.problem)
-        .unwrap()
-        .plan(optimizer, budget, seed)
-        .unwrap();
-    (scenario, plan)
+fn plan_scenario(path: &std::path::Path) -> (PlanRun, Plan) {
+    let run = Scenario::from_path(path)
+        .and_then(Scenario::into_run)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let plan = run.plan().unwrap();
+    (run, plan)
 }
 
 #[test]
@@ -45,12 +35,13 @@ fn every_shipped_scenario_plans_to_a_plan_that_checks_out() {
     files.sort();
     assert!(files.len() >= 5, "the paper's cases ship as files: {files:?}");
     for path in files {
-        let (scenario, plan) = plan_scenario(&path);
+        let (run, plan) = plan_scenario(&path);
+        let problem = run.planner.problem();
         let name = path.display();
         assert!(plan.success, "{name}: {:?}", plan.reason);
-        assert_eq!(plan.seed, scenario.seed, "{name}: the seed is reported");
+        assert_eq!(plan.seed, run.seed, "{name}: the seed is reported");
         let t = plan.formation_time_s;
-        for (v, veh) in plan.vehicles.iter().zip(&scenario.problem.vehicles) {
+        for (v, veh) in plan.vehicles.iter().zip(&problem.vehicles) {
             assert_eq!(v.id, veh.id);
             assert!(
                 v.path.end().distance_to(&v.slot_pose) < END_TOLERANCE_M,
@@ -65,7 +56,7 @@ fn every_shipped_scenario_plans_to_a_plan_that_checks_out() {
             assert!(v.radius_m >= veh.r_min_m, "{name}: {}", v.id);
         }
         assert!(
-            plan.min_separation_m >= scenario.problem.options.d_min_m,
+            plan.min_separation_m >= problem.options.d_min_m,
             "{name}: {}",
             plan.min_separation_m
         );
@@ -78,11 +69,12 @@ fn every_shipped_scenario_plans_to_a_plan_that_checks_out() {
 
 #[test]
 fn the_paper_case_is_flown_as_planned_and_exported_to_missions() {
-    let (scenario, plan) = plan_scenario(&scenarios_dir().join("triangle_to_circle.toml"));
+    let (run, plan) = plan_scenario(&scenarios_dir().join("triangle_to_circle.toml"));
     assert!(plan.success);
 
-    let aircraft: Vec<AircraftParams> = scenario
-        .problem
+    let aircraft: Vec<AircraftParams> = run
+        .planner
+        .problem()
         .vehicles
         .iter()
         .map(AircraftParams::from_vehicle)
@@ -92,7 +84,7 @@ fn the_paper_case_is_flown_as_planned_and_exported_to_missions() {
     assert!(report.success, "{:?}", report.failures);
     assert!(report.max_cross_track_m < 2.0, "{}", report.max_cross_track_m);
     assert!(report.arrival_spread_s.unwrap() < 1.0);
-    assert!(report.min_separation_m.unwrap() >= scenario.problem.options.d_min_m);
+    assert!(report.min_separation_m.unwrap() >= run.planner.problem().options.d_min_m);
 
     let home = GeoPoint::new(28.2, 112.9, 50.0, "home").unwrap();
     let missions = plan_missions(&plan, &MissionOptions::new(home)).unwrap();

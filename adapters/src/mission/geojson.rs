@@ -7,14 +7,19 @@ use crate::geodesy::LocalFrame;
 use reform_core::plan::Plan;
 use serde_json::{json, Value};
 
+/// Most vertices of one path's `LineString`: 10,000, a vertex every 10 m of a 100 km path
+/// (far below what a map shows); a longer path gets a wider spacing instead of more memory.
+pub const MAX_PATH_VERTICES: usize = 10_000;
+
 /// One `FeatureCollection` for all vehicles. `sample_step_m` is the spacing of the path's
-/// vertices along its arc length; `missions` are those of `plan`'s vehicles in order.
+/// vertices along its arc length (widened when a path would get more than
+/// [`MAX_PATH_VERTICES`]); `missions` are those of `plan`'s vehicles in order.
 pub fn plan_geojson(plan: &Plan, missions: &[Mission], frame: &LocalFrame, sample_step_m: f64) -> Value {
     let mut features = Vec::new();
     for (v, m) in plan.vehicles.iter().zip(missions) {
         let len = v.path.length();
-        let n = if sample_step_m > 0.0 {
-            ((len / sample_step_m).ceil() as usize).max(1)
+        let n = if sample_step_m > 0.0 && len.is_finite() {
+            (len / sample_step_m).ceil().clamp(1.0, MAX_PATH_VERTICES as f64) as usize
         } else {
             1
         };

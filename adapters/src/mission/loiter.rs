@@ -2,6 +2,7 @@
 //! (8), (9)), given or recovered from the slot poses of a plan.
 
 use crate::error::AdapterError;
+use reform_core::limits;
 use reform_core::plan::Plan;
 use reform_core::pose::Pose;
 
@@ -33,23 +34,13 @@ impl LoiterCircle {
     /// Checks the numbers.
     ///
     /// # Errors
-    /// [`AdapterError::InvalidParameter`] when the centre is not finite or the radius is not
-    /// finite and positive.
+    /// [`AdapterError::Core`] naming the field when the centre is not finite or beyond
+    /// [`reform_core::limits::MAX_POSITION_M`] from home, or the radius is not a length of
+    /// `(0, MAX_LENGTH_M]`.
     pub fn validate(&self) -> Result<(), AdapterError> {
-        if !self.centre_east_m.is_finite() || !self.centre_north_m.is_finite() {
-            return Err(AdapterError::invalid(
-                "loiter.centre",
-                format!("({}, {})", self.centre_east_m, self.centre_north_m),
-                "must be finite",
-            ));
-        }
-        if !(self.radius_m.is_finite() && self.radius_m > 0.0) {
-            return Err(AdapterError::invalid(
-                "loiter.radius_m",
-                self.radius_m,
-                "must be finite and positive",
-            ));
-        }
+        limits::check_position("loiter.centre_east_m", self.centre_east_m)?;
+        limits::check_position("loiter.centre_north_m", self.centre_north_m)?;
+        limits::check_length("loiter.radius_m", self.radius_m)?;
         Ok(())
     }
 

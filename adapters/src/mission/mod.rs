@@ -28,6 +28,7 @@ pub use loiter::LoiterCircle;
 
 use crate::error::AdapterError;
 use crate::geodesy::{GeoPoint, LocalFrame};
+use reform_core::limits::{self, MAX_LENGTH_M};
 use ::mavlink::dialects::common::{MavCmd, MavFrame};
 use reform_core::plan::{Plan, VehiclePlan};
 
@@ -149,32 +150,94 @@ impl MissionOptions {
         }
     }
 
-    /// Checks every number.
+    /// Checks every number against what an autopilot can use: the home point, an altitude
+    /// above home in `(0, MAX_ALTITUDE_M]`, an arc spacing in `[MIN_ARC_SPACING_M,
+    /// MAX_LENGTH_M]`, an acceptance radius in `(0, MAX_LENGTH_M]`, and the loiter circle.
     ///
     /// # Errors
     /// [`AdapterError::InvalidParameter`] naming the first bad field.
     pub fn validate(&self) -> Result<(), AdapterError> {
         GeoPoint::new(self.home.lat_deg, self.home.lon_deg, self.home.alt_m, "home")?;
-        for (name, v) in [
-            ("arc_spacing_m", self.arc_spacing_m),
-            ("acceptance_radius_m", self.acceptance_radius_m),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(AdapterError::invalid(name, v, "must be finite and positive"));
-            }
-        }
-        if !self.altitude_m.is_finite() {
-            return Err(AdapterError::invalid(
-                "altitude_m",
-                self.altitude_m,
-                "must be finite",
-            ));
-        }
+        limits::check_magnitude("home.alt_m", self.home.alt_m, MAX_ALTITUDE_M, "m")?;
+        limits::check_range("altitude_m", self.altitude_m, 0.0, MAX_ALTITUDE_M, "m")?;
+        limits::check_range(
+            "arc_spacing_m",
+            self.arc_spacing_m,
+            MIN_ARC_SPACING_M,
+            MAX_LENGTH_M,
+            "m",
+        )?;
+        limits::check_length("acceptance_radius_m", self.acceptance_radius_m)?;
         if let Some(l) = &self.loiter {
             l.validate()?;
         }
         Ok(())
     }
+}
+
+/// Most items of one mission: MISSION_COUNT carries the count as a `u16`, so no MAVLink
+/// autopilot takes more than 65,535 (`mavlink upload` sends the items as they are).
+pub const MAX_MISSION_ITEMS: usize = u16::MAX as usize;
+
+/// Highest flight altitude above home, and largest magnitude of the home altitude above mean
+/// sea level, metres: 20 km, above the ceiling of the highest-flying fixed-wing UAVs, and
+/// far inside the `f32` of a mission item (`1e39` would be written as `inf`).
+pub const MAX_ALTITUDE_M: f64 = 20_000.0;
+
+/// Smallest spacing of waypoints along an arc, metres: 1 m, below the position accuracy of
+/// the autopilots' GNSS and far below any acceptance radius; `1e-6` would ask for a billion
+/// waypoints per kilometre of arc.
+pub const MIN_ARC_SPACING_M: f64 = 1.0;
+
+/// Longest segment of a path in the frame, metres: a straight line across the frame
+/// ([`limits::MAX_POSITION_M`] each way, diagonally) or a full turn of the largest radius
+/// ([`MAX_LENGTH_M`]) stays below 1e6 m; an arc segment of 1e12 m is refused, not sampled.
+pub const MAX_SEGMENT_M: f64 = 1e6;
+
+/// Number of waypoints [`waypoint_arc_lengths`] gives, counted without allocating them.
+fn waypoint_count(vehicle: &VehiclePlan, arc_spacing_m: f64) -> usize {
+    let dirs = vehicle.path.word.directions();
+    let mut n = 0usize;
+    for (k, &len) in vehicle.path.segment_lengths_m.iter().enumerate() {
+        if len < MIN_SEGMENT_M {
+            continue;
+        }
+        let pieces = if dirs[k] == 0.0 {
+            1.0
+        } else {
+            (len / arc_spacing_m).ceil().max(1.0)
+        };
+        // Saturating: a segment of 1e300 m counts as more than any mission holds.
+        n = n.saturating_add(if pieces < MAX_MISSION_ITEMS as f64 {
+            pieces as usize
+        } else {
+            MAX_MISSION_ITEMS
+        });
+    }
+    n.max(1)
+}
+
+/// Checks that the path starts, and each segment stays, within [`limits::MAX_POSITION_M`] of
+/// home: beyond, the flat frame of the plan means nothing and the geodesic of a waypoint may
+/// wrap around the Earth (a loiter at 1e308 m lands at lat -44, lon -119).
+fn check_path_in_frame(vehicle: &VehiclePlan) -> Result<(), AdapterError> {
+    let p = &vehicle.path;
+    let field = |key: &str| format!("plan.vehicles[{}].path.{key}", vehicle.id);
+    limits::check_position(field("start.x"), p.start.x)?;
+    limits::check_position(field("start.y"), p.start.y)?;
+    for (k, &len) in p.segment_lengths_m.iter().enumerate() {
+        if !(len.is_finite() && (0.0..=MAX_SEGMENT_M).contains(&len)) {
+            return Err(AdapterError::invalid(
+                field(&format!("segment_lengths_m[{k}]")),
+                len,
+                format!("must be a length in [0, {MAX_SEGMENT_M:e}] m"),
+            ));
+        }
+    }
+    let end = p.end();
+    limits::check_position(field("end.x"), end.x)?;
+    limits::check_position(field("end.y"), end.y)?;
+    Ok(())
 }
 
 /// Arc lengths of the waypoints along a vehicle's path, metres: every segment end (skipping
@@ -260,6 +323,21 @@ fn change_speed(speed_mps: f64) -> MissionItem {
 /// [`AdapterError::InvalidParameter`] when the options are invalid.
 pub fn vehicle_mission(vehicle: &VehiclePlan, options: &MissionOptions) -> Result<Mission, AdapterError> {
     options.validate()?;
+    check_path_in_frame(vehicle)?;
+    let waypoints = waypoint_count(vehicle, options.arc_spacing_m);
+    // Each waypoint may bring a speed change; the loiter is one more item.
+    if waypoints.saturating_mul(2).saturating_add(1) > MAX_MISSION_ITEMS {
+        return Err(AdapterError::invalid(
+            "arc_spacing_m",
+            options.arc_spacing_m,
+            format!(
+                "gives {} with {waypoints} waypoints along its {:.0} m path, more than a \
+                 MAVLink mission holds ({MAX_MISSION_ITEMS} items with the speed changes): \
+                 use a larger spacing",
+                vehicle.id, vehicle.length_m
+            ),
+        ));
+    }
     let frame = LocalFrame::new(options.home);
     let alt_m = options.altitude_m as f32;
     let mut items = Vec::new();

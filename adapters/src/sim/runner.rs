@@ -24,6 +24,13 @@ use reform_core::math::Vector2;
 use reform_core::plan::{Plan, VehiclePlan};
 use reform_core::Pose;
 
+
+/// Most samples of a trace, vehicles times time steps: 10 million. A sample holds nine numbers
+/// of 8 bytes, so the trace stays below 720 MB; that is 1,000 vehicles flown for 200 s at the
+/// default 50 Hz, or 10 vehicles for 5.5 hours, while `formation_time_s = 1e6` is refused
+/// instead of allocated.
+pub const MAX_TRACE_SAMPLES: usize = 10_000_000;
+
 /// Fleet size from which vehicle updates run in parallel. One vehicle step costs well under a
 /// microsecond and a rayon fork-join per step costs more than that many steps: on an idle
 /// 2-core machine (150 s at 50 Hz) 12 vehicles take 32 ms sequential against 168 ms parallel,
@@ -138,7 +145,21 @@ impl Simulation {
             }
         };
         let duration_s = config.duration_s.unwrap_or(plan.formation_time_s + config.hold_s);
-        let total_steps = (duration_s / config.step_s).round() as usize;
+        let steps = (duration_s / config.step_s).round();
+        let samples = (steps + 1.0) * plan.vehicles.len() as f64;
+        if samples.is_nan() || samples > MAX_TRACE_SAMPLES as f64 {
+            return Err(AdapterError::invalid(
+                "plan.formation_time_s",
+                plan.formation_time_s,
+                format!(
+                    "with {} vehicles, a {duration_s:e} s flight at a {} s step needs {samples:e} \
+                     trace samples, more than the limit of {MAX_TRACE_SAMPLES:e}",
+                    plan.vehicles.len(),
+                    config.step_s
+                ),
+            ));
+        }
+        let total_steps = steps as usize;
         let mut flyers = Vec::with_capacity(plan.vehicles.len());
         for (k, (vp, params)) in plan.vehicles.iter().zip(aircraft).enumerate() {
             vp.path

@@ -4,13 +4,10 @@
 use reform_core::observer::Observer;
 use reform_core::optimizer::{Budget, Minimizer, Objective, OptimizationResult, Optimizer, SearchSpace};
 use reform_core::problem::SlotAssignment;
-use reform_core::scenario::{Scenario, ScenarioFile};
 use reform_core::CoreError;
+use reform_scenario::{Scenario, ScenarioError, ScenarioFile};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
-// Links the built-in formations (their typetag registrations) into this test binary, which
-// otherwise names no item of the crate: without it every `type = "circle"` is unknown.
-use reform_formations as _;
 
 /// A stand-in optimiser for these tests (the real ones live in reform-optimizers): parsing a
 /// scenario only needs the type registered.
@@ -158,7 +155,7 @@ centre_y_m = 300.0
 radius_m = 200.0
 "#;
 
-fn error_of(text: &str) -> CoreError {
+fn error_of(text: &str) -> ScenarioError {
     Scenario::from_toml_str(text).expect_err("the file must be rejected")
 }
 
@@ -178,7 +175,7 @@ fn base_file_is_valid_with_the_optimizer() {
 #[test]
 fn missing_field() {
     let e = error_of(&replace_nth(BASE, "v_max_mps = 20.0\n", "", 1));
-    let CoreError::Parse {
+    let ScenarioError::Parse {
         field, message, line, ..
     } = &e
     else {
@@ -301,13 +298,13 @@ fn more_vehicles_than_slots() {
 #[test]
 fn syntax_error_has_line_and_column() {
     let e = error_of(&BASE.replace("steps = 12", "steps = 12 13"));
-    let CoreError::Parse { line, column, .. } = &e else {
+    let ScenarioError::Parse { line, column, .. } = &e else {
         panic!("{e:?}")
     };
     assert_eq!(*line, Some(5), "{e}");
     assert!(column.is_some(), "{e}");
     let e = Scenario::from_json_str("{\"seed\": 1,\n \"vehicles\": [}").unwrap_err();
-    let CoreError::Parse { line, .. } = &e else {
+    let ScenarioError::Parse { line, .. } = &e else {
         panic!("{e:?}")
     };
     assert_eq!(*line, Some(2), "{e}");
@@ -326,7 +323,7 @@ fn bad_formation_placement_names_the_field() {
         "formation.placement.x_range_m[0]: 500 is above the upper bound 100"
     );
     let e = error_of(&tri.replace("x_range_m = [500.0, 100.0]", "x_range_m = [0.0, \"a\"]"));
-    let CoreError::Parse { field, line, .. } = &e else {
+    let ScenarioError::Parse { field, line, .. } = &e else {
         panic!("{e:?}")
     };
     assert_eq!(field, "formation.placement.x_range_m[1]", "{e}");
@@ -337,5 +334,5 @@ fn bad_formation_placement_names_the_field() {
 #[test]
 fn missing_file_is_an_io_error() {
     let e = Scenario::from_path(scenarios_dir().join("no_such_file.toml")).unwrap_err();
-    assert!(matches!(e, CoreError::Io { .. }), "{e:?}");
+    assert!(matches!(e, ScenarioError::Io { .. }), "{e:?}");
 }

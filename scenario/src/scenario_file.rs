@@ -51,18 +51,23 @@
 //! (`vehicles[2].v_min_mps: 25 is above v_max_mps 20`); syntax and type errors also give the
 //! line and column (TOML) or line and column (JSON). Nothing here panics on bad input.
 
-use crate::dubins::WordSet;
-use crate::error::CoreError;
-use crate::formation::Formation;
-use crate::optimizer::{Budget, Optimizer};
-use crate::pose::Pose;
-use crate::problem::{PlannerOptions, Problem, SlotAssignment, SpeedModel};
-use crate::vehicle::{Vehicle, DEFAULT_ACCEL_MAX_MPS2};
+use crate::error::ScenarioError;
+use reform_core::dubins::WordSet;
+use reform_core::formation::Formation;
+use reform_core::optimizer::{Budget, Optimizer};
+use reform_core::problem::{PlannerOptions, Problem, SlotAssignment, SpeedModel};
+use reform_core::limits::{
+    self, MAX_ACCEL_MPS2, MAX_ANGLE_DEG, MAX_LENGTH_M, MAX_SPEED_MPS, MAX_TIME_S, MAX_VEHICLES,
+    MIN_ACCEL_MPS2, MIN_SPEED_MPS, MIN_TURN_RADIUS_M,
+};
+use reform_core::planner::Planner;
+use reform_core::vehicle::{Vehicle, DEFAULT_ACCEL_MAX_MPS2};
+use reform_core::{CoreError, Pose};
 use serde::{Deserialize, Serialize};
 
 /// Seed used when a scenario gives none: the planner's own default, so that a file without a
 /// seed plans like `reform plan` without one.
-pub const DEFAULT_SEED: u64 = crate::planner::DEFAULT_SEED;
+pub const DEFAULT_SEED: u64 = reform_core::planner::DEFAULT_SEED;
 
 /// The `[planner]` table: every key optional, defaults as in [`PlannerOptions::default`].
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -135,12 +140,13 @@ pub struct VehicleSpec {
 }
 
 impl VehicleSpec {
-    /// The vehicle in code units, checked; `field` is its path in the file (`vehicles[2]`).
+    /// The vehicle in code units, checked against the limits of [`reform_core::limits`];
+    /// `field` is its path in the file (`vehicles[2]`).
     ///
     /// # Errors
-    /// [`CoreError`] naming `{field}.<key>` and the bad value: a number that is not finite,
-    /// `v_min_mps > v_max_mps`, a non-positive limit, an empty id, no turning limit at all, a
-    /// bank limit outside (0, 90) degrees.
+    /// [`CoreError`] naming `{field}.<key>` and the bad value: a number that is not finite or
+    /// beyond its limit, `v_min_mps > v_max_mps`, an empty id, no turning limit at all, a bank
+    /// limit outside (0, 90) degrees.
     pub fn to_vehicle(&self, field: &str) -> Result<Vehicle, CoreError> {
         if self.id.trim().is_empty() {
             return Err(CoreError::invalid(
@@ -149,11 +155,14 @@ impl VehicleSpec {
                 "must not be empty",
             ));
         }
-        CoreError::check_finite(format!("{field}.x_m"), self.x_m)?;
-        CoreError::check_finite(format!("{field}.y_m"), self.y_m)?;
-        CoreError::check_finite(format!("{field}.heading_deg"), self.heading_deg)?;
-        CoreError::check_positive(format!("{field}.v_min_mps"), self.v_min_mps)?;
-        CoreError::check_positive(format!("{field}.v_max_mps"), self.v_max_mps)?;
+        limits::check_position(format!("{field}.x_m"), self.x_m)?;
+        limits::check_position(format!("{field}.y_m"), self.y_m)?;
+        limits::check_magnitude(format!("{field}.heading_deg"), self.heading_deg, MAX_ANGLE_DEG, "deg")?;
+        let speed = |key: &str, v: f64| {
+            limits::check_range(format!("{field}.{key}"), v, MIN_SPEED_MPS, MAX_SPEED_MPS, "m/s")
+        };
+        speed("v_min_mps", self.v_min_mps)?;
+        speed("v_max_mps", self.v_max_mps)?;
         if self.v_min_mps > self.v_max_mps {
             return Err(CoreError::invalid(
                 format!("{field}.v_min_mps"),
@@ -161,8 +170,11 @@ impl VehicleSpec {
                 format!("is above v_max_mps {}", self.v_max_mps),
             ));
         }
+        let radius = |key: &str, r: f64| {
+            limits::check_range(format!("{field}.{key}"), r, MIN_TURN_RADIUS_M, MAX_LENGTH_M, "m")
+        };
         if let Some(r) = self.r_min_m {
-            CoreError::check_positive(format!("{field}.r_min_m"), r)?;
+            radius("r_min_m", r)?;
         }
         let bank_max_rad = match self.bank_max_deg {
             Some(b) => {
@@ -179,6 +191,20 @@ impl VehicleSpec {
             None => None,
         };
         let from_bank = bank_max_rad.map(|b| Vehicle::r_min_from_bank(self.v_max_mps, b));
+        if let (Some(rb), Some(b)) = (from_bank, self.bank_max_deg) {
+            // The radius the bank limit gives at v_max must itself be a radius of the model.
+            radius("bank_max_deg", rb).map_err(|_| {
+                CoreError::invalid(
+                    format!("{field}.bank_max_deg"),
+                    b,
+                    format!(
+                        "gives a minimum turning radius of {rb:e} m at v_max_mps {} (docs/model.md (2)), \
+                         outside the allowed range [{MIN_TURN_RADIUS_M}, {MAX_LENGTH_M}] m",
+                        self.v_max_mps
+                    ),
+                )
+            })?;
+        }
         let r_min_m = match (self.r_min_m, from_bank) {
             (Some(r), Some(rb)) => r.max(rb),
             (Some(r), None) => r,
@@ -192,10 +218,16 @@ impl VehicleSpec {
             }
         };
         if let Some(v) = self.speed_mps {
-            CoreError::check_positive(format!("{field}.speed_mps"), v)?;
+            limits::check_range(format!("{field}.speed_mps"), v, 0.0, MAX_SPEED_MPS, "m/s")?;
         }
         if let Some(a) = self.accel_max_mps2 {
-            CoreError::check_positive(format!("{field}.accel_max_mps2"), a)?;
+            limits::check_range(
+                format!("{field}.accel_max_mps2"),
+                a,
+                MIN_ACCEL_MPS2,
+                MAX_ACCEL_MPS2,
+                "m/s^2",
+            )?;
         }
         let vehicle = Vehicle {
             id: self.id.clone(),
@@ -256,16 +288,17 @@ impl SimulationSection {
         *self == SimulationSection::default()
     }
 
-    /// Checks that every given threshold is finite and positive.
+    /// Checks that every given threshold is finite, positive and within its limit
+    /// ([`limits::MAX_LENGTH_M`], [`MAX_TIME_S`]).
     ///
     /// # Errors
     /// [`CoreError`] naming `simulation.<field>` and its value.
     pub fn validate(&self) -> Result<(), CoreError> {
         if let Some(v) = self.cross_track_max_m {
-            CoreError::check_positive("simulation.cross_track_max_m", v)?;
+            limits::check_length("simulation.cross_track_max_m", v)?;
         }
         if let Some(v) = self.arrival_spread_max_s {
-            CoreError::check_positive("simulation.arrival_spread_max_s", v)?;
+            limits::check_range("simulation.arrival_spread_max_s", v, 0.0, MAX_TIME_S, "s")?;
         }
         Ok(())
     }
@@ -284,7 +317,7 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
 }
 
 /// The path that serde_path_to_error reports, with `.` for the document itself.
-fn path_text(path: &serde_path_to_error::Path) -> String {
+pub(crate) fn path_text(path: &serde_path_to_error::Path) -> String {
     let p = path.to_string();
     if p.is_empty() {
         ".".into()
@@ -293,7 +326,7 @@ fn path_text(path: &serde_path_to_error::Path) -> String {
     }
 }
 
-fn toml_error(text: &str, field: String, e: &toml::de::Error) -> CoreError {
+fn toml_error(text: &str, field: String, e: &toml::de::Error) -> ScenarioError {
     let mut offset = e.span().map(|span| span.start);
     // An error from inside a typetag'd table (the formation, the optimiser) passes through
     // erased-serde, which keeps the path but not the span: the span is the whole table's. The
@@ -313,7 +346,7 @@ fn toml_error(text: &str, field: String, e: &toml::de::Error) -> CoreError {
     // erased-serde flattens the inner error to text and appends "in `key`" lines; the path
     // already says where.
     let message = e.message().split("\n\n").next().unwrap_or("").trim();
-    CoreError::Parse {
+    ScenarioError::Parse {
         field,
         line,
         column,
@@ -347,7 +380,7 @@ fn find_key_value(text: &str, start: usize, key: &str) -> Option<usize> {
     None
 }
 
-fn json_error(field: String, e: &serde_json::Error) -> CoreError {
+pub(crate) fn json_error(field: String, e: &serde_json::Error) -> ScenarioError {
     let known = e.line() > 0;
     // serde_json appends " at line L column C" to its message; the location has its own fields.
     let message = e.to_string();
@@ -355,7 +388,7 @@ fn json_error(field: String, e: &serde_json::Error) -> CoreError {
         Some(i) if known => message[..i].to_string(),
         _ => message,
     };
-    CoreError::Parse {
+    ScenarioError::Parse {
         field,
         line: known.then(|| e.line()),
         column: known.then(|| e.column()),
@@ -367,10 +400,10 @@ impl ScenarioFile {
     /// Parses a TOML scenario (no validation beyond types; see [`ScenarioFile::into_scenario`]).
     ///
     /// # Errors
-    /// [`CoreError::Parse`] with the field path, the line and column and the parser's message
+    /// [`ScenarioError::Parse`] with the field path, the line and column and the parser's message
     /// (syntax error, wrong type, missing field, unknown key, unknown formation or optimiser
     /// type).
-    pub fn from_toml_str(text: &str) -> Result<Self, CoreError> {
+    pub fn from_toml_str(text: &str) -> Result<Self, ScenarioError> {
         let de = toml::Deserializer::parse(text).map_err(|e| toml_error(text, ".".into(), &e))?;
         serde_path_to_error::deserialize(de).map_err(|e| {
             let field = path_text(e.path());
@@ -382,7 +415,7 @@ impl ScenarioFile {
     ///
     /// # Errors
     /// As [`ScenarioFile::from_toml_str`].
-    pub fn from_json_str(text: &str) -> Result<Self, CoreError> {
+    pub fn from_json_str(text: &str) -> Result<Self, ScenarioError> {
         let mut de = serde_json::Deserializer::from_str(text);
         let file: Self = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let field = path_text(e.path());
@@ -396,26 +429,41 @@ impl ScenarioFile {
     ///
     /// # Errors
     /// [`CoreError::InvalidParameter`] when a value has no TOML form.
-    pub fn to_toml_string(&self) -> Result<String, CoreError> {
-        toml::to_string(self).map_err(|e| CoreError::invalid("scenario", "toml", e.to_string()))
+    pub fn to_toml_string(&self) -> Result<String, ScenarioError> {
+        toml::to_string(self)
+            .map_err(|e| CoreError::invalid("scenario", "toml", e.to_string()).into())
     }
 
     /// Writes the scenario as pretty JSON.
     ///
     /// # Errors
     /// [`CoreError::InvalidParameter`] when a value has no JSON form (a NaN).
-    pub fn to_json_string(&self) -> Result<String, CoreError> {
-        serde_json::to_string_pretty(self).map_err(|e| CoreError::invalid("scenario", "json", e.to_string()))
+    pub fn to_json_string(&self) -> Result<String, ScenarioError> {
+        serde_json::to_string_pretty(self)
+            .map_err(|e| CoreError::invalid("scenario", "json", e.to_string()).into())
     }
 
     /// Converts and validates: vehicles in code units, defaults filled in, the problem checked
-    /// ([`Problem::validate`]: at least one vehicle, unique ids, options, the formation holds
-    /// the vehicles).
+    /// as the planner checks it ([`Planner::validate`]: at least one and at most
+    /// [`MAX_VEHICLES`] vehicles, unique ids, every number within [`reform_core::limits`],
+    /// the options, the formation holds the vehicles), and the optimiser's settings and budget
+    /// ([`reform_core::optimizer::Optimizer::validate`]). `reform check` and `reform plan` run
+    /// exactly this.
     ///
     /// # Errors
     /// [`CoreError`] naming the first bad field (`vehicles[2].v_min_mps`, `formation.radius_m`,
     /// `planner.d_min_m`, ...) and its value.
-    pub fn into_scenario(self) -> Result<Scenario, CoreError> {
+    pub fn into_scenario(self) -> Result<Scenario, ScenarioError> {
+        // Counted before anything is converted, so that a file of a million vehicles is
+        // refused before a million are built.
+        if self.vehicles.len() > MAX_VEHICLES {
+            return Err(CoreError::invalid(
+                "vehicles",
+                self.vehicles.len(),
+                format!("are more than the limit of {MAX_VEHICLES} vehicles"),
+            )
+            .into());
+        }
         let vehicles = self
             .vehicles
             .iter()
@@ -427,15 +475,21 @@ impl ScenarioFile {
             target: self.formation,
             options: self.planner.to_options(),
         };
-        problem.validate().map_err(planner_field)?;
+        // The planner's own check: what passes here, `Planner::new` accepts.
+        Planner::validate(&problem).map_err(planner_field)?;
         self.simulation.validate()?;
-        Ok(Scenario {
+        let scenario = Scenario {
             problem,
             optimizer: self.optimizer,
             budget: self.budget,
             seed: self.seed.unwrap_or(DEFAULT_SEED),
             simulation: self.simulation,
-        })
+        };
+        // And the optimiser's check of its settings and budget, defaults filled in, as the
+        // planner does before it runs.
+        let (optimizer, budget) = scenario.optimizer_and_budget();
+        optimizer.validate(budget)?;
+        Ok(scenario)
     }
 }
 
@@ -482,7 +536,7 @@ impl Scenario {
     ///
     /// # Errors
     /// As [`ScenarioFile::from_toml_str`] and [`ScenarioFile::into_scenario`].
-    pub fn from_toml_str(text: &str) -> Result<Self, CoreError> {
+    pub fn from_toml_str(text: &str) -> Result<Self, ScenarioError> {
         ScenarioFile::from_toml_str(text)?.into_scenario()
     }
 
@@ -490,7 +544,7 @@ impl Scenario {
     ///
     /// # Errors
     /// As [`ScenarioFile::from_json_str`] and [`ScenarioFile::into_scenario`].
-    pub fn from_json_str(text: &str) -> Result<Self, CoreError> {
+    pub fn from_json_str(text: &str) -> Result<Self, ScenarioError> {
         ScenarioFile::from_json_str(text)?.into_scenario()
     }
 
@@ -498,10 +552,10 @@ impl Scenario {
     /// otherwise.
     ///
     /// # Errors
-    /// [`CoreError::Io`] when the file cannot be read, else as [`Scenario::from_toml_str`].
-    pub fn from_path(path: impl AsRef<std::path::Path>) -> Result<Self, CoreError> {
+    /// [`ScenarioError::Io`] when the file cannot be read, else as [`Scenario::from_toml_str`].
+    pub fn from_path(path: impl AsRef<std::path::Path>) -> Result<Self, ScenarioError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| CoreError::Io {
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
@@ -517,7 +571,7 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::formation::PlacementVariable;
+    use reform_core::formation::PlacementVariable;
 
     /// A one-slot-per-vehicle formation for these tests (the real ones live in
     /// reform-formations, which core cannot depend on): vehicle i sits at (spacing_m * i, 0).
@@ -595,7 +649,7 @@ capacity = 3
         assert_eq!(a.accel_max_mps2, DEFAULT_ACCEL_MAX_MPS2);
         // docs/model.md (2) at v_max: 400 / (g tan 30 deg).
         let b = &s.problem.vehicles[1];
-        let expected = 400.0 / (crate::math::GRAVITY_MPS2 * 30f64.to_radians().tan());
+        let expected = 400.0 / (reform_core::math::GRAVITY_MPS2 * 30f64.to_radians().tan());
         assert!((b.r_min_m - expected).abs() < 1e-9, "{}", b.r_min_m);
     }
 
@@ -620,7 +674,7 @@ capacity = 3
     fn syntax_error_has_line_and_column() {
         let bad = GOOD.replace("d_min_m = 20.0", "d_min_m = = 20.0");
         let e = Scenario::from_toml_str(&bad).unwrap_err();
-        let CoreError::Parse { line, column, .. } = &e else {
+        let ScenarioError::Parse { line, column, .. } = &e else {
             panic!("{e:?}")
         };
         assert_eq!(*line, Some(4), "{e}");
@@ -652,7 +706,7 @@ capacity = 3
             .unwrap()
             .replace("\"d_min_m\": 20.0", "\"d_min_m\": true");
         let e = Scenario::from_json_str(&json).unwrap_err();
-        let CoreError::Parse { field, line, .. } = &e else {
+        let ScenarioError::Parse { field, line, .. } = &e else {
             panic!("{e:?}")
         };
         assert_eq!(field, "planner.d_min_m");
