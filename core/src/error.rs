@@ -96,7 +96,7 @@ impl CoreError {
 /// A number as error text: plain decimal for everyday magnitudes, scientific notation for the
 /// very small and very large (Rust's `Display` of `1e-300` is 300 digits long).
 pub(crate) fn compact_number(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() || (1e-4..1e16).contains(&v.abs()) {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e6).contains(&v.abs()) {
         format!("{v}")
     } else {
         format!("{v:e}")
