@@ -46,10 +46,22 @@ fn check_and_plan_refuse_the_same_scenarios() {
         ("v_max_mps = 20.0", "v_max_mps = 1e308", "vehicles[0].v_max_mps"),
         ("centre_x_m = 300.0", "centre_x_m = -1e9", "formation.centre_x_m"),
         ("r_min_m = 150.0", "r_min_m = 1e300", "vehicles[0].r_min_m"),
-        ("d_min_m = 40.0", "d_min_m = 40.0\nrho_max_m = 100.0", "planner.rho_max_m"),
+        (
+            "d_min_m = 40.0",
+            "d_min_m = 40.0\nrho_max_m = 100.0",
+            "planner.rho_max_m",
+        ),
         ("iterations = 200", "evaluations = 1", "budget.evaluations"),
-        ("[budget]", "[optimizer]\ntype = \"pso\"\nparticles = 0\n[budget]", "optimizer.particles"),
-        ("[budget]", "[optimizer]\ntype = \"pso\"\nc1 = nan\n[budget]", "optimizer.c1"),
+        (
+            "[budget]",
+            "[optimizer]\ntype = \"pso\"\nparticles = 0\n[budget]",
+            "optimizer.particles",
+        ),
+        (
+            "[budget]",
+            "[optimizer]\ntype = \"pso\"\nc1 = nan\n[budget]",
+            "optimizer.c1",
+        ),
         (
             "[budget]",
             "[optimizer]\ntype = \"pso\"\nparticles = 100000000\n[budget]",
@@ -65,8 +77,15 @@ fn check_and_plan_refuse_the_same_scenarios() {
 #[test]
 fn an_unknown_word_names_the_allowed_values() {
     let dir = tempfile::tempdir().unwrap();
-    let path = file(dir.path(), "s.toml", &shipped_with("words = \"all\"", "words = [\"XYZ\"]"));
-    assert_refused(&["check", &path], &["planner.words", "LSL, RSR, LSR, RSL, RLR, LRL"]);
+    let path = file(
+        dir.path(),
+        "s.toml",
+        &shipped_with("words = \"all\"", "words = [\"XYZ\"]"),
+    );
+    assert_refused(
+        &["check", &path],
+        &["planner.words", "LSL, RSR, LSR, RSL, RLR, LRL"],
+    );
     let (_, _, err) = run_reform(&["check", &path], None);
     assert!(!err.contains("untagged"), "{err}");
 }
@@ -94,11 +113,23 @@ fn negative_numbers_are_values_refused_where_negative_is_wrong() {
     let path = plan_file(dir.path(), |_| {});
     let out = dir.path().join("out").display().to_string();
     assert_refused(
-        &["export", &path, "--home", HOME, "--format", "wpl", "--out", &out, "--alt-m", "-50"],
+        &[
+            "export", &path, "--home", HOME, "--format", "wpl", "--out", &out, "--alt-m", "-50",
+        ],
         &["altitude_m", "-50"],
     );
     assert_refused(
-        &["mavlink", "serve-sim", &path, "--home", HOME, "--base-port", "0", "--speed-up", "-1"],
+        &[
+            "mavlink",
+            "serve-sim",
+            &path,
+            "--home",
+            HOME,
+            "--base-port",
+            "0",
+            "--speed-up",
+            "-1",
+        ],
         &["speed_up", "-1"],
     );
     let (_, _, err) = run_reform(&["plan", "--seed", "-1"], None);
@@ -110,7 +141,16 @@ fn export_refuses_values_no_autopilot_can_use() {
     let dir = tempfile::tempdir().unwrap();
     let path = plan_file(dir.path(), |_| {});
     let out = dir.path().join("out").display().to_string();
-    let base = ["export", path.as_str(), "--home", HOME, "--format", "wpl", "--out", out.as_str()];
+    let base = [
+        "export",
+        path.as_str(),
+        "--home",
+        HOME,
+        "--format",
+        "wpl",
+        "--out",
+        out.as_str(),
+    ];
     for (extra, field) in [
         (["--alt-m", "1e39"], "altitude_m"),
         (["--acceptance-radius-m", "1e39"], "acceptance_radius_m"),
@@ -121,7 +161,10 @@ fn export_refuses_values_no_autopilot_can_use() {
         args.extend(extra);
         assert_refused(&args, &[field]);
     }
-    assert!(!Path::new(&out).join("uav1.waypoints").exists(), "nothing is written");
+    assert!(
+        !Path::new(&out).join("uav1.waypoints").exists(),
+        "nothing is written"
+    );
 }
 
 #[test]
@@ -173,7 +216,15 @@ fn writing_commands(dir: &Path) -> Vec<Vec<String>> {
         to_strings(&["plan", &scenario]),
         to_strings(&["simulate", &plan]),
         to_strings(&["export", &plan, "--home", HOME, "--format", "csv", "--out", &out]),
-        to_strings(&["dubins", "--from", "0,0,0", "--to", "500,200,90", "--radius", "100"]),
+        to_strings(&[
+            "dubins",
+            "--from",
+            "0,0,0",
+            "--to",
+            "500,200,90",
+            "--radius",
+            "100",
+        ]),
         to_strings(&[
             "bench",
             "--problems",

@@ -17,10 +17,10 @@
 //! it reads the scenario embedded below).
 
 use reform_core::formation::{Formation, PlacementVariable};
-use reform_scenario::Scenario;
 use reform_core::CoreError;
 use reform_formations::placement::{Placement, PLACEMENT_DIMENSION};
 use reform_formations::slot_patterns;
+use reform_scenario::Scenario;
 use serde::{Deserialize, Serialize};
 
 /// A V of `spacing_m` between neighbours on an arm whose included angle (degrees) the planner
@@ -200,11 +200,7 @@ mod tests {
             .iter()
             .filter(|v| v.pinned.is_none())
             .count();
-        let plan = scenario
-            .into_run()
-            .expect("valid problem")
-            .plan()
-            .expect("plans");
+        let plan = scenario.into_run().expect("valid problem").plan().expect("plans");
         assert!(plan.success, "{:?}", plan.reason);
         assert!(plan.min_separation_m >= 40.0 - 1e-9, "{}", plan.min_separation_m);
         // The searched angle, within the configured range.

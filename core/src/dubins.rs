@@ -196,8 +196,7 @@ impl Serialize for WordSet {
 }
 
 /// What a word set may be written as, for error messages.
-const WORD_SET_FORMS: &str =
-    "\"all\", \"csc\" or a list of the Dubins words LSL, RSR, LSR, RSL, RLR, LRL";
+const WORD_SET_FORMS: &str = "\"all\", \"csc\" or a list of the Dubins words LSL, RSR, LSR, RSL, RLR, LRL";
 
 impl<'de> Deserialize<'de> for WordSet {
     /// `"all"`, `"csc"` (any case) or a non-empty list of words; an unknown name or word is

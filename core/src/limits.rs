@@ -84,7 +84,12 @@ pub const MAX_ID_LEN: usize = 256;
 /// # Errors
 /// [`CoreError::NotFinite`], or [`CoreError::InvalidParameter`] naming `field`, the value and
 /// the limit.
-pub fn check_magnitude(field: impl Into<String>, value: f64, limit: f64, unit: &str) -> Result<f64, CoreError> {
+pub fn check_magnitude(
+    field: impl Into<String>,
+    value: f64,
+    limit: f64,
+    unit: &str,
+) -> Result<f64, CoreError> {
     let field = field.into();
     CoreError::check_finite(field.clone(), value)?;
     if value.abs() > limit {
@@ -103,7 +108,13 @@ pub fn check_magnitude(field: impl Into<String>, value: f64, limit: f64, unit: &
 /// # Errors
 /// [`CoreError::NotFinite`], or [`CoreError::InvalidParameter`] naming `field`, the value and
 /// the allowed range.
-pub fn check_range(field: impl Into<String>, value: f64, lower: f64, upper: f64, unit: &str) -> Result<f64, CoreError> {
+pub fn check_range(
+    field: impl Into<String>,
+    value: f64,
+    lower: f64,
+    upper: f64,
+    unit: &str,
+) -> Result<f64, CoreError> {
     let field = field.into();
     CoreError::check_finite(field.clone(), value)?;
     let above_lower = if lower == 0.0 { value > 0.0 } else { value >= lower };
@@ -116,7 +127,10 @@ pub fn check_range(field: impl Into<String>, value: f64, lower: f64, upper: f64,
         return Err(CoreError::invalid(
             field,
             compact_number(value),
-            format!("is outside the allowed range {low}, {}] {unit}", compact_number(upper)),
+            format!(
+                "is outside the allowed range {low}, {}] {unit}",
+                compact_number(upper)
+            ),
         ));
     }
     Ok(value)
@@ -162,7 +176,12 @@ pub fn check_time(field: impl Into<String>, value: f64) -> Result<f64, CoreError
 ///
 /// # Errors
 /// [`CoreError::InvalidParameter`] naming `field`, the value and the allowed range.
-pub fn check_count(field: impl Into<String>, value: usize, lower: usize, upper: usize) -> Result<usize, CoreError> {
+pub fn check_count(
+    field: impl Into<String>,
+    value: usize,
+    lower: usize,
+    upper: usize,
+) -> Result<usize, CoreError> {
     if value < lower || value > upper {
         return Err(CoreError::invalid(
             field,
@@ -188,7 +207,10 @@ mod tests {
         let e = check_range("v", 0.5, MIN_SPEED_MPS, MAX_SPEED_MPS, "m/s").unwrap_err();
         assert_eq!(e.to_string(), "v: 0.5 is outside the allowed range [1, 340] m/s");
         let e = check_count("particles", 0, 1, MAX_PARTICLES).unwrap_err();
-        assert_eq!(e.to_string(), "particles: 0 is outside the allowed range [1, 10000]");
+        assert_eq!(
+            e.to_string(),
+            "particles: 0 is outside the allowed range [1, 10000]"
+        );
         assert!(matches!(
             check_time("t", f64::NAN),
             Err(CoreError::NotFinite { .. })
@@ -202,7 +224,10 @@ mod tests {
         assert_eq!(check_length("l", MAX_LENGTH_M).unwrap(), MAX_LENGTH_M);
         assert_eq!(check_length_or_zero("l", 0.0).unwrap(), 0.0);
         assert!(check_length_or_zero("l", -1.0).is_err());
-        assert_eq!(check_count("n", MAX_VEHICLES, 1, MAX_VEHICLES).unwrap(), MAX_VEHICLES);
+        assert_eq!(
+            check_count("n", MAX_VEHICLES, 1, MAX_VEHICLES).unwrap(),
+            MAX_VEHICLES
+        );
         assert!(check_count("n", MAX_VEHICLES + 1, 1, MAX_VEHICLES).is_err());
     }
 }

@@ -169,7 +169,12 @@ impl Problem {
                 if !(s.x.abs() <= MAX_POSITION_M && s.y.abs() <= MAX_POSITION_M) {
                     return Err(CoreError::invalid(
                         "formation",
-                        format!("slot {} at ({}, {}) m", k + 1, compact_number(s.x), compact_number(s.y)),
+                        format!(
+                            "slot {} at ({}, {}) m",
+                            k + 1,
+                            compact_number(s.x),
+                            compact_number(s.y)
+                        ),
                         format!(
                             "lies beyond the limit of +-{} m at the {corner} end of the placement",
                             compact_number(MAX_POSITION_M)

@@ -78,8 +78,20 @@ impl Vehicle {
             MAX_ANGLE_DEG.to_radians(),
             "rad",
         )?;
-        limits::check_range(format!("{field}.v_min"), self.v_min_mps, MIN_SPEED_MPS, MAX_SPEED_MPS, "m/s")?;
-        limits::check_range(format!("{field}.v_max"), self.v_max_mps, MIN_SPEED_MPS, MAX_SPEED_MPS, "m/s")?;
+        limits::check_range(
+            format!("{field}.v_min"),
+            self.v_min_mps,
+            MIN_SPEED_MPS,
+            MAX_SPEED_MPS,
+            "m/s",
+        )?;
+        limits::check_range(
+            format!("{field}.v_max"),
+            self.v_max_mps,
+            MIN_SPEED_MPS,
+            MAX_SPEED_MPS,
+            "m/s",
+        )?;
         if self.v_min_mps > self.v_max_mps {
             return Err(CoreError::invalid(
                 format!("{field}.v_min"),
@@ -87,7 +99,13 @@ impl Vehicle {
                 format!("is above v_max {}", self.v_max_mps),
             ));
         }
-        limits::check_range(format!("{field}.r_min"), self.r_min_m, MIN_TURN_RADIUS_M, MAX_LENGTH_M, "m")?;
+        limits::check_range(
+            format!("{field}.r_min"),
+            self.r_min_m,
+            MIN_TURN_RADIUS_M,
+            MAX_LENGTH_M,
+            "m",
+        )?;
         limits::check_range(
             format!("{field}.accel_max"),
             self.accel_max_mps2,

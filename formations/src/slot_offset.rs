@@ -41,7 +41,12 @@ impl SlotOffset {
     pub fn validate(&self, field: &str) -> Result<(), CoreError> {
         limits::check_magnitude(format!("{field}.dx_m"), self.dx_m, MAX_LENGTH_M, "m")?;
         limits::check_magnitude(format!("{field}.dy_m"), self.dy_m, MAX_LENGTH_M, "m")?;
-        limits::check_magnitude(format!("{field}.dheading_deg"), self.dheading_deg, MAX_ANGLE_DEG, "deg")?;
+        limits::check_magnitude(
+            format!("{field}.dheading_deg"),
+            self.dheading_deg,
+            MAX_ANGLE_DEG,
+            "deg",
+        )?;
         Ok(())
     }
 

@@ -9,11 +9,11 @@
 use crate::argmin_cost::ArgminCost;
 use crate::argmin_step::ArgminStep;
 use crate::run::rng_of;
-use reform_core::limits::{self, MAX_PARTICLES};
 use argmin::core::{PopulationState, State};
 use argmin::solver::particleswarm::{Particle, ParticleSwarm};
 use rand_chacha::ChaCha8Rng;
 use reform_core::executor::{Run, Solver, Step};
+use reform_core::limits::{self, MAX_PARTICLES};
 use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::CoreError;
 use serde::{Deserialize, Serialize};

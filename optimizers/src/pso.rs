@@ -16,8 +16,8 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use reform_core::limits::{self, MAX_PARTICLES};
 use reform_core::executor::{Run, Solver, Step, EXHAUSTED};
+use reform_core::limits::{self, MAX_PARTICLES};
 use reform_core::optimizer::{Budget, Fitness, Optimizer, SearchSpace};
 use reform_core::CoreError;
 use serde::{Deserialize, Serialize};

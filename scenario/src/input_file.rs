@@ -59,8 +59,7 @@ impl InputFile {
     /// # Errors
     /// As [`InputFile::from_path`].
     pub fn from_json_str(text: &str) -> Result<Self, ScenarioError> {
-        let value: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| json_error(".".into(), &e))?;
+        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| json_error(".".into(), &e))?;
         let Some(object) = value.as_object() else {
             return Err(ScenarioError::Parse {
                 field: ".".into(),

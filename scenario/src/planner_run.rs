@@ -38,8 +38,7 @@ impl PlanRun {
     /// [`CoreError`] when the optimiser rejects its settings or the budget (an infeasible
     /// problem is a plan with `success = false`, not an error).
     pub fn plan(&self) -> Result<Plan, CoreError> {
-        self.planner
-            .plan(self.optimizer.as_ref(), self.budget, self.seed)
+        self.planner.plan(self.optimizer.as_ref(), self.budget, self.seed)
     }
 }
 

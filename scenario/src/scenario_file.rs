@@ -54,13 +54,13 @@
 use crate::error::ScenarioError;
 use reform_core::dubins::WordSet;
 use reform_core::formation::Formation;
-use reform_core::optimizer::{Budget, Optimizer};
-use reform_core::problem::{PlannerOptions, Problem, SlotAssignment, SpeedModel};
 use reform_core::limits::{
     self, MAX_ACCEL_MPS2, MAX_ANGLE_DEG, MAX_LENGTH_M, MAX_SPEED_MPS, MAX_TIME_S, MAX_VEHICLES,
     MIN_ACCEL_MPS2, MIN_SPEED_MPS, MIN_TURN_RADIUS_M,
 };
+use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::planner::Planner;
+use reform_core::problem::{PlannerOptions, Problem, SlotAssignment, SpeedModel};
 use reform_core::vehicle::{Vehicle, DEFAULT_ACCEL_MAX_MPS2};
 use reform_core::{CoreError, Pose};
 use serde::{Deserialize, Serialize};
@@ -157,7 +157,12 @@ impl VehicleSpec {
         }
         limits::check_position(format!("{field}.x_m"), self.x_m)?;
         limits::check_position(format!("{field}.y_m"), self.y_m)?;
-        limits::check_magnitude(format!("{field}.heading_deg"), self.heading_deg, MAX_ANGLE_DEG, "deg")?;
+        limits::check_magnitude(
+            format!("{field}.heading_deg"),
+            self.heading_deg,
+            MAX_ANGLE_DEG,
+            "deg",
+        )?;
         let speed = |key: &str, v: f64| {
             limits::check_range(format!("{field}.{key}"), v, MIN_SPEED_MPS, MAX_SPEED_MPS, "m/s")
         };
@@ -430,8 +435,7 @@ impl ScenarioFile {
     /// # Errors
     /// [`CoreError::InvalidParameter`] when a value has no TOML form.
     pub fn to_toml_string(&self) -> Result<String, ScenarioError> {
-        toml::to_string(self)
-            .map_err(|e| CoreError::invalid("scenario", "toml", e.to_string()).into())
+        toml::to_string(self).map_err(|e| CoreError::invalid("scenario", "toml", e.to_string()).into())
     }
 
     /// Writes the scenario as pretty JSON.

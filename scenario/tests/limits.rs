@@ -52,7 +52,11 @@ fn numbers_of_1e9_in_lengths_speeds_and_positions_are_refused() {
         ("v_min_mps = 15.0", "v_min_mps = 1e9", "vehicles[0].v_min_mps"),
         ("radius_m = 200.0", "radius_m = 1e9", "formation.radius_m"),
         ("d_min_m = 40.0", "d_min_m = 1e9", "planner.d_min_m"),
-        ("heading_deg = 0.0", "heading_deg = 1e9", "vehicles[0].heading_deg"),
+        (
+            "heading_deg = 0.0",
+            "heading_deg = 1e9",
+            "vehicles[0].heading_deg",
+        ),
     ] {
         let e = refused(&with(from, to));
         assert_names(&e, field, &["1e9"]);
@@ -88,7 +92,10 @@ fn budgets_of_0_or_1_evaluations_are_refused() {
 }
 
 fn with_optimizer(settings: &str) -> String {
-    with("[budget]", &format!("[optimizer]\ntype = \"pso\"\n{settings}\n\n[budget]"))
+    with(
+        "[budget]",
+        &format!("[optimizer]\ntype = \"pso\"\n{settings}\n\n[budget]"),
+    )
 }
 
 #[test]

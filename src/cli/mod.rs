@@ -77,9 +77,9 @@ pub enum Command {
 /// # Errors
 /// The message clap prints after `invalid value '-1' for '--seed <SEED>'`.
 pub fn seed_value(s: &str) -> Result<u64, String> {
-    s.trim().parse::<u64>().map_err(|_| {
-        format!("a seed is a whole number in [0, {}], got {s:?}", u64::MAX)
-    })
+    s.trim()
+        .parse::<u64>()
+        .map_err(|_| format!("a seed is a whole number in [0, {}], got {s:?}", u64::MAX))
 }
 
 /// Runs the parsed command line.

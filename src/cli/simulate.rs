@@ -298,9 +298,10 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     }
     let scenario = match &a.input {
         None => None,
-        Some(path) => Some(InputFile::from_path(path).map_err(|e| {
-            anyhow::anyhow!("{path}: {}: {e}", super::export::input_kind(path.as_ref()))
-        })?),
+        Some(path) => Some(
+            InputFile::from_path(path)
+                .map_err(|e| anyhow::anyhow!("{path}: {}: {e}", super::export::input_kind(path.as_ref())))?,
+        ),
     };
     let (plan, aircraft) = match scenario {
         None => {

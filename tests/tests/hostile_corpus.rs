@@ -198,7 +198,8 @@ fn mutated_scenarios_are_refused_with_their_field_or_accepted_within_the_limits(
                 Ok(s) => {
                     accepted += 1;
                     // What is accepted is what the planner accepts.
-                    s.into_run().unwrap_or_else(|e| panic!("{case}: read but not plannable: {e}"));
+                    s.into_run()
+                        .unwrap_or_else(|e| panic!("{case}: read but not plannable: {e}"));
                 }
                 Err(e) => {
                     refused += 1;

@@ -28,8 +28,8 @@ pub use loiter::LoiterCircle;
 
 use crate::error::AdapterError;
 use crate::geodesy::{GeoPoint, LocalFrame};
-use reform_core::limits::{self, MAX_LENGTH_M};
 use ::mavlink::dialects::common::{MavCmd, MavFrame};
+use reform_core::limits::{self, MAX_LENGTH_M};
 use reform_core::plan::{Plan, VehiclePlan};
 
 /// Segments shorter than this are skipped when placing waypoints, metres: a Dubins word whose

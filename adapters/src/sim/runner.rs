@@ -24,7 +24,6 @@ use reform_core::math::Vector2;
 use reform_core::plan::{Plan, VehiclePlan};
 use reform_core::Pose;
 
-
 /// Most samples of a trace, vehicles times time steps: 10 million. A sample holds nine numbers
 /// of 8 bytes, so the trace stays below 720 MB; that is 1,000 vehicles flown for 200 s at the
 /// default 50 Hz, or 10 vehicles for 5.5 hours, while `formation_time_s = 1e6` is refused
