@@ -255,10 +255,17 @@ fn radius_not_positive() {
     for r in ["0.0", "-200.0"] {
         let e = error_of(&BASE.replace("radius_m = 200.0", &format!("radius_m = {r}")));
         assert!(e.to_string().starts_with("formation.radius_m: "), "{e}");
-        assert!(e.to_string().ends_with("must be > 0"), "{e}");
+        assert!(
+            e.to_string()
+                .ends_with("is outside the allowed range (0, 100000] m"),
+            "{e}"
+        );
     }
     let e = error_of(&replace_nth(BASE, "r_min_m = 150.0", "r_min_m = 0.0", 1));
-    assert_eq!(e.to_string(), "vehicles[1].r_min_m: 0 must be > 0");
+    assert_eq!(
+        e.to_string(),
+        "vehicles[1].r_min_m: 0 is outside the allowed range [1, 100000] m"
+    );
     let e = error_of(&replace_nth(BASE, "r_min_m = 150.0", "", 0));
     assert!(e.to_string().contains("give r_min_m or bank_max_deg"), "{e}");
 }

@@ -131,7 +131,19 @@ pub fn methods_of(list: &str) -> anyhow::Result<Vec<Box<dyn Method>>> {
         .collect()
 }
 
+/// Most random problems of one sweep: 100,000, far beyond any useful comparison (the default is
+/// 20) while bounding what is generated before the first run.
+pub const MAX_PROBLEMS: usize = 100_000;
+
+/// Most worker threads: 1,024, far beyond the cores of any machine this runs on.
+pub const MAX_THREADS: usize = 1_024;
+
 fn cases_of(a: &SweepArgs) -> anyhow::Result<Vec<Case>> {
+    use reform_core::limits::{check_count, MAX_EVALUATIONS, MAX_VEHICLES};
+    check_count("--problems", a.problems, 0, MAX_PROBLEMS)?;
+    check_count("--vehicles", a.vehicles, 1, MAX_VEHICLES)?;
+    check_count("--budget", a.budget, 1, MAX_EVALUATIONS)?;
+    check_count("--threads", a.threads, 1, MAX_THREADS)?;
     let spec = ProblemSpec {
         vehicles: a.vehicles,
         region_m: a.region_m,
