@@ -15,11 +15,13 @@
 pub mod angle;
 pub mod arrival;
 pub mod assignment;
+pub mod cc_steer;
 pub mod counted;
 pub mod dubins;
 pub mod error;
 pub mod executor;
 pub mod formation;
+pub mod fresnel;
 pub mod limits;
 pub mod math;
 pub mod objective;

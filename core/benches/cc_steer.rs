@@ -1,0 +1,104 @@
+//! Criterion benchmark of the continuous-curvature family (`reform_core::cc_steer`): the same
+//! 10,000 seeded random queries as `benches/dubins.rs` (radii 50-300 m) with the sharpness of a
+//! 10 deg/s roll rate at 20 m/s, answered as a whole path (`steer`) and as a length only
+//! (`shortest_length`), the Dubins query on the same inputs for scale, and `pose_at` at ten
+//! points along each of 1,000 built paths. Each iteration answers all queries; the time per
+//! query is the iteration time divided by the number of queries.
+//!
+//! Run: `cargo bench -p reform-core --bench cc_steer -- --warm-up-time 1 --measurement-time 3`.
+
+// `criterion_group!` generates a public function that cannot carry a doc comment.
+#![allow(missing_docs)]
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use reform_core::cc_steer::CcSteer;
+use reform_core::dubins::shortest_length;
+use reform_core::path::Path;
+use reform_core::steering::Steering;
+use reform_core::Pose;
+use std::f64::consts::TAU;
+
+/// Number of queries per iteration.
+const QUERIES: usize = 10_000;
+/// Paths sampled by the `pose_at` benchmark, ten points each.
+const SAMPLED_PATHS: usize = 1_000;
+/// Seed of the queries (that of `benches/dubins.rs`).
+const SEED: u64 = 2018;
+
+/// Positions uniform in a 2 km square, headings uniform, radii in [50, 300] m.
+fn queries() -> Vec<(Pose, Pose, f64)> {
+    let mut rng = ChaCha8Rng::seed_from_u64(SEED);
+    (0..QUERIES)
+        .map(|_| {
+            let mut pose = || {
+                Pose::new(
+                    rng.random_range(-1000.0..1000.0),
+                    rng.random_range(-1000.0..1000.0),
+                    rng.random_range(0.0..TAU),
+                )
+            };
+            let (a, b) = (pose(), pose());
+            (a, b, rng.random_range(50.0..300.0))
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let qs = queries();
+    let family = CcSteer::from_roll_rate(10f64.to_radians(), 20.0).unwrap();
+    let mut g = c.benchmark_group("cc_steer_10k_queries");
+    g.throughput(Throughput::Elements(QUERIES as u64));
+    g.bench_function("cc_steer", |b| {
+        b.iter(|| {
+            let mut sum = 0.0;
+            for (from, to, r) in &qs {
+                sum += family.steer(*from, *to, *r).map_or(0.0, |p| p.length());
+            }
+            black_box(sum)
+        })
+    });
+    g.bench_function("cc_shortest_length", |b| {
+        b.iter(|| {
+            let mut sum = 0.0;
+            for (from, to, r) in &qs {
+                sum += family.shortest_length(*from, *to, *r).unwrap_or(0.0);
+            }
+            black_box(sum)
+        })
+    });
+    g.bench_function("dubins_shortest_length", |b| {
+        b.iter(|| {
+            let mut sum = 0.0;
+            for (from, to, r) in &qs {
+                sum += shortest_length(*from, *to, *r).unwrap_or(0.0);
+            }
+            black_box(sum)
+        })
+    });
+    g.finish();
+    let paths: Vec<_> = qs
+        .iter()
+        .take(SAMPLED_PATHS)
+        .map(|(a, b, r)| family.steer(*a, *b, *r).unwrap())
+        .collect();
+    let mut g = c.benchmark_group("cc_pose_at_10k");
+    g.throughput(Throughput::Elements((SAMPLED_PATHS * 10) as u64));
+    g.bench_function("cc_pose_at", |b| {
+        b.iter(|| {
+            let mut sum = 0.0;
+            for p in &paths {
+                let l = p.length();
+                for k in 0..10 {
+                    sum += p.pose_at(l * (k as f64 + 0.5) / 10.0).x;
+                }
+            }
+            black_box(sum)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
