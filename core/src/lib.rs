@@ -40,6 +40,7 @@ pub mod speed_qp;
 pub mod steering;
 mod trig;
 pub mod vehicle;
+pub mod wind;
 
 pub use error::CoreError;
 pub use planner::Planner;
