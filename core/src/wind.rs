@@ -144,7 +144,10 @@ impl Wind {
     /// (east, north): the wind triangle.
     pub fn ground_velocity_mps(&self, heading_rad: f64, airspeed_mps: f64) -> (f64, f64) {
         let (s, c) = heading_rad.sin_cos();
-        (airspeed_mps * c + self.east_mps, airspeed_mps * s + self.north_mps)
+        (
+            airspeed_mps * c + self.east_mps,
+            airspeed_mps * s + self.north_mps,
+        )
     }
 
     /// Course over the ground (direction of the ground velocity), radians in `[0, 2 pi)`.
@@ -187,7 +190,9 @@ pub fn forming_time_search(mut f: impl FnMut(f64) -> f64, first_s: f64) -> Resul
         if v.is_finite() {
             Ok(v)
         } else {
-            Err(CoreError::Infeasible(format!("the forming time in wind at {t} s is not finite")))
+            Err(CoreError::Infeasible(format!(
+                "the forming time in wind at {t} s is not finite"
+            )))
         }
     };
     if !(first_s.is_finite() && first_s > 0.0) {
@@ -272,7 +277,11 @@ pub fn forming_time_in_wind<S: Steering>(
     wind: Wind,
 ) -> Result<WindArrival<S::Path>, CoreError> {
     let n = starts.len();
-    for (field, got) in [("slots", slots.len()), ("radii_m", radii_m.len()), ("v_max_mps", v_max_mps.len())] {
+    for (field, got) in [
+        ("slots", slots.len()),
+        ("radii_m", radii_m.len()),
+        ("v_max_mps", v_max_mps.len()),
+    ] {
         if got != n {
             return Err(CoreError::Dimension {
                 field: field.into(),
@@ -339,12 +348,24 @@ mod tests {
     fn direction_convention_matches_the_simulator() {
         // From the west (180 deg) blows towards +x; from the north (90 deg) towards -y.
         let w = Wind::from_speed_and_direction(5.0, PI).unwrap();
-        assert!((w.east_mps - 5.0).abs() < 1e-15 && w.north_mps.abs() < 1e-15, "{w:?}");
+        assert!(
+            (w.east_mps - 5.0).abs() < 1e-15 && w.north_mps.abs() < 1e-15,
+            "{w:?}"
+        );
         let w = Wind::from_speed_and_direction(3.0, PI / 2.0).unwrap();
-        assert!(w.east_mps.abs() < 1e-15 && (w.north_mps + 3.0).abs() < 1e-15, "{w:?}");
+        assert!(
+            w.east_mps.abs() < 1e-15 && (w.north_mps + 3.0).abs() < 1e-15,
+            "{w:?}"
+        );
         assert!((w.speed_mps() - 3.0).abs() < 1e-15 && (w.from_rad() - PI / 2.0).abs() < 1e-15);
-        assert!(Wind::from_speed_and_direction(-1.0, 0.0).unwrap_err().to_string().contains("wind.speed_mps"));
-        assert!(Wind::from_speed_and_direction(1.0, f64::NAN).unwrap_err().to_string().contains("wind.from_deg"));
+        assert!(Wind::from_speed_and_direction(-1.0, 0.0)
+            .unwrap_err()
+            .to_string()
+            .contains("wind.speed_mps"));
+        assert!(Wind::from_speed_and_direction(1.0, f64::NAN)
+            .unwrap_err()
+            .to_string()
+            .contains("wind.from_deg"));
     }
 
     #[test]

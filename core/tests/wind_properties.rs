@@ -46,12 +46,19 @@ fn rk4_ground_end(path: &impl Path, v: f64, wind: Wind, t_end: f64) -> Pose {
         if duration <= 0.0 {
             continue;
         }
-        let kappa = |tau: f64| seg.curvature_start + (seg.curvature_end - seg.curvature_start) * tau / duration;
+        let kappa =
+            |tau: f64| seg.curvature_start + (seg.curvature_end - seg.curvature_start) * tau / duration;
         let n = (duration * RK4_STEPS_PER_S).ceil().max(1.0) as usize;
         let h = duration / n as f64;
         for k in 0..n {
             let tau = k as f64 * h;
-            let f = |tau: f64, psi: f64| (v * psi.cos() + wind.east_mps, v * psi.sin() + wind.north_mps, v * kappa(tau));
+            let f = |tau: f64, psi: f64| {
+                (
+                    v * psi.cos() + wind.east_mps,
+                    v * psi.sin() + wind.north_mps,
+                    v * kappa(tau),
+                )
+            };
             let k1 = f(tau, psi);
             let k2 = f(tau + h / 2.0, psi + h / 2.0 * k1.2);
             let k3 = f(tau + h / 2.0, psi + h / 2.0 * k2.2);
@@ -76,7 +83,10 @@ fn assert_lands_on_slots<P: Path>(arrival: &WindArrival<P>, slots: &[Pose], wind
     for (i, (path, slot)) in arrival.paths.iter().zip(slots).enumerate() {
         let v = arrival.airspeeds_mps[i];
         let end = rk4_ground_end(path, v, wind, t);
-        assert!(end.distance_to(slot) < 1e-6, "{what}: vehicle {i} ends {end:?}, slot {slot:?}");
+        assert!(
+            end.distance_to(slot) < 1e-6,
+            "{what}: vehicle {i} ends {end:?}, slot {slot:?}"
+        );
         assert!(reform_core::angle::signed_difference(end.heading, slot.heading).abs() < 1e-9);
         // The closed-form ground pose agrees.
         assert!(ground_pose_at_time(path, v, wind, t).distance_to(slot) < 1e-6);
@@ -87,7 +97,15 @@ fn assert_lands_on_slots<P: Path>(arrival: &WindArrival<P>, slots: &[Pose], wind
 fn calm_air_is_the_dubins_plan() {
     let (starts, slots) = paper_case(1.0);
     let radii = [150.0, 180.0, 210.0];
-    let a = forming_time_in_wind(&Dubins::default(), &starts, &slots, &radii, &[20.0; 3], Wind::CALM).unwrap();
+    let a = forming_time_in_wind(
+        &Dubins::default(),
+        &starts,
+        &slots,
+        &radii,
+        &[20.0; 3],
+        Wind::CALM,
+    )
+    .unwrap();
     let mut t: f64 = 0.0;
     for i in 0..3 {
         let p = dubins::shortest(starts[i], slots[i], radii[i]).unwrap();
@@ -107,7 +125,8 @@ fn in_wind_the_ground_tracks_end_on_the_slots_at_t() {
     for speed in [5.0, 10.0] {
         for from_deg in [0.0f64, 90.0, 180.0, 225.0, 300.0] {
             let wind = Wind::from_speed_and_direction(speed, from_deg.to_radians()).unwrap();
-            let a = forming_time_in_wind(&Dubins::default(), &starts, &slots, &radii, &[20.0; 3], wind).unwrap();
+            let a =
+                forming_time_in_wind(&Dubins::default(), &starts, &slots, &radii, &[20.0; 3], wind).unwrap();
             let what = format!("{speed} m/s from {from_deg} deg");
             assert_lands_on_slots(&a, &slots, wind, &what);
             // Every vehicle flies at most the top airspeed, and T is the earliest such time:
@@ -117,16 +136,30 @@ fn in_wind_the_ground_tracks_end_on_the_slots_at_t() {
             assert!(fastest <= 20.0 + 1e-6, "{what}: {fastest}");
             let t_before = a.formation_time_s - 2e-9;
             let latest_before = (0..3)
-                .map(|i| dubins::shortest_length(starts[i], wind.air_target(slots[i], t_before), radii[i]).unwrap() / 20.0)
+                .map(|i| {
+                    dubins::shortest_length(starts[i], wind.air_target(slots[i], t_before), radii[i]).unwrap()
+                        / 20.0
+                })
                 .fold(0.0, f64::max);
-            assert!(latest_before > t_before - 1e-9, "{what}: all could arrive by {t_before}");
+            assert!(
+                latest_before > t_before - 1e-9,
+                "{what}: all could arrive by {t_before}"
+            );
             if (fastest - 20.0).abs() > 1e-6 {
                 jumps += 1;
             }
             // A contraction of factor |W| / v_max, or the bisection after it: bounded work.
             assert!(a.iterations <= 150, "{what}: {} steps", a.iterations);
             // The wind changes T: the calm-air plan would not arrive.
-            let calm = forming_time_in_wind(&Dubins::default(), &starts, &slots, &radii, &[20.0; 3], Wind::CALM).unwrap();
+            let calm = forming_time_in_wind(
+                &Dubins::default(),
+                &starts,
+                &slots,
+                &radii,
+                &[20.0; 3],
+                Wind::CALM,
+            )
+            .unwrap();
             assert!((a.formation_time_s - calm.formation_time_s).abs() > 0.1, "{what}");
         }
     }
@@ -177,7 +210,8 @@ fn the_continuous_curvature_family_plans_in_wind_too() {
         let wind = Wind::from_speed_and_direction(speed, PI).unwrap();
         let a = forming_time_in_wind(&family, &starts, &slots, &radii, &[20.0; 3], wind).unwrap();
         assert_lands_on_slots(&a, &slots, wind, &format!("clothoid, {speed} m/s"));
-        let dubins = forming_time_in_wind(&Dubins::default(), &starts, &slots, &radii, &[20.0; 3], wind).unwrap();
+        let dubins =
+            forming_time_in_wind(&Dubins::default(), &starts, &slots, &radii, &[20.0; 3], wind).unwrap();
         assert!(a.formation_time_s >= dubins.formation_time_s - 1e-6);
         assert!(a.formation_time_s < 1.05 * dubins.formation_time_s);
         for p in &a.paths {
@@ -198,6 +232,7 @@ fn bad_inputs_name_the_field() {
     assert!(e.to_string().contains("wind.east_mps"), "{e}");
     let e = forming_time_in_wind(&d, &starts, &slots, &[150.0; 2], &[20.0; 3], Wind::CALM).unwrap_err();
     assert!(e.to_string().contains("radii_m"), "{e}");
-    let e = forming_time_in_wind(&d, &starts, &slots, &[150.0; 3], &[20.0, 0.0, 20.0], Wind::CALM).unwrap_err();
+    let e =
+        forming_time_in_wind(&d, &starts, &slots, &[150.0; 3], &[20.0, 0.0, 20.0], Wind::CALM).unwrap_err();
     assert!(e.to_string().contains("v_max_mps[1]"), "{e}");
 }
