@@ -30,20 +30,56 @@ fn json_has_the_agreed_fields_and_consistent_numbers() {
     let (code, out, err) = run_reform(&["plan", "--json"], None);
     assert_eq!(code, 0, "stderr: {err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    assert_eq!(v["schema_version"], 2);
     assert_eq!(v["success"], true);
+    assert_eq!(v["violations"], serde_json::json!([]));
     let t = v["formation_time_s"].as_f64().unwrap();
-    assert!(v["min_separation_m"].as_f64().unwrap() >= 40.0);
+    // The separation is certified: the proven bound clears d_min and lies within a millimetre
+    // of the attained distance.
+    let sep = &v["min_separation"];
+    let (d, lower) = (
+        sep["distance_m"].as_f64().unwrap(),
+        sep["lower_bound_m"].as_f64().unwrap(),
+    );
+    assert!(lower >= 40.0 && lower <= d && d - lower <= 1e-3, "{sep}");
+    // The problem is echoed, the formation with its parameters, the decision variables named.
+    let problem = &v["problem"];
+    assert_eq!(problem["d_min_m"], 40.0);
+    assert_eq!(problem["formation"]["type"], "circle");
+    assert_eq!(problem["formation"]["radius_m"], 200.0);
+    assert_eq!(problem["vehicles"].as_array().unwrap().len(), 3);
+    let names: Vec<&str> = v["decision_variables"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        ["theta_o1", "radius_m[uav1]", "radius_m[uav2]", "radius_m[uav3]"]
+    );
     let vehicles = v["vehicles"].as_array().unwrap();
     assert_eq!(vehicles.len(), 3);
-    for veh in vehicles {
-        for key in ["id", "slot", "word", "radius_m", "length_m", "speed_mps"] {
+    for (k, veh) in vehicles.iter().enumerate() {
+        for key in ["id", "slot", "slot_pose", "speed_mps", "path"] {
             assert!(!veh[key].is_null(), "missing {key} in {veh}");
         }
+        // Nothing that the path already says.
+        for key in ["word", "radius_m", "length_m", "segment_lengths_m"] {
+            assert!(veh[key].is_null(), "{key} duplicates the path in {veh}");
+        }
+        let path = &veh["path"];
+        assert_eq!(path["family"], "dubins");
+        // The named radius is the path's, after the repair.
+        assert_eq!(v["decision_variables"][k + 1]["value"], path["radius_m"]);
         // Every vehicle flies its length in exactly T, within the speed limits.
-        let (l, s) = (
-            veh["length_m"].as_f64().unwrap(),
-            veh["speed_mps"].as_f64().unwrap(),
-        );
+        let l: f64 = path["segment_lengths_m"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .sum();
+        let s = veh["speed_mps"].as_f64().unwrap();
         assert!((l / s - t).abs() < 1e-6 * t, "{l} / {s} vs {t}");
         assert!((15.0 - 1e-9..=20.0 + 1e-9).contains(&s), "{s}");
     }

@@ -21,7 +21,13 @@ fn json_carries_an_on_time_profile_per_vehicle() {
         };
         let (s, speed, time) = (arr("s_m"), arr("speed_mps"), arr("time_s"));
         assert!(s.len() > 100 && speed.len() == s.len() && time.len() == s.len());
-        assert!((s[s.len() - 1] - veh["length_m"].as_f64().unwrap()).abs() < 1e-6);
+        let length_m: f64 = veh["path"]["segment_lengths_m"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .sum();
+        assert!((s[s.len() - 1] - length_m).abs() < 1e-6);
         assert!(
             (time[time.len() - 1] - t).abs() < 1e-3,
             "arrival {} vs T {t}",

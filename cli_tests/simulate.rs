@@ -59,22 +59,31 @@ fn csv_and_svg_are_written_and_wind_is_reported() {
 
 #[test]
 fn a_plan_json_is_flown() {
-    // A one-vehicle straight plan written by hand in the Plan layout.
+    // A one-vehicle straight plan written by hand in the plan file layout (schema version 2).
     let plan = serde_json::json!({
+        "schema_version": 2,
         "success": true,
+        "violations": [],
         "formation_time_s": 50.0,
-        "min_separation": {"distance_m": 1e9, "pair": [0, 0], "time_s": 0.0},
-        "min_separation_m": 1e9,
+        "min_separation": null,
+        "problem": {
+            "vehicles": [{"id": "solo", "start": {"x": 0.0, "y": 0.0, "heading": 0.0},
+                          "speed_mps": null, "v_min_mps": 15.0, "v_max_mps": 20.0, "r_min_m": 150.0,
+                          "bank_max_rad": null, "accel_max_mps2": 1.0}],
+            "d_min_m": 40.0, "words": "all", "assignment": "fixed", "speed_model": "constant",
+            "radius_bounds_m": [[150.0, 600.0]],
+            "formation": {"type": "given_slots"}
+        },
+        "decision_variables": [{"name": "radius_m[solo]", "unit": "m", "value": 150.0}],
         "vehicles": [{
             "id": "solo", "slot": 0,
             "slot_pose": {"x": 1000.0, "y": 0.0, "heading": 0.0},
-            "word": "LSL", "radius_m": 150.0, "segment_lengths_m": [0.0, 1000.0, 0.0],
-            "length_m": 1000.0, "speed_mps": 20.0, "arrival_window_s": [50.0, 66.7],
-            "path": {"start": {"x": 0.0, "y": 0.0, "heading": 0.0}, "radius_m": 150.0,
+            "speed_mps": 20.0, "arrival_window_s": [50.0, 66.7],
+            "path": {"family": "dubins", "start": {"x": 0.0, "y": 0.0, "heading": 0.0}, "radius_m": 150.0,
                      "word": "LSL", "segment_lengths_m": [0.0, 1000.0, 0.0]}
         }],
-        "optimizer": {"optimizer": "none", "best_x": [], "best": {"value": 50.0, "violation": 0.0, "tie_break": 0.0},
-                      "evaluations": 0, "iterations": 0, "history": [], "seed": 0, "wall_time_s": 0.0},
+        "optimizer": {"optimizer": "none", "best": {"value": 50.0, "violation": 0.0, "tie_break": 0.0},
+                      "evaluations": 0, "iterations": 0, "wall_time_s": 0.0},
         "seed": 0
     });
     let path = temp_path("plan.json");

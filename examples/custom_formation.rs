@@ -156,8 +156,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The scenario's optimiser and budget, or the defaults (the PSO, the planner's budget).
     let plan = scenario.into_run()?.plan()?;
     println!(
-        "planned with {} ({} evaluations, seed {}): placement {:.4?}",
-        plan.optimizer.optimizer, plan.optimizer.evaluations, plan.seed, plan.optimizer.best_x
+        "planned with {} ({} evaluations, seed {}): decision variables {:?}",
+        plan.optimizer.optimizer,
+        plan.optimizer.evaluations,
+        plan.seed,
+        plan.decision_variables
+            .iter()
+            .map(|d| format!("{} = {:.4} {}", d.name, d.value, d.unit))
+            .collect::<Vec<_>>()
     );
     for v in &plan.vehicles {
         println!(
@@ -167,18 +173,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             v.slot_pose.x,
             v.slot_pose.y,
             v.slot_pose.heading.to_degrees(),
-            v.word,
-            v.radius_m,
-            v.length_m,
+            v.path.shape(),
+            v.path.min_radius_m(),
+            v.length_m(),
             v.speed_mps
         );
     }
     println!(
         "formation time {:.2} s, min separation {:.1} m, success {}{}",
         plan.formation_time_s,
-        plan.min_separation_m,
-        plan.success,
-        plan.reason.map(|r| format!(" ({r})")).unwrap_or_default()
+        plan.min_separation_m(),
+        plan.success(),
+        plan.violations()
+            .iter()
+            .map(|v| format!("; {v}"))
+            .collect::<String>()
     );
     Ok(())
 }
@@ -192,19 +201,11 @@ mod tests {
     #[test]
     fn the_embedded_scenario_plans_a_v_whose_angle_is_in_range() {
         let scenario = Scenario::from_toml_str(SCENARIO).expect("the embedded scenario parses");
-        // The decision vector holds the free placement variables (the angle last), then radii.
-        let free = scenario
-            .problem
-            .target
-            .variables()
-            .iter()
-            .filter(|v| v.pinned.is_none())
-            .count();
         let plan = scenario.into_run().expect("valid problem").plan().expect("plans");
-        assert!(plan.success, "{:?}", plan.reason);
-        assert!(plan.min_separation_m >= 40.0 - 1e-9, "{}", plan.min_separation_m);
+        assert!(plan.success(), "{:?}", plan.violations());
+        assert!(plan.min_separation_m() >= 40.0, "{}", plan.min_separation_m());
         // The searched angle, within the configured range.
-        let angle = plan.optimizer.best_x[free - 1];
+        let angle = plan.decision_variable("angle").expect("the V's angle is named");
         assert!(
             (40f64.to_radians()..=140f64.to_radians()).contains(&angle),
             "{angle}"

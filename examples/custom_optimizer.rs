@@ -92,7 +92,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for plan in [&mine, &pso] {
         println!(
             "{:>13}: success {}, T = {:.2} s, {} evaluations",
-            plan.optimizer.optimizer, plan.success, plan.formation_time_s, plan.optimizer.evaluations
+            plan.optimizer.optimizer,
+            plan.success(),
+            plan.formation_time_s,
+            plan.optimizer.evaluations
         );
     }
     Ok(())
@@ -149,11 +152,11 @@ mod tests {
         assert_eq!(plan.optimizer.evaluations, 600);
         // The plan is the objective's at the reported point: feasible means every vehicle on
         // its slot at T (the planner's own checks).
-        assert!(plan.success, "{:?}", plan.reason);
+        assert!(plan.success(), "{:?}", plan.violations());
         // Independently: no vehicle flies its path faster than its v_max.
         for (v, limits) in plan.vehicles.iter().zip(&planner.problem().vehicles) {
             assert!(
-                plan.formation_time_s >= v.length_m / limits.v_max_mps - 1e-9,
+                plan.formation_time_s >= v.length_m() / limits.v_max_mps - 1e-9,
                 "{}",
                 v.id
             );

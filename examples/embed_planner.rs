@@ -36,12 +36,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let plan = planner.plan(&Pso::default(), DEFAULT_BUDGET, 7)?;
     println!(
         "success {}  T = {:.2} s  min separation {:.1} m",
-        plan.success, plan.formation_time_s, plan.min_separation_m
+        plan.success(),
+        plan.formation_time_s,
+        plan.min_separation_m()
     );
+    for v in plan.violations() {
+        println!("violation: {v}");
+    }
     for v in &plan.vehicles {
         println!(
             "{} -> slot {}: {} rho {:.1} m, {:.1} m at {:.2} m/s",
-            v.id, v.slot, v.word, v.radius_m, v.length_m, v.speed_mps
+            v.id,
+            v.slot,
+            v.path.shape(),
+            v.path.min_radius_m(),
+            v.length_m(),
+            v.speed_mps
         );
     }
     // Where is uav1 halfway through the manoeuvre?

@@ -1,8 +1,8 @@
 //! One whole plan of one of the paper's cases with the default budget and seed, printed with
 //! full precision: the program that the planner's instruction counts are taken on
 //! (`valgrind --tool=callgrind`, see `docs/planner.md`), and a quick check that a speed-up
-//! leaves the plan unchanged (the printed fingerprint covers the best point, its fitness, the
-//! separation and the whole optimiser history).
+//! leaves the plan unchanged (the printed fingerprint covers the named decision variables after
+//! the repair; the fitness and the separation are printed in full).
 //!
 //! Run: `cargo run --release --example plan_paper_case -- [3|10] [repeats]`.
 
@@ -23,14 +23,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for _ in 0..repeats {
         let plan = planner.plan(&Pso::default(), DEFAULT_BUDGET, DEFAULT_SEED)?;
         let r = &plan.optimizer;
-        // FNV-1a over the debug text of the history: any change in any iteration shows.
-        let history = format!("{:?}", r.history);
-        let fingerprint = history.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+        // FNV-1a over the debug text of the decision variables: any change shows.
+        let decision = format!("{:?}", plan.decision_variables);
+        let fingerprint = decision.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
             (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
         });
         println!(
-            "success {} T {:?} separation {:?}\nbest_x {:?}\nbest {:?}\nhistory {fingerprint:016x}",
-            plan.success, plan.formation_time_s, plan.min_separation, r.best_x, r.best
+            "success {} T {:?} separation {:?}\nbest {:?}\ndecision {fingerprint:016x}",
+            plan.success(),
+            plan.formation_time_s,
+            plan.min_separation,
+            r.best
         );
     }
     Ok(())

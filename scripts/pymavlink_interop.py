@@ -148,7 +148,7 @@ def main():
         planned = json.load(f)["vehicles"][0]
     check("parameters carry the plan (SYSID_THISMAV, RF_RADIUS_M, RF_SPEED_MPS)",
           params.get("SYSID_THISMAV") == sysid
-          and abs(params.get("RF_RADIUS_M", 0) - planned["radius_m"]) < 1e-4 * planned["radius_m"]
+          and abs(params.get("RF_RADIUS_M", 0) - planned["path"]["radius_m"]) < 1e-4 * planned["path"]["radius_m"]
           and abs(params.get("RF_SPEED_MPS", 0) - planned["speed_mps"]) < 1e-4 * planned["speed_mps"], params)
     conn.mav.param_set_send(sysid, 1, b"RF_RADIUS_M", 1.0, mavutil.mavlink.MAV_PARAM_TYPE_REAL32)
     p = recv(conn, ["PARAM_VALUE"])

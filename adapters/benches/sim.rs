@@ -30,7 +30,7 @@ fn fleet(plan: &Plan, copies: usize) -> Plan {
         for v in &plan.vehicles {
             let mut v = v.clone();
             let dx = 3000.0 * c as f64;
-            v.path.start = Pose::new(v.path.start.x + dx, v.path.start.y, v.path.start.heading);
+            v.path = v.path.translated(dx, 0.0);
             v.slot_pose = Pose::new(v.slot_pose.x + dx, v.slot_pose.y, v.slot_pose.heading);
             v.id = format!("{}-{c}", v.id);
             out.vehicles.push(v);

@@ -78,8 +78,8 @@ pub fn plan_svg(plan: &Plan, problem: &Problem) -> Result<String, AdapterError> 
         let caption = format!(
             "T = {:.2} s, min separation {:.1} m{}",
             plan.formation_time_s,
-            plan.min_separation_m,
-            if plan.success { "" } else { " (infeasible)" }
+            plan.min_separation_m(),
+            if plan.success() { "" } else { " (infeasible)" }
         );
         let mut chart = ChartBuilder::on(&root)
             .caption(caption, ("sans-serif", 20))
@@ -111,9 +111,14 @@ pub fn plan_svg(plan: &Plan, problem: &Problem) -> Result<String, AdapterError> 
             chart
                 .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
                 .map_err(plot_err)?
-                .label(format!("{} {} rho {:.0} m", v.id, v.word, v.radius_m))
+                .label(format!(
+                    "{} {} rho {:.0} m",
+                    v.id,
+                    v.path.shape(),
+                    v.path.min_radius_m()
+                ))
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
-            let start = problem.vehicles.get(k).map_or(v.path.start, |veh| veh.start);
+            let start = problem.vehicles.get(k).map_or(v.path.start(), |veh| veh.start);
             chart
                 .draw_series(std::iter::once(Circle::new(
                     (start.x, start.y),
@@ -143,8 +148,7 @@ pub fn plan_svg(plan: &Plan, problem: &Problem) -> Result<String, AdapterError> 
                 .map_err(plot_err)?;
         }
         // The closest approach: both vehicles' positions at that time, joined.
-        if plan.vehicles.len() > 1 {
-            let s = plan.min_separation;
+        if let Some(s) = plan.min_separation {
             let a = plan.vehicles[s.pair[0]].pose_at_time(s.time_s);
             let b = plan.vehicles[s.pair[1]].pose_at_time(s.time_s);
             chart

@@ -5,9 +5,12 @@
 
 use crate::mission::LoiterCircle;
 use reform_core::dubins::shortest;
-use reform_core::optimizer::{Fitness, OptimizationResult};
-use reform_core::plan::{MinSeparation, Plan, VehiclePlan};
+use reform_core::formation::PlacementVariable;
+use reform_core::optimizer::Fitness;
+use reform_core::plan::{DecisionVariable, OptimizerReport, Plan, PlanParts, ProblemEcho, VehiclePlan};
 use reform_core::pose::Pose;
+use reform_core::separation::{min_separation, PreparedTrack};
+use reform_core::vehicle::Vehicle;
 
 /// The paper's target circle: centre (300, 300), radius 200 m, anticlockwise.
 pub const SAMPLE_CIRCLE: LoiterCircle = LoiterCircle {
@@ -20,9 +23,14 @@ pub const SAMPLE_CIRCLE: LoiterCircle = LoiterCircle {
 /// Turning radius of the sample's paths, metres (the paper's R_min).
 pub const SAMPLE_RADIUS_M: f64 = 150.0;
 
+/// Safety distance of the sample, metres (the paper's d_min).
+pub const SAMPLE_D_MIN_M: f64 = 40.0;
+
 /// The three vehicles of the paper flying Dubins paths of radius [`SAMPLE_RADIUS_M`] to the
 /// slots of `circle` at slot angle `theta_o1_rad`, each at the constant speed that makes all
-/// arrive at the time of the longest path flown at 20 m/s.
+/// arrive at the time of the longest path flown at 20 m/s (the paper's vehicles: 15-20 m/s,
+/// R_min 150 m). Its separation is scanned like the planner's, so the plan's verdict is honest
+/// (for some slot angles the paths come closer than d_min and the plan fails).
 pub fn triangle_to_circle_plan(circle: LoiterCircle, theta_o1_rad: f64) -> Plan {
     let starts = [
         Pose::new(0.0, 0.0, 0.0),
@@ -46,36 +54,59 @@ pub fn triangle_to_circle_plan(circle: LoiterCircle, theta_o1_rad: f64) -> Plan 
         })
         .collect();
     let t_s = paths.iter().map(|(_, p)| p.length()).fold(0.0, f64::max) / 20.0;
-    let vehicles = paths
+    let vehicles: Vec<VehiclePlan> = paths
         .iter()
         .enumerate()
         .map(|(i, (slot, path))| VehiclePlan {
             id: format!("uav{}", i + 1),
             slot: i,
             slot_pose: *slot,
-            word: path.word,
-            radius_m: path.radius_m,
-            segment_lengths_m: path.segment_lengths_m,
-            length_m: path.length(),
             speed_mps: path.length() / t_s,
             arrival_window_s: [path.length() / 20.0, path.length() / 15.0],
-            path: *path,
+            path: (*path).into(),
             profile: None,
         })
         .collect();
-    Plan {
-        success: true,
-        reason: None,
+    let paper_vehicles: Vec<Vehicle> = vehicles
+        .iter()
+        .zip(starts)
+        .map(|(v, start)| Vehicle::new(v.id.clone(), start, 15.0, 20.0, SAMPLE_RADIUS_M))
+        .collect();
+    let tracks: Vec<PreparedTrack> = paths
+        .iter()
+        .zip(&vehicles)
+        .map(|((_, p), v)| PreparedTrack::new(p, v.speed_mps))
+        .collect();
+    let radii: Vec<(String, f64)> = vehicles.iter().map(|v| (v.id.clone(), SAMPLE_RADIUS_M)).collect();
+    let variables = [PlacementVariable {
+        name: "theta_o1".into(),
+        unit: "rad".into(),
+        lower: 0.0,
+        upper: std::f64::consts::TAU,
+        periodic: true,
+        pinned: Some(theta_o1_rad),
+    }];
+    let mut problem = ProblemEcho::given_slots(
+        &paper_vehicles,
+        SAMPLE_D_MIN_M,
+        vec![[SAMPLE_RADIUS_M, SAMPLE_RADIUS_M]; n],
+    );
+    problem.formation = serde_json::json!({
+        "type": "circle",
+        "centre_x_m": circle.centre_east_m,
+        "centre_y_m": circle.centre_north_m,
+        "radius_m": circle.radius_m,
+        "direction": if circle.clockwise { "clockwise" } else { "anticlockwise" },
+    });
+    Plan::new(PlanParts {
         formation_time_s: t_s,
-        min_separation: MinSeparation {
-            distance_m: 0.0,
-            pair: [0, 1],
-            time_s: 0.0,
-        },
-        min_separation_m: 0.0,
+        min_separation: min_separation(&tracks, t_s),
+        problem,
+        decision_variables: DecisionVariable::of(&variables, &[theta_o1_rad], &radii),
         vehicles,
+        violations: Vec::new(),
         separation_margin_m: 0.0,
-        optimizer: OptimizationResult::new("hand-built", vec![theta_o1_rad], Fitness::feasible(t_s)),
+        optimizer: OptimizerReport::none("hand-built", Fitness::feasible(t_s)),
         seed: 0,
-    }
+    })
 }

@@ -393,7 +393,7 @@ fn parameters_are_listed_read_and_kept_read_only() {
         assert_eq!(want.get(name), Some(*value), "{name}");
     }
     let radius = f64::from(want.get("RF_RADIUS_M").unwrap());
-    assert!((radius - plan.vehicles[1].radius_m).abs() < 1e-4 * radius);
+    assert!((radius - plan.vehicles[1].path.min_radius_m()).abs() < 1e-4 * radius);
     // A set does not take: the answer carries the value unchanged.
     send(
         &mut ch,

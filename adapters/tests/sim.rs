@@ -21,7 +21,7 @@ fn paper_aircraft() -> Vec<AircraftParams> {
 #[test]
 fn paper_case_in_calm_air_meets_the_paper_figures() {
     let plan = paper_case::plan();
-    assert!(plan.success, "{:?}", plan.reason);
+    assert!(plan.success(), "{:?}", plan.violations());
     let out = simulate(&plan, &paper_aircraft(), &SimConfig::default()).unwrap();
     let r = &out.report;
     assert!(r.max_cross_track_m < 2.0, "cross-track {}", r.max_cross_track_m);
@@ -35,9 +35,9 @@ fn paper_case_in_calm_air_meets_the_paper_figures() {
     // The flown separation is within a few metres of the planned one (the paths are followed
     // to under 2 m, and the planned figure is sampled).
     assert!(
-        (sep.distance_m - plan.min_separation_m).abs() < 5.0 || sep.time_s > plan.formation_time_s,
+        (sep.distance_m - plan.min_separation_m()).abs() < 5.0 || sep.time_s > plan.formation_time_s,
         "flown {sep:?} planned {}",
-        plan.min_separation_m
+        plan.min_separation_m()
     );
     assert!(r.success, "{:?}", r.failures);
     for v in &r.vehicles {

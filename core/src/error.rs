@@ -48,9 +48,26 @@ pub enum CoreError {
         /// Latest feasible arrival, s.
         latest_s: f64,
     },
+    /// A plan (read from a file) that fails one of the checks of [`crate::plan_check`].
+    #[error("plan refused by the {check} check{}: {field}: {message}", vehicle_text(vehicle.as_deref()))]
+    PlanCheck {
+        /// The check that failed, e.g. `path start`.
+        check: &'static str,
+        /// The vehicle concerned, when the check is about one.
+        vehicle: Option<String>,
+        /// Path of the offending field, e.g. `vehicles[0].path.start.x`.
+        field: String,
+        /// What is wrong, with the values.
+        message: String,
+    },
     /// The convex solver (Clarabel) did not return a solution.
     #[error("solver: {0}")]
     Solver(String),
+}
+
+/// ` of vehicle ID` when a vehicle is named, else nothing.
+fn vehicle_text(vehicle: Option<&str>) -> String {
+    vehicle.map_or_else(String::new, |v| format!(" of vehicle {v}"))
 }
 
 impl CoreError {

@@ -29,6 +29,7 @@ pub mod observer;
 pub mod optimizer;
 pub mod path;
 pub mod plan;
+pub mod plan_check;
 pub mod planner;
 pub mod pose;
 pub mod problem;

@@ -22,7 +22,9 @@
 //! Constraints follow Deb's feasibility rules through [`Fitness`] (a feasible candidate always
 //! beats an infeasible one, no penalty weight). The violation is measurable: the sum over
 //! vehicles of how late T is for the vehicle's window (`max(0, T - l_i / v_min)`, seconds),
-//! plus the separation shortfall `max(0, d_min - min d_ij)` in metres.
+//! plus the separation shortfall `max(0, d_min - min d_ij)` in metres, where `min d_ij` is the
+//! certified lower bound of the minimum separation ([`crate::separation`]): a feasible
+//! candidate provably keeps `d_min`.
 //!
 //! Ties, on purpose: T is set by the slowest vehicle, and the radii of the others are free
 //! within their windows, so many candidates share the same T (in the paper's case the minimum
@@ -476,8 +478,9 @@ impl<'a> ReconfigurationObjective<'a> {
         let d_min = self.d_min_m;
         let total_length: f64 = e.paths.iter().map(DubinsPath::length).sum();
         let (shortfall, steps) = match e.separation {
+            // Feasible only when the separation is proven: the certified lower bound.
             Some(s) => (
-                (d_min - s.distance_m).max(0.0),
+                (d_min - s.lower_bound_m).max(0.0),
                 (s.distance_m / SEPARATION_TIE_RESOLUTION_M).floor(),
             ),
             None => (0.0, 0.0),

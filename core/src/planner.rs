@@ -11,7 +11,7 @@ use crate::error::CoreError;
 use crate::objective::{Evaluation, ReconfigurationObjective};
 use crate::observer::{NoObserver, Observer};
 use crate::optimizer::{Budget, Minimizer, OptimizationResult};
-use crate::plan::{MinSeparation, Plan, VehiclePlan};
+use crate::plan::{DecisionVariable, OptimizerReport, Plan, PlanParts, ProblemEcho, VehiclePlan, Violation};
 use crate::problem::{Problem, SpeedModel};
 
 /// The default budget: 100 iterations (of a 30-particle swarm, 3030 evaluations), enough for
@@ -74,7 +74,7 @@ impl Planner {
     }
 
     /// Runs `optimizer` on the problem and returns the plan of the best candidate. An
-    /// infeasible problem is an answer: `success = false` with the reason. Under
+    /// infeasible problem is an answer: a plan with its [`Violation`]s. Under
     /// `SpeedModel::Profile` each vehicle gets its speed profile and the separation is that of
     /// the profiles ([`crate::profile_plan::apply_profiles`]). The search assumes constant
     /// speeds; when the profiles then come closer than `d_min`, the planner searches again
@@ -125,12 +125,16 @@ impl Planner {
                 return Ok(plan);
             }
             let searched_feasible = evaluation.fitness.is_feasible();
-            crate::profile_plan::apply_profiles(&self.problem, &mut plan);
+            let plan = crate::profile_plan::apply_profiles(&self.problem, plan);
             let profiled = plan.vehicles.iter().all(|v| v.profile.is_some());
-            let shortfall_m = d_min - plan.min_separation_m;
-            if plan.success || interrupted || !(searched_feasible && profiled && shortfall_m > 0.0) {
+            let shortfall_m = d_min - plan.min_separation.map_or(f64::INFINITY, |s| s.lower_bound_m);
+            if plan.success() || interrupted || !(searched_feasible && profiled && shortfall_m > 0.0) {
                 // Done, or failed for a reason more separation cannot mend.
-                return Ok(if plan.success { plan } else { first.unwrap_or(plan) });
+                return Ok(if plan.success() {
+                    plan
+                } else {
+                    first.unwrap_or(plan)
+                });
             }
             // Closer than d_min only because of the profiles: search again demanding more.
             margin_m += shortfall_m + PROFILE_SEPARATION_STEP_M;
@@ -138,11 +142,13 @@ impl Planner {
                 first = Some(plan);
             }
         }
-        // No search kept d_min under the profiles: the answer is the first one, with its reason.
+        // No search kept d_min under the profiles: the answer is the first one, with its violations.
         Ok(first.expect("the first attempt is kept when it fails"))
     }
 
-    /// The plan of one fully evaluated candidate, with the optimiser's report.
+    /// The plan of one fully evaluated candidate, with the optimiser's report: the paths,
+    /// speeds and windows of the evaluation, the named decision variables after the radius
+    /// repair (the radii of the paths), and the violations ([`Plan::new`] adds the separation).
     pub fn plan_of(&self, e: &Evaluation, optimizer: OptimizationResult) -> Plan {
         let t = e.formation_time_s;
         let vehicles: Vec<VehiclePlan> = self
@@ -150,73 +156,60 @@ impl Planner {
             .vehicles
             .iter()
             .enumerate()
-            .map(|(i, v)| {
-                let path = e.paths[i];
-                VehiclePlan {
-                    id: v.id.clone(),
-                    slot: e.assignment[i],
-                    slot_pose: e.slots[e.assignment[i]],
-                    word: path.word,
-                    radius_m: path.radius_m,
-                    segment_lengths_m: path.segment_lengths_m,
-                    length_m: path.length(),
-                    speed_mps: e.speeds_mps[i],
-                    arrival_window_s: e.windows_s[i],
-                    path,
-                    profile: None,
-                }
+            .map(|(i, v)| VehiclePlan {
+                id: v.id.clone(),
+                slot: e.assignment[i],
+                slot_pose: e.slots[e.assignment[i]],
+                speed_mps: e.speeds_mps[i],
+                arrival_window_s: e.windows_s[i],
+                path: e.paths[i].into(),
+                profile: None,
             })
             .collect();
-        let min_separation = e.separation.unwrap_or(MinSeparation {
-            distance_m: f64::MAX,
-            pair: [0, 0],
-            time_s: 0.0,
-        });
-        let reason = self.reason(e);
-        Plan {
-            success: reason.is_none(),
-            reason,
+        let radii: Vec<(String, f64)> = self
+            .problem
+            .vehicles
+            .iter()
+            .zip(&e.paths)
+            .map(|(v, p)| (v.id.clone(), p.radius_m))
+            .collect();
+        let decision_variables = DecisionVariable::of(&self.problem.target.variables(), &e.placement, &radii);
+        Plan::new(PlanParts {
             formation_time_s: t,
-            min_separation,
-            min_separation_m: min_separation.distance_m,
+            min_separation: e.separation,
+            problem: ProblemEcho::of(&self.problem),
+            decision_variables,
             vehicles,
+            violations: self.violations(e),
             separation_margin_m: 0.0,
             seed: optimizer.seed,
-            optimizer,
-        }
+            optimizer: OptimizerReport::of(&optimizer),
+        })
     }
 
-    /// Why a candidate fails, or `None` when it meets every constraint.
-    fn reason(&self, e: &Evaluation) -> Option<String> {
-        let mut reasons = Vec::new();
-        let vehicles = &self.problem.vehicles;
-        for (i, v) in vehicles.iter().enumerate() {
+    /// What a candidate violates besides separation (which [`Plan::new`] derives).
+    fn violations(&self, e: &Evaluation) -> Vec<Violation> {
+        let mut out = Vec::new();
+        for (i, v) in self.problem.vehicles.iter().enumerate() {
             if !e.has_path[i] {
-                reasons.push(format!(
-                    "{}: no word of the word set reaches slot {}",
-                    v.id, e.assignment[i]
-                ));
+                out.push(Violation::NoPath {
+                    vehicle: v.id.clone(),
+                    slot: e.assignment[i],
+                });
             }
             let w = e.windows_s[i];
             if e.formation_time_s > w[1] {
-                reasons.push(format!(
-                    "{}: arrives at T = {:.2} s only below v_min (window {:.2}..{:.2} s)",
-                    v.id, e.formation_time_s, w[0], w[1]
-                ));
-            }
-        }
-        if let Some(s) = e.separation {
-            let d_min = self.problem.options.d_min_m;
-            if s.distance_m < d_min {
-                reasons.push(format!(
-                    "separation {:.2} m < d_min {d_min} m between {} and {} at t = {:.2} s",
-                    s.distance_m, vehicles[s.pair[0]].id, vehicles[s.pair[1]].id, s.time_s
-                ));
+                out.push(Violation::ArrivalWindow {
+                    vehicle: v.id.clone(),
+                    earliest_s: w[0],
+                    latest_s: w[1],
+                    formation_time_s: e.formation_time_s,
+                });
             }
         }
         if !e.fitness.value.is_finite() {
-            reasons.push("the best candidate has no finite forming time".into());
+            out.push(Violation::NoFormationTime);
         }
-        (!reasons.is_empty()).then(|| reasons.join("; "))
+        out
     }
 }

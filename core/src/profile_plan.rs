@@ -12,7 +12,7 @@
 
 use crate::dubins::DubinsPath;
 use crate::error::CoreError;
-use crate::plan::MinSeparation;
+use crate::plan::{MinSeparation, Plan, Violation};
 use crate::problem::Problem;
 use crate::separation::{min_separation, Track};
 use crate::speed_envelope::{arrival_window, SpeedLimits};
@@ -73,7 +73,10 @@ pub fn profile_window_s(vehicle: &Vehicle, path: &DubinsPath, formation_speed_mp
     }
 }
 
-/// The smooth on-time profile of `vehicle` on `path` arriving at `formation_time_s`.
+/// The smooth on-time profile of `vehicle` on `path` arriving at `formation_time_s`: the
+/// profile of [`SpeedQp`], which arrives within [`crate::speed_qp::ARRIVAL_TOLERANCE_S`], retimed
+/// to arrive at exactly `formation_time_s` ([`retime`]), so that no vehicle waits at its slot
+/// or is still short of it at T.
 ///
 /// # Errors
 /// As [`SpeedQp::new`] and [`SpeedQp::solve`] (notably [`CoreError::ArrivalOutsideWindow`]).
@@ -85,7 +88,28 @@ pub fn vehicle_profile(
 ) -> Result<SpeedProfile, CoreError> {
     let limits = SpeedLimits::of_vehicle(vehicle);
     let v0 = start_speed_mps(vehicle, formation_speed_mps);
-    SpeedQp::new(path, &limits, v0, formation_speed_mps, DEFAULT_INTERVALS)?.solve(formation_time_s)
+    let mut p =
+        SpeedQp::new(path, &limits, v0, formation_speed_mps, DEFAULT_INTERVALS)?.solve(formation_time_s)?;
+    retime(&mut p, formation_time_s);
+    Ok(p)
+}
+
+/// Stretches the time axis of `profile` so that it arrives at `arrival_s`: every time
+/// multiplied by `c = arrival_s / arrival`, every speed divided by it, which keeps the arc
+/// lengths and the constant acceleration between nodes (the motion is the same, `c` times
+/// slower). For the QP's profiles `c` differs from 1 by at most `1e-4 s / T`, so speeds and
+/// accelerations change by a few parts in a million.
+pub fn retime(profile: &mut SpeedProfile, arrival_s: f64) {
+    let arrival = profile.arrival_time_s();
+    if !(arrival > 0.0 && arrival_s > 0.0 && arrival.is_finite() && arrival_s.is_finite()) {
+        return;
+    }
+    let c = arrival_s / arrival;
+    profile.time_s.iter_mut().for_each(|t| *t *= c);
+    profile.speed_mps.iter_mut().for_each(|v| *v /= c);
+    if let Some(last) = profile.time_s.last_mut() {
+        *last = arrival_s;
+    }
 }
 
 /// A Dubins path flown along a speed profile.
@@ -111,14 +135,34 @@ impl Track for ProfileTrack<'_> {
         self.profile.speed_mps.iter().copied().fold(0.0, f64::max)
     }
 
-    /// Longitudinal `a_max` and centripetal `v_max^2 / rho` together.
+    /// Longitudinal and centripetal `v_max^2 / rho` together; the longitudinal part is the
+    /// larger of the vehicle's `a_max` and the largest acceleration of the profile itself (so
+    /// that the bound holds for any profile, not only for those within the vehicle's limit).
     fn accel_bound_mps2(&self) -> f64 {
         let v = self.speed_bound_mps();
-        self.accel_max_mps2.hypot(v * v / self.path.radius_m)
+        let p = self.profile;
+        let profile_accel = (1..p.time_s.len().min(p.speed_mps.len()))
+            .map(|k| {
+                let dt = p.time_s[k] - p.time_s[k - 1];
+                if dt > 0.0 {
+                    (p.speed_mps[k] - p.speed_mps[k - 1]).abs() / dt
+                } else {
+                    0.0
+                }
+            })
+            .fold(0.0, f64::max);
+        self.accel_max_mps2
+            .max(profile_accel)
+            .hypot(v * v / self.path.radius_m)
     }
 }
 
 /// The minimum separation over `[0, horizon_s]` of vehicles flying `paths` along `profiles`.
+/// The scan runs to the first arrival of a profile (or the horizon, when earlier): there every
+/// track moves smoothly. A vehicle whose profile ends before the horizon then waits at its
+/// slot, and over that tail (at most [`crate::speed_qp::ARRIVAL_TOLERANCE_S`] for the
+/// planner's profiles, none after [`retime`]) no pair closes in faster than its speed bounds,
+/// which lowers the certified bound by their sum times the tail.
 pub fn profile_separation(
     problem: &Problem,
     paths: &[DubinsPath],
@@ -135,56 +179,71 @@ pub fn profile_separation(
             accel_max_mps2: v.accel_max_mps2,
         })
         .collect();
-    min_separation(&tracks, horizon_s)
+    profile_tracks_separation(&tracks, horizon_s)
+}
+
+/// [`profile_separation`] of prepared tracks.
+pub fn profile_tracks_separation(tracks: &[ProfileTrack<'_>], horizon_s: f64) -> Option<MinSeparation> {
+    let first_arrival_s = tracks
+        .iter()
+        .map(|t| t.profile.arrival_time_s())
+        .fold(f64::INFINITY, f64::min);
+    let smooth_until_s = horizon_s.min(first_arrival_s).max(0.0);
+    let mut s = min_separation(tracks, smooth_until_s)?;
+    let tail_s = horizon_s - smooth_until_s;
+    if tail_s > 0.0 {
+        let mut speeds: Vec<f64> = tracks.iter().map(Track::speed_bound_mps).collect();
+        speeds.sort_by(|a, b| b.total_cmp(a));
+        let v_sum = speeds[0] + speeds.get(1).copied().unwrap_or(0.0);
+        s.lower_bound_m -= v_sum * tail_s;
+    }
+    Some(s)
 }
 
 /// Gives each vehicle of `plan` its smooth on-time profile at the plan's forming time, and
 /// replaces the plan's minimum separation by the one of the vehicles flying their profiles
-/// (docs/model.md (5)). A vehicle without a profile (forming time outside its window), or a
-/// separation below `d_min`, makes the plan unsuccessful with the reason.
-pub fn apply_profiles(problem: &Problem, plan: &mut crate::plan::Plan) {
-    let t = plan.formation_time_s;
-    let mut reasons: Vec<String> = plan
-        .reason
-        .take()
-        .map(|r| r.split("; ").map(String::from).collect())
-        .unwrap_or_default();
-    let v_f = match problem_formation_speed_mps(problem) {
-        Ok(v) => v,
-        Err(e) => {
-            reasons.push(e.to_string());
-            plan.success = false;
-            plan.reason = Some(reasons.join("; "));
-            return;
-        }
+/// (docs/model.md (5)). A vehicle without a profile (forming time outside its window) is a
+/// [`Violation::SpeedProfile`], vehicles without a common formation speed a
+/// [`Violation::NoFormationSpeed`]; [`Plan::new`] judges the new separation.
+pub fn apply_profiles(problem: &Problem, plan: Plan) -> Plan {
+    let mut parts = plan.into_parts();
+    let t = parts.formation_time_s;
+    let Ok(v_f) = problem_formation_speed_mps(problem) else {
+        let [lo, hi] = common_speed_range_mps(&problem.vehicles);
+        parts.violations.push(Violation::NoFormationSpeed {
+            largest_v_min_mps: lo,
+            smallest_v_max_mps: hi,
+        });
+        return Plan::new(parts);
     };
-    let mut profiles = Vec::with_capacity(plan.vehicles.len());
-    for (vp, vehicle) in plan.vehicles.iter_mut().zip(&problem.vehicles) {
-        match vehicle_profile(vehicle, &vp.path, v_f, t) {
+    let mut profiles = Vec::with_capacity(parts.vehicles.len());
+    for (vp, vehicle) in parts.vehicles.iter_mut().zip(&problem.vehicles) {
+        let Some(path) = vp.path.as_dubins() else {
+            parts.violations.push(Violation::SpeedProfile {
+                vehicle: vp.id.clone(),
+                reason: "speed profiles are made for Dubins paths only".into(),
+            });
+            continue;
+        };
+        match vehicle_profile(vehicle, path, v_f, t) {
             Ok(p) => {
                 profiles.push(p.clone());
                 vp.profile = Some(p);
             }
-            Err(e) => reasons.push(format!("{}: no speed profile: {e}", vp.id)),
+            Err(e) => parts.violations.push(Violation::SpeedProfile {
+                vehicle: vp.id.clone(),
+                reason: e.to_string(),
+            }),
         }
     }
-    if profiles.len() == plan.vehicles.len() && profiles.len() > 1 {
-        let paths: Vec<DubinsPath> = plan.vehicles.iter().map(|v| v.path).collect();
-        // Drop the constant-speed separation reason: the profiles' separation replaces it.
-        reasons.retain(|r| !r.starts_with("separation "));
-        if let Some(s) = profile_separation(problem, &paths, &profiles, t) {
-            plan.min_separation = s;
-            plan.min_separation_m = s.distance_m;
-            let d_min = problem.options.d_min_m;
-            if s.distance_m < d_min {
-                reasons.push(format!(
-                    "separation {:.2} m < d_min {d_min} m between {} and {} at t = {:.2} s \
-                     (flying the speed profiles)",
-                    s.distance_m, plan.vehicles[s.pair[0]].id, plan.vehicles[s.pair[1]].id, s.time_s
-                ));
-            }
-        }
+    if profiles.len() == parts.vehicles.len() && profiles.len() > 1 {
+        let paths: Vec<DubinsPath> = parts
+            .vehicles
+            .iter()
+            .filter_map(|v| v.path.as_dubins().copied())
+            .collect();
+        // The profiles' separation replaces the constant-speed one.
+        parts.min_separation = profile_separation(problem, &paths, &profiles, t);
     }
-    plan.success = reasons.is_empty();
-    plan.reason = (!reasons.is_empty()).then(|| reasons.join("; "));
+    Plan::new(parts)
 }

@@ -17,6 +17,34 @@
 //! state per vehicle per time) gives an attained distance as the starting running minimum:
 //! the steps of every scan grow with the distance above the running minimum, so a low start
 //! keeps the scans of far-apart pairs short.
+//!
+//! # Certificate
+//!
+//! The reported minimum ([`MinSeparation::distance_m`]) is a distance actually attained, so it
+//! is never below the true minimum; [`MinSeparation::lower_bound_m`] is a proven lower bound of
+//! it. Between two consecutive samples `(t0, d0, r0)` and `(t1, d1, r1)` (`h = t1 - t0`) the
+//! distance stays above
+//!
+//! - `(d0 + d1 - v_sum h) / 2`: it changes at most at the closing speed bound `v_sum`;
+//! - the lower of `d0`, `d1` and the meeting point of the tangent parabolas
+//!   `d0 + r0 tau - a_sum tau^2 / 2` and `d1 - r1 (h - tau) - a_sum (h - tau)^2 / 2`: with
+//!   `r'' >= -a_sum` (above), the distance lies above both parabolas, whose difference is
+//!   linear in `tau`, so the least of their upper envelope is at an end or at that point
+//!   ([`interval_lower_bound`]).
+//!
+//! Where an interval's bound falls more than [`SEPARATION_CERTIFICATE_TOL_M`] below the running
+//! minimum (and below the level the caller needs, `stop_below_m` when positive), the interval
+//! is halved ([`certify_interval`]); each halving divides the parabolas' slack, about
+//! `a_sum h^2 / 8`, by four. The bound of a pair is the least over its intervals; pairs that
+//! the coarse pass keeps above the running minimum are above the reported minimum anyway. So
+//! `distance_m - lower_bound_m` is the scan's error bound: at most
+//! [`SEPARATION_CERTIFICATE_TOL_M`] (a millimetre) for a full scan, unless the interval cap
+//! [`CERTIFY_MAX_DEPTH`] stopped the halving (a kink of the distance at a collision). The
+//! bounds hold for any tracks whose [`Track::speed_bound_mps`] and [`Track::accel_bound_mps2`]
+//! are true bounds and whose velocity is the derivative of their position; the arithmetic is
+//! ordinary floating point, whose rounding (below a nanometre at kilometre distances) is far
+//! below the tolerance. A scan that stops early (below `stop_below_m`) proves only that the
+//! minimum is below that level, and reports a lower bound of 0.
 
 use crate::dubins::DubinsPath;
 use crate::plan::MinSeparation;
@@ -24,8 +52,9 @@ use crate::pose::Pose;
 
 /// No step of the scan skips an approach more than this below the running minimum, metres.
 /// Half a metre is far below any safety distance in use (tens of metres) and far above the
-/// rounding of positions; each sampled local minimum is refined further, so the reported
-/// minimum is exact in practice and never more than this above the true minimum.
+/// rounding of positions; each sampled local minimum is refined further, and the certificate
+/// (module docs) halves the steps near the minimum until the proven bound is within
+/// [`SEPARATION_CERTIFICATE_TOL_M`] of the reported minimum.
 pub const SEPARATION_GUARD_M: f64 = 0.5;
 
 /// Refinement of a local minimum (rate zero or golden section) stops when the bracket is
@@ -36,7 +65,8 @@ pub const GOLDEN_TOL_S: f64 = 1e-5;
 
 /// A sampled local minimum is refined when it lies within this of the running minimum, metres:
 /// any local minimum higher than that cannot become the overall minimum after refinement,
-/// because the scan bounds every dip between samples by the guard.
+/// because the scan bounds every dip between samples by the guard (and the certificate proves
+/// the bound it reports either way).
 const REFINE_BAND_M: f64 = SEPARATION_GUARD_M;
 
 /// A vehicle's motion over time, as the separation scan needs it.
@@ -344,18 +374,107 @@ fn refine_minimum<A: Track, B: Track>(a: &A, b: &B, lo: Sample, mid: Sample, hi:
     }
 }
 
+/// A proven lower bound of a pair's distance over the interval between samples `s0` and `s1`
+/// (module docs, "Certificate"): the larger of the closing-speed bound
+/// `(d0 + d1 - v_sum h) / 2` and the least of `d0`, `d1` and the meeting point of the two
+/// tangent parabolas `d0 + r0 tau - a_sum tau^2 / 2` (from the left end) and
+/// `d1 - r1 (h - tau) - a_sum (h - tau)^2 / 2` (from the right end), between which the
+/// distance stays.
+fn interval_lower_bound(s0: Sample, s1: Sample, v_sum: f64, a_sum: f64) -> f64 {
+    let h = s1.t - s0.t;
+    let speed_bound = 0.5 * (s0.d + s1.d - v_sum * h);
+    let mut accel_bound = s0.d.min(s1.d);
+    // The difference of the two parabolas is linear in tau (the tau^2 terms cancel).
+    let slope = s0.rate - s1.rate - a_sum * h;
+    if slope != 0.0 {
+        let tc = -(s0.d - s1.d + s1.rate * h + 0.5 * a_sum * h * h) / slope;
+        if tc > 0.0 && tc < h {
+            accel_bound = accel_bound.min(s0.d + s0.rate * tc - 0.5 * a_sum * tc * tc);
+        }
+    }
+    speed_bound.max(accel_bound)
+}
+
+/// Most halvings of one interval of the scan by [`certify_interval`]: each halving divides
+/// the slack of the tangent-parabola bound (about `a_sum h^2 / 8`) by four, so twenty take an
+/// interval of a second to a microsecond, far below what [`SEPARATION_CERTIFICATE_TOL_M`]
+/// needs; the cap only bounds the work where the distance has a kink (a collision).
+pub const CERTIFY_MAX_DEPTH: u32 = 20;
+
+/// The certified lower bound of the minimum is refined until it is within this of the reported
+/// minimum, metres (unless it already clears the level the caller needs): a millimetre, far
+/// below any safety distance (tens of metres) and any positioning accuracy, and reached within
+/// a few halvings of the scan's steps.
+pub const SEPARATION_CERTIFICATE_TOL_M: f64 = 1e-3;
+
+/// The certified lower bound of a pair's distance between samples `s0` and `s1`: the
+/// [`interval_lower_bound`], the interval halved (new samples, which may lower `best`) while
+/// the bound is below both `best - SEPARATION_CERTIFICATE_TOL_M` and `need_m`, down to
+/// [`CERTIFY_MAX_DEPTH`] halvings.
+#[allow(clippy::too_many_arguments)]
+fn certify_interval<A: Track, B: Track>(
+    a: &A,
+    b: &B,
+    s0: Sample,
+    s1: Sample,
+    v_sum: f64,
+    a_sum: f64,
+    need_m: f64,
+    best: &mut (f64, f64),
+) -> (f64, bool) {
+    let mut improved = false;
+    let mut lower = f64::INFINITY;
+    let mut stack = [(s0, s1, 0u32); CERTIFY_MAX_DEPTH as usize + 2];
+    let mut top = 1;
+    while top > 0 {
+        top -= 1;
+        let (l, r, depth) = stack[top];
+        let bound = interval_lower_bound(l, r, v_sum, a_sum);
+        let target = (best.0 - SEPARATION_CERTIFICATE_TOL_M).min(need_m);
+        if bound >= target || depth >= CERTIFY_MAX_DEPTH || top + 2 > stack.len() {
+            lower = lower.min(bound);
+            continue;
+        }
+        let t = 0.5 * (l.t + r.t);
+        let (d, rate) = distance_and_rate(a, b, t);
+        if d < best.0 {
+            *best = (d, t);
+            improved = true;
+        }
+        let mid = Sample { t, d, rate };
+        stack[top] = (l, mid, depth + 1);
+        stack[top + 1] = (mid, r, depth + 1);
+        top += 2;
+    }
+    (lower, improved)
+}
+
+/// What the scan of one pair found.
+#[derive(Debug, Clone, Copy)]
+struct PairScan {
+    /// Whether the pair lowered the running minimum.
+    improved: bool,
+    /// A proven lower bound of the pair's distance over the horizon (0 when the scan stopped
+    /// early).
+    lower_m: f64,
+}
+
 /// Scans one pair over `[0, horizon_s]`, lowering `best` (value and time) when the pair comes
-/// closer. Stops early once `best` falls below `stop_below_m`.
+/// closer, and certifies a lower bound of the pair's distance (module docs). Stops early once
+/// `best` falls below `stop_below_m`. The certificate is refined where it is below
+/// `need_m` (pass infinity for the tightest bound).
 fn scan_pair<A: Track, B: Track>(
     a: &A,
     b: &B,
     horizon_s: f64,
     best: &mut (f64, f64),
     stop_below_m: f64,
-) -> bool {
+    need_m: f64,
+) -> PairScan {
     let v_sum = a.speed_bound_mps() + b.speed_bound_mps();
     let a_sum = a.accel_bound_mps2() + b.accel_bound_mps2();
     let mut improved = false;
+    let mut lower_m = f64::INFINITY;
     // The last two samples; before t = 0 a virtual sample at +inf, so a minimum at the start
     // is bracketed too.
     let virtual_start = Sample {
@@ -382,7 +501,24 @@ fn scan_pair<A: Track, B: Track>(
             }
         }
         if best.0 < stop_below_m {
-            return improved;
+            return PairScan {
+                improved,
+                lower_m: 0.0,
+            };
+        }
+        // Certify the interval since the last sample.
+        if prev1.d.is_finite() {
+            let (bound, lowered) = certify_interval(a, b, prev1, here, v_sum, a_sum, need_m, best);
+            lower_m = lower_m.min(bound);
+            improved |= lowered;
+            if best.0 < stop_below_m {
+                return PairScan {
+                    improved,
+                    lower_m: 0.0,
+                };
+            }
+        } else {
+            lower_m = lower_m.min(d);
         }
         if t >= horizon_s {
             // A minimum at the end: bracket with a virtual sample at +inf after it.
@@ -398,7 +534,7 @@ fn scan_pair<A: Track, B: Track>(
                     improved = true;
                 }
             }
-            return improved;
+            return PairScan { improved, lower_m };
         }
         let gap = d - best.0 + SEPARATION_GUARD_M;
         let h = safe_step_s(gap, rate, v_sum, a_sum);
@@ -482,6 +618,11 @@ fn coarse_lower_bound(
 /// A coarse pass ([`COARSE_INTERVALS`]) first gives an attained distance; then each pair is
 /// scanned by exact stepping against the running minimum (module docs), except the pairs
 /// that the coarse positions and the closing speed bound keep at or above it all the time.
+///
+/// The certified lower bound ([`MinSeparation::lower_bound_m`], module docs "Certificate") is
+/// within [`SEPARATION_CERTIFICATE_TOL_M`] of the reported distance for a full scan; with a
+/// positive `stop_below_m` it is refined only until it clears `stop_below_m`, and it is 0 when
+/// the scan stopped early.
 pub fn min_separation_until<T: Track>(
     tracks: &[T],
     horizon_s: f64,
@@ -490,38 +631,51 @@ pub fn min_separation_until<T: Track>(
     if tracks.len() < 2 {
         return None;
     }
+    // `max`: a NaN horizon scans nothing beyond t = 0.
     let horizon_s = horizon_s.max(0.0);
     let (positions, (d0, t0, mut pair)) = coarse_pass(tracks, horizon_s);
     let mut best = (d0, t0);
-    let result = |best: (f64, f64), pair: [usize; 2]| MinSeparation {
+    let result = |best: (f64, f64), lower: f64, pair: [usize; 2]| MinSeparation {
         distance_m: best.0,
+        lower_bound_m: lower.min(best.0),
         pair,
         time_s: best.1,
     };
     if best.0 < stop_below_m {
-        return Some(result(best, pair));
+        return Some(result(best, 0.0, pair));
     }
+    // Where a bound clears the level asked for, no finer certificate is needed.
+    let need_m = if stop_below_m > 0.0 {
+        stop_below_m
+    } else {
+        f64::INFINITY
+    };
+    let mut lower = f64::INFINITY;
     let n = tracks.len();
     for i in 0..n {
         for j in i + 1..n {
-            // A pair that never comes below the running minimum cannot lower it: no scan.
+            // A pair that never comes below the running minimum cannot lower it: no scan
+            // (and its distance stays above the final minimum, so the certificate holds).
             let v_sum = tracks[i].speed_bound_mps() + tracks[j].speed_bound_mps();
             if coarse_lower_bound(&positions, n, i, j, v_sum, horizon_s) >= best.0 {
                 continue;
             }
-            if scan_pair(&tracks[i], &tracks[j], horizon_s, &mut best, stop_below_m) {
+            let scan = scan_pair(&tracks[i], &tracks[j], horizon_s, &mut best, stop_below_m, need_m);
+            if scan.improved {
                 pair = [i, j];
             }
+            lower = lower.min(scan.lower_m);
             if best.0 < stop_below_m {
-                return Some(result(best, pair));
+                return Some(result(best, 0.0, pair));
             }
         }
     }
-    Some(result(best, pair))
+    Some(result(best, lower, pair))
 }
 
-/// The true closest approach of any two of `tracks` over `[0, horizon_s]` (value, pair, time),
-/// docs/model.md (5); `None` for fewer than two tracks.
+/// The closest approach of any two of `tracks` over `[0, horizon_s]` (value, pair, time) with
+/// its certified lower bound (module docs), docs/model.md (5); `None` for fewer than two
+/// tracks.
 pub fn min_separation<T: Track>(tracks: &[T], horizon_s: f64) -> Option<MinSeparation> {
     min_separation_until(tracks, horizon_s, 0.0)
 }

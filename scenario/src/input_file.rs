@@ -76,30 +76,57 @@ impl InputFile {
         }
         if let Some(inner) = object.get(EMBEDDED_PLAN_KEY) {
             // No line numbers inside an embedded plan: it is read from the parsed value.
+            check_schema_version(inner, &format!("{EMBEDDED_PLAN_KEY}."))?;
             let plan: Plan = serde_path_to_error::deserialize(inner).map_err(|e| ScenarioError::Parse {
                 field: format!("{EMBEDDED_PLAN_KEY}.{}", path_text(e.path())),
                 line: None,
                 column: None,
                 message: e.inner().to_string(),
             })?;
+            reform_core::plan_check::check_plan(&plan)?;
             return Ok(InputFile::Plan(Box::new(plan)));
         }
         Ok(InputFile::Plan(Box::new(plan_from_json_str(text)?)))
     }
 }
 
-/// Parses a plan (`reform plan --json` output).
+/// Refuses a plan document whose `schema_version` is not this reform's
+/// ([`reform_core::plan::PLAN_SCHEMA_VERSION`]); `prefix` prefixes the field path.
+fn check_schema_version(value: &serde_json::Value, prefix: &str) -> Result<(), ScenarioError> {
+    let want = reform_core::plan::PLAN_SCHEMA_VERSION;
+    match value.get("schema_version") {
+        Some(v) if v.as_u64() == Some(u64::from(want)) => Ok(()),
+        other => Err(ScenarioError::Parse {
+            field: format!("{prefix}schema_version"),
+            line: None,
+            column: None,
+            message: format!(
+                "{}: this reform reads plan files of schema version {want} (a plan written by an \
+                 older reform? plan it again)",
+                other.map_or_else(|| "missing".to_string(), ToString::to_string)
+            ),
+        }),
+    }
+}
+
+/// Parses a plan (`reform plan --json` output) and re-checks it
+/// ([`reform_core::plan_check::check_plan`]).
 ///
 /// # Errors
 /// [`ScenarioError::Parse`] naming the field path, the line and the column of the first error
-/// (`vehicles[0]: missing field `speed_mps``).
+/// (`vehicles[0]: missing field `speed_mps``), or the schema version;
+/// [`ScenarioError::Invalid`] holding [`reform_core::CoreError::PlanCheck`] when the plan fails
+/// a check (naming the check, the vehicle and the field).
 pub fn plan_from_json_str(text: &str) -> Result<Plan, ScenarioError> {
+    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| json_error(".".into(), &e))?;
+    check_schema_version(&value, "")?;
     let mut de = serde_json::Deserializer::from_str(text);
     let plan: Plan = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let field = path_text(e.path());
         json_error(field, e.inner())
     })?;
     de.end().map_err(|e| json_error(".".into(), &e))?;
+    reform_core::plan_check::check_plan(&plan)?;
     Ok(plan)
 }
 

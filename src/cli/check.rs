@@ -1,8 +1,11 @@
-//! `reform check SCENARIO`: reads and validates a scenario file (TOML, or JSON by its `.json`
-//! extension) and prints what it understood: the vehicles and their limits, the formation and
-//! its free variables with their bounds, the planner options, the optimiser, the budget and
-//! the seed. Exit 0 when the file is valid; otherwise the error (field path, value, and line
-//! and column for syntax and type errors) and a non-zero exit.
+//! `reform check SCENARIO | PLAN.json`: reads and validates a scenario file (TOML, or JSON by
+//! its `.json` extension) and prints what it understood: the vehicles and their limits, the
+//! formation and its free variables with their bounds, the planner options, the optimiser, the
+//! budget and the seed. A plan file (JSON without a `formation`) is re-checked instead
+//! (`reform_core::plan_check`: paths from the starts to the slots, radii, speeds, profiles,
+//! arrival at T, the separation recomputed). Exit 0 when the file is valid; otherwise the error
+//! (field path, value, and line and column for syntax and type errors; for a plan the vehicle
+//! and the check) and exit 2.
 
 use anyhow::Context;
 use clap::Args;
@@ -13,15 +16,64 @@ use std::process::ExitCode;
 /// Arguments of `reform check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// The scenario file (`.toml`, or `.json`).
+    /// The scenario file (`.toml`, or `.json`), or a plan file (`.json`, as `reform plan
+    /// --json` writes it).
     pub scenario: std::path::PathBuf,
 }
 
-/// Runs `reform check`.
+/// Runs `reform check`: a plan file (`.json` without a `formation`) is re-checked by
+/// [`reform_core::plan_check`]; anything else is read as a scenario.
 pub fn run(a: CheckArgs) -> anyhow::Result<ExitCode> {
+    if a.scenario
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+    {
+        let text = std::fs::read_to_string(&a.scenario)
+            .with_context(|| format!("cannot read {}", a.scenario.display()))?;
+        if let Ok(value) = serde_json::from_str::<serde_json::Value>(&text) {
+            if value.get(reform_scenario::input_file::SCENARIO_KEY).is_none() {
+                return check_plan(&a.scenario.display().to_string(), &text);
+            }
+        }
+    }
     let s = Scenario::from_path(&a.scenario)
         .with_context(|| format!("{} is not a valid scenario", a.scenario.display()))?;
     out!("{}", describe(&a.scenario.display().to_string(), &s)?)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Re-checks a plan file and prints what was recomputed: exit 0 when the plan passes every
+/// check (its violations, when it declares some, are listed), an error naming the vehicle, the
+/// check and the field otherwise.
+fn check_plan(name: &str, text: &str) -> anyhow::Result<ExitCode> {
+    let plan = reform_scenario::input_file::plan_from_json_str(text)
+        .map_err(|e| anyhow::anyhow!("{name} is not a valid plan: {e}"))?;
+    let report = reform_core::plan_check::check_plan(&plan)?;
+    outln!("plan {name}: valid (schema version {})", plan.schema_version)?;
+    outln!(
+        "vehicles {}, forming time T {:.3} s, d_min {} m",
+        plan.vehicles.len(),
+        plan.formation_time_s,
+        plan.problem.d_min_m
+    )?;
+    if let Some(s) = report.min_separation {
+        outln!(
+            "separation recomputed {:.3} m between {} and {} at t = {:.3} s, proven >= {:.3} m",
+            s.distance_m,
+            plan.vehicles[s.pair[0]].id,
+            plan.vehicles[s.pair[1]].id,
+            s.time_s,
+            s.lower_bound_m
+        )?;
+    }
+    if plan.success() {
+        outln!("success yes")?;
+    } else {
+        outln!("success no")?;
+        for v in plan.violations() {
+            outln!("  violation {v}")?;
+        }
+    }
     Ok(ExitCode::SUCCESS)
 }
 

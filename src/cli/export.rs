@@ -74,36 +74,48 @@ pub struct ExportArgs {
     pub out: PathBuf,
 }
 
-/// Reads a plan from `path`: a JSON [`Plan`] (`reform plan --json` output), or a scenario
-/// (`.toml`, or a `.json` that is not a plan), which is planned here with its optimiser, budget
-/// and seed (PSO and the planner's defaults when it names none).
+/// Reads a plan from `path`: a JSON [`Plan`] (`reform plan --json` output), re-checked by
+/// [`reform_core::plan_check::read_plan`], or a scenario (`.toml`, or a `.json` with a
+/// `formation`), which is planned here with its optimiser, budget and seed (PSO and the
+/// planner's defaults when it names none).
 ///
 /// # Errors
-/// When the file cannot be read, is neither a plan nor a valid scenario, or planning fails.
+/// When the file cannot be read, is not valid JSON or TOML, is a plan that fails its checks
+/// (naming the vehicle, the check and the field), is not a valid scenario, or planning fails.
 pub fn load_plan(path: &Path) -> anyhow::Result<Plan> {
     Ok(load_plan_with_vehicles(path)?.0)
 }
 
-/// As [`load_plan`], with the scenario's vehicles (their limits) when the input is a scenario.
+/// As [`load_plan`], with the vehicles (their limits): the plan's problem echo, or the
+/// scenario's.
 ///
 /// # Errors
 /// As [`load_plan`].
 pub fn load_plan_with_vehicles(path: &Path) -> anyhow::Result<(Plan, Option<Vec<Vehicle>>)> {
     let s = match InputFile::from_path(path) {
-        Ok(InputFile::Plan(plan)) => return Ok((*plan, None)),
+        Ok(InputFile::Plan(plan)) => {
+            // Re-checked on reading (reform_core::plan_check); its vehicles are in its echo.
+            warn_violations(&path.display().to_string(), &plan);
+            let vehicles = plan.problem.vehicles.clone();
+            return Ok((*plan, Some(vehicles)));
+        }
         Ok(InputFile::Scenario(s)) => s,
         Err(e) => bail!("{}: {}: {e}", path.display(), input_kind(path)),
     };
     let run = s.into_run()?;
     let plan = run.plan()?;
-    if !plan.success {
-        errln!(
-            "warning: {}: the plan does not meet every constraint: {}",
-            path.display(),
-            plan.reason.as_deref().unwrap_or("no reason given")
-        );
-    }
+    warn_violations(&path.display().to_string(), &plan);
     Ok((plan, Some(run.planner.problem().vehicles.clone())))
+}
+
+/// Warns on stderr, one line per violation, when `plan` does not meet its constraints.
+pub fn warn_violations(name: &str, plan: &Plan) {
+    if !plan.success() {
+        errln!("warning: {name}: the plan does not meet every constraint:");
+        for v in plan.violations() {
+            errln!("  {v}");
+        }
+    }
 }
 
 /// What [`InputFile::from_path`] reads `path` as, for error messages.

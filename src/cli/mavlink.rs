@@ -291,9 +291,9 @@ fn serve_sim(a: ServeSimArgs) -> anyhow::Result<ExitCode> {
         let mut config = EndpointConfig::new(system_id, m.items.clone(), frame.clone());
         let vehicle = vehicles.as_ref().and_then(|vs| vs.iter().find(|x| x.id == v.id));
         config.params = plan_params(system_id, &plan, k, vehicle)?;
-        // An uploaded mission is flown at the vehicle's least turning radius when the scenario
-        // gives it, else at the radius of its planned path.
-        config.turn_radius_m = Some(vehicle.map_or(v.radius_m, |x| x.r_min_m));
+        // An uploaded mission is flown at the vehicle's least turning radius (from the plan's
+        // problem echo or the scenario), else at the radius of its planned path.
+        config.turn_radius_m = Some(vehicle.map_or(v.path.min_radius_m(), |x| x.r_min_m));
         config.speed_up = a.speed_up;
         config.initial_peers = a.gcs.clone();
         // The vehicle reports its progress through the served mission by the items' planned

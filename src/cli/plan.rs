@@ -3,6 +3,7 @@
 
 use anyhow::Context;
 use clap::Args;
+use reform_core::path::Path as _;
 use reform_core::plan::Plan;
 use reform_core::problem::{Problem, SpeedModel};
 use reform_formations::paper_cases;
@@ -57,7 +58,7 @@ fn job_of(path: &str) -> anyhow::Result<Job> {
 }
 
 /// Runs `reform plan`. Exit code 0 when the plan succeeds, 1 when the problem is infeasible
-/// (the plan is still printed, with the reason).
+/// (the plan is still printed, with its violations).
 pub fn run(a: PlanArgs) -> anyhow::Result<ExitCode> {
     let mut job = match &a.scenario {
         Some(path) => job_of(path)?,
@@ -93,7 +94,7 @@ pub fn run(a: PlanArgs) -> anyhow::Result<ExitCode> {
     } else {
         print_table(&job.title, &plan, planner.problem(), planning_s)?;
     }
-    Ok(if plan.success {
+    Ok(if plan.success() {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
@@ -118,7 +119,7 @@ fn print_table(title: &str, plan: &Plan, problem: &Problem, planning_s: f64) -> 
         "{:<10} {:>4} {:>4} {:>10} {:>30} {:>10} {:>9} {:>17}",
         "vehicle",
         "slot",
-        "word",
+        "path",
         "radius_m",
         "segments_m",
         "length_m",
@@ -126,15 +127,20 @@ fn print_table(title: &str, plan: &Plan, problem: &Problem, planning_s: f64) -> 
         "window_s"
     )?;
     for v in &plan.vehicles {
-        let [a, b, c] = v.segment_lengths_m;
+        let segments: Vec<String> = v
+            .path
+            .segments()
+            .iter()
+            .map(|s| format!("{:.1}", s.length_m))
+            .collect();
         outln!(
             "{:<10} {:>4} {:>4} {:>10.1} {:>30} {:>10.1} {:>9.2} {:>17}",
             v.id,
             v.slot + 1,
-            v.word,
-            v.radius_m,
-            format!("{a:.1} + {b:.1} + {c:.1}"),
-            v.length_m,
+            v.path.shape(),
+            v.path.min_radius_m(),
+            segments.join(" + "),
+            v.length_m(),
             v.speed_mps,
             format!("{:.2}..{:.2}", v.arrival_window_s[0], v.arrival_window_s[1]),
         )?;
@@ -144,14 +150,15 @@ fn print_table(title: &str, plan: &Plan, problem: &Problem, planning_s: f64) -> 
         "formation time T   {:.2} s (all arrive together)",
         plan.formation_time_s
     )?;
-    if plan.vehicles.len() > 1 {
-        let s = plan.min_separation;
+    if let Some(s) = plan.min_separation {
         outln!(
-            "min separation     {:.1} m between {} and {} at t = {:.2} s (d_min {} m)",
+            "min separation     {:.1} m between {} and {} at t = {:.2} s, proven >= {:.3} m \
+             (d_min {} m)",
             s.distance_m,
             plan.vehicles[s.pair[0]].id,
             plan.vehicles[s.pair[1]].id,
             s.time_s,
+            s.lower_bound_m,
             problem.options.d_min_m
         )?;
     }
@@ -170,9 +177,13 @@ fn print_table(title: &str, plan: &Plan, problem: &Problem, planning_s: f64) -> 
              speed (speed_m/s above is the mean l / T)"
         )?;
     }
-    match &plan.reason {
-        None => outln!("success            yes")?,
-        Some(r) => outln!("success            no: {r}")?,
+    if plan.success() {
+        outln!("success            yes")?;
+    } else {
+        outln!("success            no")?;
+        for v in plan.violations() {
+            outln!("  violation        {v}")?;
+        }
     }
     Ok(())
 }

@@ -311,8 +311,14 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
             (plan, aircraft)
         }
         Some(InputFile::Plan(plan)) => {
-            // A plan carries no envelope: the paper's aircraft fly it.
-            let aircraft = vec![AircraftParams::paper(); plan.vehicles.len()];
+            // The plan's problem echo gives each vehicle's envelope and the safety distance.
+            let aircraft = plan
+                .problem
+                .vehicles
+                .iter()
+                .map(AircraftParams::from_vehicle)
+                .collect();
+            config.thresholds.d_min_m = plan.problem.d_min_m;
             (*plan, aircraft)
         }
         Some(InputFile::Scenario(s)) => {
@@ -327,11 +333,11 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
             (plan, aircraft)
         }
     };
-    if !plan.success {
-        errln!(
-            "warning: the plan does not meet its constraints ({}); flying it anyway",
-            plan.reason.as_deref().unwrap_or("no reason given")
-        );
+    if !plan.success() {
+        errln!("warning: the plan does not meet its constraints; flying it anyway:");
+        for v in plan.violations() {
+            errln!("  {v}");
+        }
     }
     config.seed = plan.seed;
     let main = fly(a.engine, &plan, &aircraft, &config, a.alt_m)?;

@@ -38,7 +38,7 @@ fn every_shipped_scenario_plans_to_a_plan_that_checks_out() {
         let (run, plan) = plan_scenario(&path);
         let problem = run.planner.problem();
         let name = path.display();
-        assert!(plan.success, "{name}: {:?}", plan.reason);
+        assert!(plan.success(), "{name}: {:?}", plan.violations());
         assert_eq!(plan.seed, run.seed, "{name}: the seed is reported");
         let t = plan.formation_time_s;
         for (v, veh) in plan.vehicles.iter().zip(&problem.vehicles) {
@@ -53,12 +53,12 @@ fn every_shipped_scenario_plans_to_a_plan_that_checks_out() {
                 "{name}: {}",
                 v.id
             );
-            assert!(v.radius_m >= veh.r_min_m, "{name}: {}", v.id);
+            assert!(v.path.min_radius_m() >= veh.r_min_m, "{name}: {}", v.id);
         }
         assert!(
-            plan.min_separation_m >= problem.options.d_min_m,
+            plan.min_separation_m() >= problem.options.d_min_m,
             "{name}: {}",
-            plan.min_separation_m
+            plan.min_separation_m()
         );
         // The JSON a ground station or another planner reads gives back the same plan.
         let json = serde_json::to_string(&plan).unwrap();
@@ -70,7 +70,7 @@ fn every_shipped_scenario_plans_to_a_plan_that_checks_out() {
 #[test]
 fn the_paper_case_is_flown_as_planned_and_exported_to_missions() {
     let (run, plan) = plan_scenario(&scenarios_dir().join("triangle_to_circle.toml"));
-    assert!(plan.success);
+    assert!(plan.success());
 
     let aircraft: Vec<AircraftParams> = run
         .planner

@@ -5,7 +5,8 @@
 
 use reform_core::dubins;
 use reform_core::optimizer::Budget;
-use reform_core::plan::Plan;
+use reform_core::path::Path as _;
+use reform_core::plan::{Plan, Violation};
 use reform_core::planner::{Planner, DEFAULT_BUDGET};
 use reform_core::problem::Problem;
 use reform_core::Pose;
@@ -43,7 +44,7 @@ fn dense_min_separation(plan: &Plan) -> f64 {
 
 /// The checks every successful plan must pass, independently of the planner's code.
 fn check_plan(plan: &Plan, problem: &Problem) {
-    assert!(plan.success, "{:?}", plan.reason);
+    assert!(plan.success(), "{:?}", plan.violations());
     let t = plan.formation_time_s;
     let mut slots: Vec<usize> = plan.vehicles.iter().map(|v| v.slot).collect();
     slots.sort_unstable();
@@ -54,7 +55,7 @@ fn check_plan(plan: &Plan, problem: &Problem) {
     );
     for (v, veh) in plan.vehicles.iter().zip(&problem.vehicles) {
         // The path starts at the vehicle and ends on its slot pose.
-        assert_eq!(v.path.start, veh.start);
+        assert_eq!(v.path.start(), veh.start);
         let end = v.path.end();
         assert!(
             end.distance_to(&v.slot_pose) < 1e-6,
@@ -64,13 +65,13 @@ fn check_plan(plan: &Plan, problem: &Problem) {
         );
         assert!(reform_core::angle::signed_difference(end.heading, v.slot_pose.heading).abs() < 1e-9);
         // Arrival at T exactly, at a speed inside the envelope.
-        assert!((v.length_m / v.speed_mps - t).abs() < 1e-9 * t);
+        assert!((v.length_m() / v.speed_mps - t).abs() < 1e-9 * t);
         assert!(
             v.speed_mps >= veh.v_min_mps - 1e-9 && v.speed_mps <= veh.v_max_mps + 1e-9,
             "{}",
             v.speed_mps
         );
-        assert!(v.radius_m >= veh.r_min_m - 1e-12);
+        assert!(v.path.min_radius_m() >= veh.r_min_m - 1e-12);
         // At T on the slot: exactly at constant speed; a speed profile arrives within its
         // solver's ARRIVAL_TOLERANCE_S, so within that time at v_max.
         let arrival_tol_m = match &v.profile {
@@ -84,14 +85,14 @@ fn check_plan(plan: &Plan, problem: &Problem) {
     assert!(dense >= problem.options.d_min_m, "dense minimum {dense}");
     // The reported minimum is attained (so not below the truth) and not above the sampled one.
     assert!(
-        plan.min_separation_m <= dense + 1e-6,
+        plan.min_separation_m() <= dense + 1e-6,
         "{} vs {dense}",
-        plan.min_separation_m
+        plan.min_separation_m()
     );
     assert!(
-        plan.min_separation_m >= dense - 0.25,
+        plan.min_separation_m() >= dense - 0.25,
         "{} vs {dense}",
-        plan.min_separation_m
+        plan.min_separation_m()
     );
 }
 
@@ -167,7 +168,7 @@ fn pso_is_within_half_a_percent_of_brute_force() {
     );
     let p = plan(triangle_to_circle(), DEFAULT_BUDGET, 7);
     let t = p.formation_time_s;
-    assert!(p.success);
+    assert!(p.success());
     assert!(
         (t - t_ref).abs() <= 0.005 * t_ref,
         "PSO {t} s vs brute force {t_ref} s"
@@ -196,7 +197,7 @@ fn same_seed_same_plan_whatever_the_thread_count() {
     assert_eq!(a, run(2, 3));
     assert_eq!(a, run(4, 3));
     assert_eq!(a.seed, 3);
-    assert_ne!(a.optimizer.best_x, run(1, 4).optimizer.best_x);
+    assert_ne!(a.decision_variables, run(1, 4).decision_variables);
 }
 
 #[test]
@@ -208,9 +209,14 @@ fn an_infeasible_problem_is_an_answer_not_an_error() {
     }
     problem.options.rho_max_m = Some(150.0);
     let p = plan(problem, Budget::Iterations(20), 1);
-    assert!(!p.success);
-    let reason = p.reason.unwrap();
-    assert!(reason.contains("below v_min"), "{reason}");
+    assert!(!p.success());
+    // The binding vehicle arrives at T; another's path is too short to arrive that late.
+    assert!(
+        p.violations().iter().any(|v| matches!(v,
+            Violation::ArrivalWindow { latest_s, formation_time_s, .. } if latest_s < formation_time_s)),
+        "{:?}",
+        p.violations()
+    );
 }
 
 #[test]
@@ -254,10 +260,10 @@ fn a_pair_ruled_out_by_the_assignment_cutoff_never_makes_a_plan() {
         },
     };
     let plan = plan(problem, Budget::Iterations(30), 7);
-    assert!(plan.success, "{:?}", plan.reason);
+    assert!(plan.success(), "{:?}", plan.violations());
     for v in &plan.vehicles {
         assert!(
-            v.length_m.is_finite() && v.path.segment_lengths_m.iter().all(|s| s.is_finite()),
+            v.length_m().is_finite() && v.path.segments().iter().map(|s| s.length_m).all(f64::is_finite),
             "{v:?}"
         );
     }
@@ -301,14 +307,11 @@ fn a_sweep_of_random_problems_plans_each_or_says_why() {
         let planner = Planner::new(problem).unwrap();
         let plan = planner.plan(&Pso::default(), Budget::Iterations(20), 7).unwrap();
         planned += 1;
-        if plan.success {
+        if plan.success() {
             succeeded += 1;
             check_plan(&plan, planner.problem());
         } else {
-            assert!(
-                plan.reason.as_deref().is_some_and(|r| !r.is_empty()),
-                "problem {i}"
-            );
+            assert!(!plan.violations().is_empty(), "problem {i}");
         }
     }
     assert!(planned >= 100, "{planned} problems drawn");

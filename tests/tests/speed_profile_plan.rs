@@ -5,6 +5,7 @@
 use reform_core::arrival::constant_speed_window_s;
 use reform_core::optimizer::Budget;
 use reform_core::optimizer::Minimizer;
+use reform_core::plan::Violation;
 use reform_core::planner::Planner;
 use reform_core::problem::SpeedModel;
 use reform_core::problem::{PlannerOptions, Problem};
@@ -32,7 +33,7 @@ fn profile_plan_flies_on_time_profiles_and_checks_their_separation() {
     assert_eq!(v_f, 17.5); // the paper's [15, 20] m/s, midpoint
     let planner = Planner::new(problem).unwrap();
     let plan = planner.plan(&Pso::default(), Budget::Iterations(40), 7).unwrap();
-    assert!(plan.success, "{:?}", plan.reason);
+    assert!(plan.success(), "{:?}", plan.violations());
     let t = plan.formation_time_s;
     let mut latest_earliest: f64 = 0.0;
     for (vp, (veh, s0)) in plan
@@ -51,11 +52,11 @@ fn profile_plan_flies_on_time_profiles_and_checks_their_separation() {
         );
         assert!((p.speed_mps[0] - s0).abs() < 1e-9);
         assert!((p.speed_mps[n - 1] - v_f).abs() < 1e-9);
-        assert!((p.s_m[n - 1] - vp.length_m).abs() < 1e-6);
+        assert!((p.s_m[n - 1] - vp.length_m()).abs() < 1e-6);
         // The profile window lies inside the constant-speed window [l / v_max, l / v_min] and
         // holds T.
         let [e, l] = vp.arrival_window_s;
-        let [ce, cl] = constant_speed_window_s(veh, vp.length_m);
+        let [ce, cl] = constant_speed_window_s(veh, vp.length_m());
         assert!(
             e >= ce - 1e-9 && l <= cl + 1e-9,
             "{:?} vs {:?}",
@@ -68,7 +69,7 @@ fn profile_plan_flies_on_time_profiles_and_checks_their_separation() {
     // T is the latest of the earliest arrivals (docs/model.md (13) with the profile windows).
     assert!((t - latest_earliest).abs() < 1e-9);
     assert_separation_matches_the_profiles(&plan);
-    assert!(plan.min_separation_m >= planner.problem().options.d_min_m);
+    assert!(plan.min_separation_m() >= planner.problem().options.d_min_m);
 }
 
 /// The reported separation against a brute-force scan of the profile positions in time:
@@ -86,7 +87,7 @@ fn assert_separation_matches_the_profiles(plan: &reform_core::plan::Plan) {
             }
         }
     }
-    let reported = plan.min_separation_m;
+    let reported = plan.min_separation_m();
     assert!(
         reported <= brute + 1e-6,
         "reported {reported} above the sampled {brute}"
@@ -101,11 +102,12 @@ fn an_unreachable_start_speed_is_an_answer_not_a_crash() {
     problem.vehicles[1].speed_mps = Some(25.0); // above v_max 20
     let planner = Planner::new(problem).unwrap();
     let plan = planner.plan(&Pso::default(), Budget::Iterations(5), 7).unwrap();
-    assert!(!plan.success);
-    let reason = plan.reason.unwrap();
+    assert!(!plan.success());
     assert!(
-        reason.contains("uav2") && reason.contains("v_start_mps"),
-        "{reason}"
+        plan.violations().iter().any(|v| matches!(v,
+            Violation::SpeedProfile { vehicle, reason } if vehicle == "uav2" && reason.contains("v_start_mps"))),
+        "{:?}",
+        plan.violations()
     );
 }
 
@@ -116,7 +118,7 @@ fn a_chosen_formation_speed_is_the_speed_at_every_slot() {
     problem.options.formation_speed_mps = Some(16.0);
     let planner = Planner::new(problem).unwrap();
     let plan = planner.plan(&Pso::default(), Budget::Iterations(40), 7).unwrap();
-    assert!(plan.success, "{:?}", plan.reason);
+    assert!(plan.success(), "{:?}", plan.violations());
     for vp in &plan.vehicles {
         let p = vp.profile.as_ref().expect("a profile per vehicle");
         let n = p.speed_mps.len();
@@ -226,23 +228,19 @@ fn a_plan_too_close_under_its_profiles_is_searched_again_with_a_margin() {
         .minimize(&objective, objective.search_space(), budget, 7)
         .unwrap();
     assert!(result.best.is_feasible());
-    let mut first = planner.plan_of(&objective.evaluation(&result.best_x).unwrap(), result);
-    reform_core::profile_plan::apply_profiles(planner.problem(), &mut first);
-    assert!(!first.success);
+    let first = planner.plan_of(&objective.evaluation(&result.best_x).unwrap(), result);
+    let first = reform_core::profile_plan::apply_profiles(planner.problem(), first);
+    assert!(!first.success());
     assert!(
-        first
-            .reason
-            .as_deref()
-            .unwrap()
-            .contains("flying the speed profiles"),
+        matches!(first.violations(), [Violation::Separation { .. }]),
         "{:?}",
-        first.reason
+        first.violations()
     );
     // The planner: a margin, and d_min kept by the profiles (checked by brute force).
     let plan = planner.plan(&Pso::default(), budget, 7).unwrap();
-    assert!(plan.success, "{:?}", plan.reason);
+    assert!(plan.success(), "{:?}", plan.violations());
     assert!(plan.separation_margin_m > 0.0);
-    assert!(plan.min_separation_m >= 40.0);
+    assert!(plan.min_separation_m() >= 40.0);
     assert_separation_matches_the_profiles(&plan);
     // The same seed gives the same plan.
     let again = planner.plan(&Pso::default(), budget, 7).unwrap();

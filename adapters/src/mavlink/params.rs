@@ -145,8 +145,8 @@ pub fn plan_params(
     let mut entries = vec![
         ("SYSID_THISMAV", f64::from(system_id)),
         ("RF_SLOT_INDEX", v.slot as f64),
-        ("RF_RADIUS_M", v.radius_m),
-        ("RF_LENGTH_M", v.length_m),
+        ("RF_RADIUS_M", v.path.min_radius_m()),
+        ("RF_LENGTH_M", v.length_m()),
         ("RF_SPEED_MPS", v.speed_mps),
         ("RF_FORM_TIME_S", plan.formation_time_s),
     ];
@@ -238,7 +238,7 @@ mod tests {
         let v = &plan.vehicles[1];
         assert_eq!(t.len(), 6);
         assert_eq!(t.get("SYSID_THISMAV"), Some(2.0));
-        assert_eq!(t.get("RF_RADIUS_M"), Some(v.radius_m as f32));
+        assert_eq!(t.get("RF_RADIUS_M"), Some(v.path.min_radius_m() as f32));
         assert_eq!(t.get("RF_SPEED_MPS"), Some(v.speed_mps as f32));
         assert_eq!(t.get("RF_FORM_TIME_S"), Some(plan.formation_time_s as f32));
         assert!(plan_params(1, &plan, 3, None)

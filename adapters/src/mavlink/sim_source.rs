@@ -101,7 +101,7 @@ mod tests {
         }
         // Asking for an earlier time does not rewind.
         let later = fleet[0].state_at(0.0);
-        let p0 = plan.vehicles[0].path.start;
+        let p0 = plan.vehicles[0].path.start();
         assert!((later.east_m - p0.x).hypot(later.north_m - p0.y) > 1.0);
     }
 }

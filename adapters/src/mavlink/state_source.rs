@@ -72,7 +72,7 @@ impl PlannedTrajectory {
     pub fn new(vehicle: VehiclePlan, loiter: Option<LoiterCircle>, altitude_m: f64) -> Self {
         let arrival_s = match &vehicle.profile {
             Some(p) => p.arrival_time_s(),
-            None if vehicle.speed_mps > 0.0 => vehicle.length_m / vehicle.speed_mps,
+            None if vehicle.speed_mps > 0.0 => vehicle.length_m() / vehicle.speed_mps,
             None => 0.0,
         };
         PlannedTrajectory {
@@ -110,7 +110,7 @@ impl StateSource for PlannedTrajectory {
             };
         };
         let speed = v.speed_at_time(self.arrival_s);
-        let end = v.path.pose_at(v.length_m);
+        let end = v.path.end();
         let dir = if c.clockwise { -1.0 } else { 1.0 };
         let theta0 = (end.y - c.centre_north_m).atan2(end.x - c.centre_east_m);
         let theta = theta0 + dir * speed * (t_s - self.arrival_s) / c.radius_m;

@@ -30,6 +30,7 @@ use crate::error::AdapterError;
 use crate::geodesy::{GeoPoint, LocalFrame};
 use ::mavlink::dialects::common::{MavCmd, MavFrame};
 use reform_core::limits::{self, MAX_LENGTH_M};
+use reform_core::path::{Path as _, SegmentKind};
 use reform_core::plan::{Plan, VehiclePlan};
 
 /// Segments shorter than this are skipped when placing waypoints, metres: a Dubins word whose
@@ -196,13 +197,13 @@ pub const MAX_SEGMENT_M: f64 = 1e6;
 
 /// Number of waypoints [`waypoint_arc_lengths`] gives, counted without allocating them.
 fn waypoint_count(vehicle: &VehiclePlan, arc_spacing_m: f64) -> usize {
-    let dirs = vehicle.path.word.directions();
     let mut n = 0usize;
-    for (k, &len) in vehicle.path.segment_lengths_m.iter().enumerate() {
+    for segment in vehicle.path.segments() {
+        let len = segment.length_m;
         if len < MIN_SEGMENT_M {
             continue;
         }
-        let pieces = if dirs[k] == 0.0 {
+        let pieces = if segment.kind() == SegmentKind::Straight {
             1.0
         } else {
             (len / arc_spacing_m).ceil().max(1.0)
@@ -223,9 +224,9 @@ fn waypoint_count(vehicle: &VehiclePlan, arc_spacing_m: f64) -> usize {
 fn check_path_in_frame(vehicle: &VehiclePlan) -> Result<(), AdapterError> {
     let p = &vehicle.path;
     let field = |key: &str| format!("plan.vehicles[{}].path.{key}", vehicle.id);
-    limits::check_position(field("start.x"), p.start.x)?;
-    limits::check_position(field("start.y"), p.start.y)?;
-    for (k, &len) in p.segment_lengths_m.iter().enumerate() {
+    limits::check_position(field("start.x"), p.start().x)?;
+    limits::check_position(field("start.y"), p.start().y)?;
+    for (k, len) in p.segments().iter().map(|s| s.length_m).enumerate() {
         if !(len.is_finite() && (0.0..=MAX_SEGMENT_M).contains(&len)) {
             return Err(AdapterError::invalid(
                 field(&format!("segment_lengths_m[{k}]")),
@@ -244,15 +245,15 @@ fn check_path_in_frame(vehicle: &VehiclePlan) -> Result<(), AdapterError> {
 /// segments shorter than [`MIN_SEGMENT_M`]) and, on arcs, evenly spaced points at most
 /// `arc_spacing_m` apart. The last is the path's end (the slot).
 pub fn waypoint_arc_lengths(vehicle: &VehiclePlan, arc_spacing_m: f64) -> Vec<f64> {
-    let dirs = vehicle.path.word.directions();
     let mut out = Vec::new();
     let mut s0 = 0.0;
-    for (k, &len) in vehicle.path.segment_lengths_m.iter().enumerate() {
+    for segment in vehicle.path.segments() {
+        let len = segment.length_m;
         if len < MIN_SEGMENT_M {
             s0 += len;
             continue;
         }
-        let pieces = if dirs[k] == 0.0 {
+        let pieces = if segment.kind() == SegmentKind::Straight {
             1
         } else {
             ((len / arc_spacing_m).ceil() as usize).max(1)
@@ -334,7 +335,8 @@ pub fn vehicle_mission(vehicle: &VehiclePlan, options: &MissionOptions) -> Resul
                 "gives {} with {waypoints} waypoints along its {:.0} m path, more than a \
                  MAVLink mission holds ({MAX_MISSION_ITEMS} items with the speed changes): \
                  use a larger spacing",
-                vehicle.id, vehicle.length_m
+                vehicle.id,
+                vehicle.length_m()
             ),
         ));
     }
@@ -384,7 +386,7 @@ pub fn vehicle_mission(vehicle: &VehiclePlan, options: &MissionOptions) -> Resul
             lon_deg,
             alt_m,
         });
-        times.push(Some(time_at_arc_length(vehicle, vehicle.length_m)));
+        times.push(Some(time_at_arc_length(vehicle, vehicle.length_m())));
     }
     if let Some(first) = items.first_mut() {
         first.current = true;

@@ -45,7 +45,7 @@ fn waypoints_lie_on_the_path_with_every_segment_end() {
         }
         // Every segment end is a waypoint, the last is the slot.
         let mut end = 0.0;
-        for &len in &v.path.segment_lengths_m {
+        for &len in &v.path.as_dubins().unwrap().segment_lengths_m {
             end += len;
             if len >= MIN_SEGMENT_M {
                 assert!(s.iter().any(|&x| (x - end).abs() < 1e-9), "segment end {end}");
@@ -57,10 +57,13 @@ fn waypoints_lie_on_the_path_with_every_segment_end() {
         let mut prev = 0.0;
         for &x in &s {
             let mid = 0.5 * (prev + x);
-            let dirs = v.path.word.directions();
-            let seg = if mid < v.path.segment_lengths_m[0] {
+            let dirs = v.path.as_dubins().unwrap().word.directions();
+            let seg = if mid < v.path.as_dubins().unwrap().segment_lengths_m[0] {
                 0
-            } else if mid < v.path.segment_lengths_m[0] + v.path.segment_lengths_m[1] {
+            } else if mid
+                < v.path.as_dubins().unwrap().segment_lengths_m[0]
+                    + v.path.as_dubins().unwrap().segment_lengths_m[1]
+            {
                 1
             } else {
                 2
@@ -103,7 +106,7 @@ fn constant_speed_plan_commands_one_speed_and_ends_on_the_circle() {
 fn profile_speeds_arrive_on_time() {
     let mut plan = triangle_to_circle_plan(SAMPLE_CIRCLE, 0.3);
     let v = &mut plan.vehicles[0];
-    let l = v.length_m;
+    let l = v.length_m();
     // 15 -> 20 m/s over the first half, constant after; times from s = (v0 + v1) / 2 * t.
     let t_half = (0.5 * l) / 17.5;
     let t_end = t_half + 0.5 * l / 20.0;

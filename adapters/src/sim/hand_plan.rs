@@ -5,20 +5,19 @@
 
 use crate::error::AdapterError;
 use reform_core::dubins;
-use reform_core::optimizer::{Fitness, OptimizationResult};
-use reform_core::plan::{MinSeparation, Plan, VehiclePlan};
+use reform_core::optimizer::Fitness;
+use reform_core::plan::{
+    DecisionVariable, OptimizerReport, Plan, PlanParts, ProblemEcho, VehiclePlan, Violation,
+};
+use reform_core::separation::{min_separation, PreparedTrack};
 use reform_core::vehicle::Vehicle;
 use reform_core::{CoreError, Pose};
-
-/// Sampling step of the planned separation check, seconds: at closing speeds up to 40 m/s two
-/// vehicles move at most 2 m between samples, so the sampled minimum is within 1 m of the
-/// true one, well inside the margins the checks use.
-pub const SEPARATION_SAMPLE_S: f64 = 0.05;
 
 /// The constant-speed plan that sends vehicle `i` to `slots[i]` on the shortest Dubins path of
 /// radius `radii_m[i]`, all arriving at `T = max_i l_i / v_max_i` at speeds `l_i / T`
 /// (docs/model.md (4), (13)). `success` is false (with the reason) when the arrival windows do not
-/// meet or the sampled separation falls below `d_min_m` (docs/model.md (5)).
+/// meet (a [`Violation::ArrivalWindow`] per vehicle that cannot arrive that late) or the certified
+/// separation ([`reform_core::separation`]) falls below `d_min_m` (docs/model.md (5)).
 ///
 /// # Errors
 /// [`AdapterError`] when the lists differ in length, a vehicle is invalid, or a radius is
@@ -78,79 +77,59 @@ pub fn constant_speed_plan(
             id: v.id.clone(),
             slot: k,
             slot_pose: slots[k],
-            word: p.word(),
-            radius_m: p.radius_m,
-            segment_lengths_m: p.segment_lengths_m,
-            length_m: p.length(),
             speed_mps: if t > 0.0 { p.length() / t } else { v.v_max_mps },
             arrival_window_s: [p.length() / v.v_max_mps, p.length() / v.v_min_mps],
-            path: *p,
+            path: (*p).into(),
             profile: None,
         })
         .collect();
-    let min_separation = planned_separation(&vehicle_plans, t);
-    let mut reasons = Vec::new();
-    if t > latest {
-        reasons.push(format!(
-            "arrival windows do not meet: earliest common time {t:.3} s, latest {latest:.3} s"
-        ));
-    }
-    if min_separation.distance_m < d_min_m {
-        reasons.push(format!(
-            "planned separation {:.3} m is below d_min {d_min_m} m",
-            min_separation.distance_m
-        ));
-    }
-    let violation = (t - latest).max(0.0) + (d_min_m - min_separation.distance_m).max(0.0);
-    Ok(Plan {
-        success: reasons.is_empty(),
-        reason: (!reasons.is_empty()).then(|| reasons.join("; ")),
+    let tracks: Vec<PreparedTrack> = paths
+        .iter()
+        .zip(&vehicle_plans)
+        .map(|(p, vp)| PreparedTrack::new(p, vp.speed_mps))
+        .collect();
+    let min_separation = min_separation(&tracks, t);
+    let violations: Vec<Violation> = vehicles
+        .iter()
+        .zip(&vehicle_plans)
+        .filter(|(_, vp)| vp.arrival_window_s[1] < t)
+        .map(|(v, vp)| Violation::ArrivalWindow {
+            vehicle: v.id.clone(),
+            earliest_s: vp.arrival_window_s[0],
+            latest_s: vp.arrival_window_s[1],
+            formation_time_s: t,
+        })
+        .collect();
+    let separation_shortfall_m = min_separation.map_or(0.0, |s| (d_min_m - s.lower_bound_m).max(0.0));
+    let violation = (t - latest).max(0.0) + separation_shortfall_m;
+    let radii: Vec<(String, f64)> = vehicles
+        .iter()
+        .zip(radii_m)
+        .map(|(v, &r)| (v.id.clone(), r))
+        .collect();
+    let radius_bounds_m = vehicles
+        .iter()
+        .zip(radii_m)
+        .map(|(v, &r)| [v.r_min_m, r.max(v.r_min_m)])
+        .collect();
+    Ok(Plan::new(PlanParts {
         formation_time_s: t,
         min_separation,
-        min_separation_m: min_separation.distance_m,
+        problem: ProblemEcho::given_slots(vehicles, d_min_m, radius_bounds_m),
+        decision_variables: DecisionVariable::of(&[], &[], &radii),
         vehicles: vehicle_plans,
+        violations,
         separation_margin_m: 0.0,
-        optimizer: OptimizationResult::new(
+        optimizer: OptimizerReport::none(
             "none",
-            radii_m.to_vec(),
             Fitness {
                 value: t,
                 violation,
                 tie_break: 0.0,
             },
-        )
-        .with_counts(1, 0)
-        .with_seed(seed),
+        ),
         seed,
-    })
-}
-
-/// Closest approach of the planned motions over `[0, T]`, sampled every
-/// [`SEPARATION_SAMPLE_S`] (infinite distance for a single vehicle).
-fn planned_separation(vehicles: &[VehiclePlan], t_end: f64) -> MinSeparation {
-    let mut best = MinSeparation {
-        distance_m: f64::INFINITY,
-        pair: [0, 0],
-        time_s: 0.0,
-    };
-    let steps = (t_end / SEPARATION_SAMPLE_S).ceil() as usize;
-    for k in 0..=steps {
-        let t = (k as f64 * SEPARATION_SAMPLE_S).min(t_end);
-        let poses: Vec<Pose> = vehicles.iter().map(|v| v.pose_at_time(t)).collect();
-        for i in 0..poses.len() {
-            for j in i + 1..poses.len() {
-                let d = poses[i].distance_to(&poses[j]);
-                if d < best.distance_m {
-                    best = MinSeparation {
-                        distance_m: d,
-                        pair: [i, j],
-                        time_s: t,
-                    };
-                }
-            }
-        }
-    }
-    best
+    }))
 }
 
 /// Brute force over one placement variable, with the paper's stretching of short paths by a
@@ -249,7 +228,7 @@ pub fn best_on_grid(
             (
                 p.optimizer.best.violation,
                 p.formation_time_s,
-                -p.min_separation_m,
+                -p.min_separation_m(),
             )
         };
         if best.as_ref().is_none_or(|b| key(&plan) < key(b)) {
@@ -272,12 +251,12 @@ mod tests {
         let slots = [Pose::new(600.0, 0.0, 0.0), Pose::new(500.0, 100.0, 0.0)];
         let plan = constant_speed_plan(&vehicles, &slots, &[150.0, 150.0], 40.0, 1).unwrap();
         // Straight lines: T = 600 / 20 = 30 s, speeds 20 and 500 / 30.
-        assert!(plan.success, "{:?}", plan.reason);
+        assert!(plan.success(), "{:?}", plan.violations());
         assert!((plan.formation_time_s - 30.0).abs() < 1e-9);
         assert!((plan.vehicles[1].speed_mps - 500.0 / 30.0).abs() < 1e-9);
         // Both fly +x, 100 m apart laterally, b starting level with a and slower: the gap
         // grows from 100 m, so the minimum is at t = 0.
-        assert!((plan.min_separation_m - 100.0).abs() < 1e-9);
+        assert!((plan.min_separation_m() - 100.0).abs() < 1e-9);
     }
 
     #[test]
@@ -288,8 +267,14 @@ mod tests {
         ];
         let slots = [Pose::new(900.0, 0.0, 0.0), Pose::new(300.0, 100.0, 0.0)];
         let plan = constant_speed_plan(&vehicles, &slots, &[150.0, 150.0], 40.0, 1).unwrap();
-        assert!(!plan.success);
-        assert!(plan.reason.unwrap().contains("arrival windows"));
+        assert!(!plan.success());
+        // a: 900 m, T = 45 s; b: 300 m, latest 20 s: b cannot arrive that late.
+        assert!(
+            matches!(&plan.violations()[..], [Violation::ArrivalWindow { vehicle, latest_s, .. }]
+                if vehicle == "b" && (latest_s - 20.0).abs() < 1e-9),
+            "{:?}",
+            plan.violations()
+        );
     }
 
     #[test]

@@ -219,6 +219,8 @@ pub(crate) fn build_report(
         })
         .map(|(k, d)| MinSeparation {
             distance_m: d,
+            // Sampled at the simulation step: nothing proven between samples.
+            lower_bound_m: 0.0,
             pair: trace.min_pair[k],
             time_s: trace.time_s[k],
         });

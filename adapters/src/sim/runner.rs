@@ -90,7 +90,7 @@ pub struct Simulation {
 fn planned_arrival_s(v: &VehiclePlan, formation_time_s: f64) -> f64 {
     match &v.profile {
         Some(p) => p.arrival_time_s(),
-        None if v.speed_mps > 0.0 => v.length_m / v.speed_mps,
+        None if v.speed_mps > 0.0 => v.length_m() / v.speed_mps,
         None => formation_time_s,
     }
 }
@@ -162,15 +162,18 @@ impl Simulation {
         let mut flyers = Vec::with_capacity(plan.vehicles.len());
         for (k, (vp, params)) in plan.vehicles.iter().zip(aircraft).enumerate() {
             vp.path
-                .start
+                .start()
                 .validated(&format!("plan.vehicles[{k}].path.start"))?;
-            AdapterError::check_positive(format!("plan.vehicles[{k}].path.radius_m"), vp.path.radius_m)?;
+            AdapterError::check_positive(
+                format!("plan.vehicles[{k}].path.radius_m"),
+                vp.path.min_radius_m(),
+            )?;
             let arrival = planned_arrival_s(vp, plan.formation_time_s);
             AdapterError::check_non_negative(format!("plan.vehicles[{k}].arrival_s"), arrival)?;
             let hold_length = params.v_max_mps.max(hold_speed_mps) * (duration_s - arrival).max(0.0)
                 + 2.0 * config.guidance.l1_m;
             let reference = ReferencePath::new(&vp.path, &hold, hold_length)?;
-            let start = vp.path.start;
+            let start = vp.path.start();
             let airspeed_mps = vp.speed_at_time(0.0).clamp(params.v_min_mps, params.v_max_mps);
             // Established on course before t = 0: crabbed into the mean wind so that the
             // ground track starts along the path, `v sin(psi - chi) = -w . n` (n the left
@@ -217,7 +220,7 @@ impl Simulation {
             hold,
             hold_speed_mps,
             formation_time_s: plan.formation_time_s,
-            planned_min_separation_m: plan.min_separation_m,
+            planned_min_separation_m: plan.min_separation_m(),
             trace,
         };
         sim.record();

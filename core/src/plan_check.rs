@@ -1,0 +1,622 @@
+//! Re-checking a plan read from a file, before anyone simulates, exports or uploads it: a plan
+//! file travels, and a plan edited by hand (or by a bug) must be refused, not flown.
+//!
+//! [`check_plan`] runs on every plan read from a file (`reform_scenario::input_file` parses
+//! the file, schema version [`crate::plan::PLAN_SCHEMA_VERSION`], and calls it). It checks:
+//!
+//! - the problem echo: at least one vehicle, one plan per echoed vehicle with the same id, valid
+//!   vehicle limits, a valid `d_min`, one radius bound per vehicle, distinct slots;
+//! - each path: finite, starting at its vehicle's start pose ([`START_POSITION_TOL_M`]) and
+//!   ending on its slot pose ([`END_POSITION_TOL_M`]), with a turning radius of at least `r_min`
+//!   and at most the radius bound, equal to its named decision variable when the plan has one;
+//! - each speed: finite and positive; with a profile, the profile is consistent (arrays of equal
+//!   length, finite, arc lengths from 0 to the path length, times from 0 increasing, arc length
+//!   gained equal to the speed integrated, [`PROFILE_CONSISTENCY_TOL_M`]);
+//! - arrival: every vehicle reaches its slot at the forming time T ([`ARRIVAL_CHECK_TOL_S`]);
+//! - the verdict: `success` equals "no violations"; each vehicle without a declared violation
+//!   flies within its speed limits ([`SPEED_CHECK_TOL_MPS`]) and, under profiles, its
+//!   acceleration limit ([`ACCEL_CHECK_TOL_MPS2`]); the separation, recomputed from the paths
+//!   ([`crate::separation`], certified), is at least `d_min` unless the plan declares the
+//!   separation violation, and the plan's own certified bound is not above a distance the
+//!   vehicles actually reach.
+//!
+//! The first failed check is the error ([`CoreError::PlanCheck`]), naming the check, the
+//! vehicle and the field.
+
+use crate::error::CoreError;
+use crate::plan::{MinSeparation, Plan, Violation, PLAN_SCHEMA_VERSION};
+use crate::pose::Pose;
+use crate::problem::SpeedModel;
+use crate::profile_plan::{profile_tracks_separation, ProfileTrack};
+use crate::separation::{min_separation, PreparedTrack};
+use crate::speed_profile::SpeedProfile;
+use crate::speed_qp::ARRIVAL_TOLERANCE_S;
+
+/// How far a path may start from its vehicle's start position, metres. The planner copies the
+/// start pose into the path and JSON keeps every `f64` exactly, so any difference is an edit; a
+/// micrometre is far above no rounding at all and far below anything that can be flown.
+pub const START_POSITION_TOL_M: f64 = 1e-6;
+
+/// How far a path's start heading may differ from its vehicle's, radians (as
+/// [`START_POSITION_TOL_M`]: the heading is copied).
+pub const START_HEADING_TOL_RAD: f64 = 1e-9;
+
+/// How far a path may end from its slot position, metres. The end of a Dubins path is the
+/// closed-form solution advanced along three segments, exact to the rounding of a few
+/// operations on kilometre-scale numbers (below a nanometre); a millimetre leaves room for
+/// long paths and for other path families solved numerically, and is three orders below the
+/// path-following accuracy of the aircraft (metres).
+pub const END_POSITION_TOL_M: f64 = 1e-3;
+
+/// How far a path's end heading may differ from its slot's, radians: a millimetre over the
+/// shortest turn radius of interest (tens of metres) is below 1e-4 rad; 1e-6 rad is the
+/// rounding of the heading accumulated over three segments with ample room.
+pub const END_HEADING_TOL_RAD: f64 = 1e-6;
+
+/// How far a vehicle's arrival may be from the forming time T, seconds: the arrival
+/// tolerance of the speed-profile solver ([`ARRIVAL_TOLERANCE_S`], 0.1 ms), which bounds the
+/// profiles of plans written before they were retimed to arrive at exactly T; constant-speed
+/// plans arrive at T to rounding.
+pub const ARRIVAL_CHECK_TOL_S: f64 = ARRIVAL_TOLERANCE_S;
+
+/// How far a speed may lie outside the vehicle's `[v_min, v_max]`, m/s: the constant speeds
+/// `l / T` hit `v_max` to rounding, and retiming a profile to arrive at exactly T changes its
+/// speeds by parts per million (3e-5 m/s at 20 m/s); a millimetre per second is far below any
+/// airspeed control.
+pub const SPEED_CHECK_TOL_MPS: f64 = 1e-3;
+
+/// How far a profile's acceleration may exceed the vehicle's `accel_max`, m/s^2 (retiming, as
+/// for [`SPEED_CHECK_TOL_MPS`], changes it by parts per million).
+pub const ACCEL_CHECK_TOL_MPS2: f64 = 1e-3;
+
+/// How far the arc length a profile gains between two nodes may differ from its speeds
+/// integrated over the time between them, metres (plus [`PROFILE_CONSISTENCY_REL_TOL`] of the
+/// interval's length): the profile's times are computed from its speeds and arc lengths, so the
+/// two agree to rounding; a micrometre per interval keeps a 200-node profile within 0.2 mm.
+pub const PROFILE_CONSISTENCY_TOL_M: f64 = 1e-6;
+
+/// Relative part of [`PROFILE_CONSISTENCY_TOL_M`]: rounding of the time sum grows with the
+/// numbers involved.
+pub const PROFILE_CONSISTENCY_REL_TOL: f64 = 1e-9;
+
+/// A claimed certified separation bound may exceed the recomputed attained distance by at most
+/// this, metres: both scans evaluate the same closed-form positions, so beyond rounding a bound
+/// above an attained distance is false.
+pub const SEPARATION_CLAIM_TOL_M: f64 = 1e-6;
+
+/// What [`check_plan`] recomputed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanCheckReport {
+    /// The separation recomputed from the paths and speeds (`None` for a single vehicle).
+    pub min_separation: Option<MinSeparation>,
+}
+
+/// A failed check.
+fn refuse(check: &'static str, vehicle: Option<&str>, field: String, message: String) -> CoreError {
+    CoreError::PlanCheck {
+        check,
+        vehicle: vehicle.map(String::from),
+        field,
+        message,
+    }
+}
+
+/// Checks every claim of `plan` that can be recomputed (module docs).
+///
+/// # Errors
+/// [`CoreError::PlanCheck`] naming the first check that fails, the vehicle and the field.
+pub fn check_plan(plan: &Plan) -> Result<PlanCheckReport, CoreError> {
+    check_problem(plan)?;
+    let declared = |vehicle: &str| {
+        plan.violations().iter().any(|v| match v {
+            Violation::ArrivalWindow { vehicle: id, .. }
+            | Violation::NoPath { vehicle: id, .. }
+            | Violation::SpeedProfile { vehicle: id, .. } => id == vehicle,
+            Violation::NoFormationTime | Violation::NoFormationSpeed { .. } => true,
+            _ => false,
+        })
+    };
+    let t = plan.formation_time_s;
+    if !(t.is_finite() && t >= 0.0) {
+        return Err(refuse(
+            "forming time",
+            None,
+            "formation_time_s".into(),
+            format!("{t} is not a finite time >= 0 s"),
+        ));
+    }
+    let profiled = plan.problem.speed_model == SpeedModel::Profile;
+    for (k, vp) in plan.vehicles.iter().enumerate() {
+        let veh = &plan.problem.vehicles[k];
+        let id = Some(vp.id.as_str());
+        let field = |f: &str| format!("vehicles[{k}].{f}");
+        check_path(plan, k)?;
+        let s = vp.speed_mps;
+        if !(s.is_finite() && s > 0.0) {
+            return Err(refuse(
+                "speed",
+                id,
+                field("speed_mps"),
+                format!("{s} m/s is not a speed > 0"),
+            ));
+        }
+        let arrival_s = match (&vp.profile, profiled) {
+            (Some(p), true) => {
+                check_profile(p, vp.length_m(), &field("profile"), id)?;
+                p.arrival_time_s()
+            }
+            (None, false) => vp.length_m() / s,
+            (Some(_), false) => {
+                return Err(refuse(
+                    "speed model",
+                    id,
+                    field("profile"),
+                    "a profile in a plan of the constant speed model".into(),
+                ))
+            }
+            (None, true) => {
+                if declared(&vp.id) {
+                    // No profile, as the plan declares: nothing flies this vehicle on time.
+                    continue;
+                }
+                return Err(refuse(
+                    "speed model",
+                    id,
+                    field("profile"),
+                    "missing in a plan of the profile speed model".into(),
+                ));
+            }
+        };
+        if (arrival_s - t).abs() > ARRIVAL_CHECK_TOL_S {
+            return Err(refuse(
+                "arrival at T",
+                id,
+                field(if vp.profile.is_some() {
+                    "profile.time_s"
+                } else {
+                    "speed_mps"
+                }),
+                format!("the vehicle reaches its slot at {arrival_s} s, not at the forming time T = {t} s"),
+            ));
+        }
+        if declared(&vp.id) {
+            continue;
+        }
+        // Limits: only a declared violation may break them.
+        let speeds: Vec<f64> = match &vp.profile {
+            Some(p) => p.speed_mps.clone(),
+            None => vec![s],
+        };
+        for (j, &v) in speeds.iter().enumerate() {
+            if v < veh.v_min_mps - SPEED_CHECK_TOL_MPS || v > veh.v_max_mps + SPEED_CHECK_TOL_MPS {
+                let f = if vp.profile.is_some() {
+                    field(&format!("profile.speed_mps[{j}]"))
+                } else {
+                    field("speed_mps")
+                };
+                return Err(refuse(
+                    "speed limits",
+                    id,
+                    f,
+                    format!(
+                        "{v} m/s is outside the vehicle's [{}, {}] m/s and the plan declares no \
+                         violation for it",
+                        veh.v_min_mps, veh.v_max_mps
+                    ),
+                ));
+            }
+        }
+        if let Some(p) = &vp.profile {
+            for j in 1..p.time_s.len() {
+                let dt = p.time_s[j] - p.time_s[j - 1];
+                let a = (p.speed_mps[j] - p.speed_mps[j - 1]).abs() / dt;
+                if a > veh.accel_max_mps2 + ACCEL_CHECK_TOL_MPS2 {
+                    return Err(refuse(
+                        "acceleration limit",
+                        id,
+                        field(&format!("profile.speed_mps[{j}]")),
+                        format!(
+                            "accelerates at {a} m/s^2 between nodes {} and {j}, above accel_max {} m/s^2",
+                            j - 1,
+                            veh.accel_max_mps2
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    let min_separation = check_separation(plan)?;
+    Ok(PlanCheckReport { min_separation })
+}
+
+/// The problem echo and the verdict's own consistency.
+fn check_problem(plan: &Plan) -> Result<(), CoreError> {
+    let p = &plan.problem;
+    let n = p.vehicles.len();
+    if plan.schema_version != PLAN_SCHEMA_VERSION {
+        return Err(refuse(
+            "schema version",
+            None,
+            "schema_version".into(),
+            format!("{}, expected {PLAN_SCHEMA_VERSION}", plan.schema_version),
+        ));
+    }
+    if n == 0 {
+        return Err(refuse(
+            "vehicles",
+            None,
+            "problem.vehicles".into(),
+            "[]: a plan needs at least one vehicle".into(),
+        ));
+    }
+    if plan.vehicles.len() != n {
+        return Err(refuse(
+            "vehicles",
+            None,
+            "vehicles".into(),
+            format!(
+                "{} vehicle plans for {n} vehicles in the problem",
+                plan.vehicles.len()
+            ),
+        ));
+    }
+    if p.radius_bounds_m.len() != n {
+        return Err(refuse(
+            "radius bounds",
+            None,
+            "problem.radius_bounds_m".into(),
+            format!("{} entries for {n} vehicles", p.radius_bounds_m.len()),
+        ));
+    }
+    let wrap =
+        |e: CoreError, vehicle: Option<&str>| refuse("problem", vehicle, "problem".into(), e.to_string());
+    CoreError::check_positive("problem.d_min_m", p.d_min_m).map_err(|e| wrap(e, None))?;
+    let mut slots = std::collections::HashSet::new();
+    for (k, (veh, vp)) in p.vehicles.iter().zip(&plan.vehicles).enumerate() {
+        veh.validate(&format!("problem.vehicles[{k}]"))
+            .map_err(|e| wrap(e, Some(&veh.id)))?;
+        if vp.id != veh.id {
+            return Err(refuse(
+                "vehicle ids",
+                Some(&vp.id),
+                format!("vehicles[{k}].id"),
+                format!("{:?} where the problem has {:?}", vp.id, veh.id),
+            ));
+        }
+        if vp.slot >= n || !slots.insert(vp.slot) {
+            return Err(refuse(
+                "slots",
+                Some(&vp.id),
+                format!("vehicles[{k}].slot"),
+                format!("{} is out of range or taken by another vehicle", vp.slot),
+            ));
+        }
+    }
+    if plan.stored_success() != plan.success() {
+        return Err(refuse(
+            "verdict",
+            None,
+            "success".into(),
+            format!(
+                "{} with {} violations listed",
+                plan.stored_success(),
+                plan.violations().len()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A pose's numbers, checked finite.
+fn finite_pose(pose: Pose, field: &str, vehicle: &str) -> Result<(), CoreError> {
+    pose.validated(field)
+        .map(|_| ())
+        .map_err(|e| refuse("finite numbers", Some(vehicle), field.into(), e.to_string()))
+}
+
+/// Vehicle `k`'s path: finite, from its start to its slot, radius within its bounds.
+fn check_path(plan: &Plan, k: usize) -> Result<(), CoreError> {
+    let vp = &plan.vehicles[k];
+    let veh = &plan.problem.vehicles[k];
+    let id = vp.id.as_str();
+    let field = |f: &str| format!("vehicles[{k}].{f}");
+    let Some(d) = vp.path.as_dubins() else {
+        return Err(refuse(
+            "path family",
+            Some(id),
+            field("path.family"),
+            "this reform checks Dubins paths only".into(),
+        ));
+    };
+    finite_pose(d.start, &field("path.start"), id)?;
+    finite_pose(vp.slot_pose, &field("slot_pose"), id)?;
+    for (j, &l) in d.segment_lengths_m.iter().enumerate() {
+        if !(l.is_finite() && l >= 0.0) {
+            return Err(refuse(
+                "path segments",
+                Some(id),
+                field(&format!("path.segment_lengths_m[{j}]")),
+                format!("{l} is not a length >= 0 m"),
+            ));
+        }
+    }
+    let [r_min, rho_max] = plan.problem.radius_bounds_m[k];
+    let r = d.radius_m;
+    if !(r.is_finite() && r >= veh.r_min_m && r >= r_min) {
+        return Err(refuse(
+            "turning radius",
+            Some(id),
+            field("path.radius_m"),
+            format!("{r} m is below the vehicle's r_min {} m", veh.r_min_m.max(r_min)),
+        ));
+    }
+    if r > rho_max * (1.0 + 1e-12) {
+        return Err(refuse(
+            "turning radius",
+            Some(id),
+            field("path.radius_m"),
+            format!("{r} m is above the radius bound {rho_max} m"),
+        ));
+    }
+    let name = crate::plan::DecisionVariable::radius_name(id);
+    if let Some(x) = plan.decision_variable(&name) {
+        if x != r {
+            return Err(refuse(
+                "decision variables",
+                Some(id),
+                format!("decision_variables[{name}]"),
+                format!("{x} m, but the path's radius is {r} m"),
+            ));
+        }
+    }
+    let start = veh.start;
+    let off_m = d.start.distance_to(&start);
+    if off_m > START_POSITION_TOL_M {
+        let (fx, value) = if (d.start.x - start.x).abs() >= (d.start.y - start.y).abs() {
+            ("path.start.x", d.start.x)
+        } else {
+            ("path.start.y", d.start.y)
+        };
+        return Err(refuse(
+            "path start",
+            Some(id),
+            field(fx),
+            format!(
+                "{value}: the path starts {off_m:.3} m from the vehicle's start ({}, {})",
+                start.x, start.y
+            ),
+        ));
+    }
+    let dh = crate::angle::signed_difference(d.start.heading, start.heading).abs();
+    if dh > START_HEADING_TOL_RAD {
+        return Err(refuse(
+            "path start",
+            Some(id),
+            field("path.start.heading"),
+            format!(
+                "{} rad differs from the vehicle's start heading {} rad",
+                d.start.heading, start.heading
+            ),
+        ));
+    }
+    let end = vp.path.end();
+    let slot = vp.slot_pose;
+    let miss_m = end.distance_to(&slot);
+    if !(miss_m <= END_POSITION_TOL_M) {
+        return Err(refuse(
+            "path end",
+            Some(id),
+            field("path"),
+            format!(
+                "ends at ({:.3}, {:.3}), {miss_m:.3} m from its slot pose ({}, {})",
+                end.x, end.y, slot.x, slot.y
+            ),
+        ));
+    }
+    let dh = crate::angle::signed_difference(end.heading, slot.heading).abs();
+    if !(dh <= END_HEADING_TOL_RAD) {
+        return Err(refuse(
+            "path end",
+            Some(id),
+            field("path"),
+            format!(
+                "ends with heading {} rad, the slot's is {} rad",
+                end.heading, slot.heading
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A profile's arrays: equal lengths, finite, from the start to the end of the path, times
+/// increasing, arc length gained equal to the speed integrated.
+fn check_profile(p: &SpeedProfile, length_m: f64, field: &str, id: Option<&str>) -> Result<(), CoreError> {
+    let n = p.s_m.len();
+    for (name, len) in [("speed_mps", p.speed_mps.len()), ("time_s", p.time_s.len())] {
+        if len != n {
+            return Err(refuse(
+                "profile arrays",
+                id,
+                format!("{field}.{name}"),
+                format!("{len} entries where s_m has {n}"),
+            ));
+        }
+    }
+    if n < 2 {
+        return Err(refuse(
+            "profile arrays",
+            id,
+            format!("{field}.s_m"),
+            format!("{n} nodes, a profile needs at least 2"),
+        ));
+    }
+    for (name, values) in [
+        ("s_m", &p.s_m),
+        ("speed_mps", &p.speed_mps),
+        ("time_s", &p.time_s),
+    ] {
+        if let Some(j) = values.iter().position(|v| !v.is_finite()) {
+            return Err(refuse(
+                "finite numbers",
+                id,
+                format!("{field}.{name}[{j}]"),
+                format!("{} is not a finite number", values[j]),
+            ));
+        }
+    }
+    if let Some(j) = p.speed_mps.iter().position(|&v| v <= 0.0) {
+        return Err(refuse(
+            "profile speeds",
+            id,
+            format!("{field}.speed_mps[{j}]"),
+            format!("{} m/s is not a speed > 0", p.speed_mps[j]),
+        ));
+    }
+    if p.s_m[0] != 0.0 || p.time_s[0] != 0.0 {
+        return Err(refuse(
+            "profile ends",
+            id,
+            format!("{field}.{}", if p.s_m[0] != 0.0 { "s_m[0]" } else { "time_s[0]" }),
+            "a profile starts at arc length 0 at time 0".into(),
+        ));
+    }
+    if (p.s_m[n - 1] - length_m).abs() > END_POSITION_TOL_M {
+        return Err(refuse(
+            "profile ends",
+            id,
+            format!("{field}.s_m[{}]", n - 1),
+            format!("{} m, but the path is {length_m} m long", p.s_m[n - 1]),
+        ));
+    }
+    for j in 1..n {
+        if !(p.time_s[j] > p.time_s[j - 1]) {
+            return Err(refuse(
+                "profile times",
+                id,
+                format!("{field}.time_s[{j}]"),
+                format!("{} s does not follow {} s", p.time_s[j], p.time_s[j - 1]),
+            ));
+        }
+        let ds = p.s_m[j] - p.s_m[j - 1];
+        if ds < 0.0 {
+            return Err(refuse(
+                "profile arc lengths",
+                id,
+                format!("{field}.s_m[{j}]"),
+                format!("{} m is behind {} m", p.s_m[j], p.s_m[j - 1]),
+            ));
+        }
+        let flown = 0.5 * (p.speed_mps[j] + p.speed_mps[j - 1]) * (p.time_s[j] - p.time_s[j - 1]);
+        let tol = PROFILE_CONSISTENCY_TOL_M + PROFILE_CONSISTENCY_REL_TOL * p.s_m[j].abs();
+        if (flown - ds).abs() > tol {
+            return Err(refuse(
+                "profile consistency",
+                id,
+                format!("{field}.time_s[{j}]"),
+                format!(
+                    "between nodes {} and {j} the speeds cover {flown} m in {} s, the arc \
+                     lengths say {ds} m",
+                    j - 1,
+                    p.time_s[j] - p.time_s[j - 1]
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The separation recomputed from the paths and speeds, against the plan's claims.
+fn check_separation(plan: &Plan) -> Result<Option<MinSeparation>, CoreError> {
+    let n = plan.vehicles.len();
+    let t = plan.formation_time_s;
+    let paths: Vec<_> = plan
+        .vehicles
+        .iter()
+        .filter_map(|v| v.path.as_dubins().copied())
+        .collect();
+    let recomputed = if plan.vehicles.iter().all(|v| v.profile.is_some()) {
+        let tracks: Vec<ProfileTrack<'_>> = plan
+            .vehicles
+            .iter()
+            .zip(&paths)
+            .zip(&plan.problem.vehicles)
+            .filter_map(|((vp, path), veh)| {
+                vp.profile.as_ref().map(|profile| ProfileTrack {
+                    path,
+                    profile,
+                    accel_max_mps2: veh.accel_max_mps2,
+                })
+            })
+            .collect();
+        profile_tracks_separation(&tracks, t)
+    } else if plan.vehicles.iter().all(|v| v.profile.is_none()) {
+        let tracks: Vec<PreparedTrack> = plan
+            .vehicles
+            .iter()
+            .zip(&paths)
+            .map(|(vp, path)| PreparedTrack::new(path, vp.speed_mps))
+            .collect();
+        min_separation(&tracks, t)
+    } else {
+        // Some vehicles without a profile (declared violations): no flyable separation.
+        return Ok(None);
+    };
+    match (plan.min_separation, recomputed) {
+        (None, Some(_)) => {
+            return Err(refuse(
+                "separation",
+                None,
+                "min_separation".into(),
+                format!("missing for {n} vehicles"),
+            ))
+        }
+        (Some(claim), Some(truth)) => {
+            if claim.pair.iter().any(|&k| k >= n) || claim.pair[0] == claim.pair[1] {
+                return Err(refuse(
+                    "separation",
+                    None,
+                    "min_separation.pair".into(),
+                    format!("{:?} is not a pair of the plan's {n} vehicles", claim.pair),
+                ));
+            }
+            if !(claim.lower_bound_m <= truth.distance_m + SEPARATION_CLAIM_TOL_M) {
+                return Err(refuse(
+                    "separation",
+                    None,
+                    "min_separation.lower_bound_m".into(),
+                    format!(
+                        "claims at least {} m, but {} and {} come within {} m at t = {:.3} s",
+                        claim.lower_bound_m,
+                        plan.vehicles[truth.pair[0]].id,
+                        plan.vehicles[truth.pair[1]].id,
+                        truth.distance_m,
+                        truth.time_s
+                    ),
+                ));
+            }
+            let declared = plan
+                .violations()
+                .iter()
+                .any(|v| matches!(v, Violation::Separation { .. }));
+            if !declared && !(truth.lower_bound_m >= plan.problem.d_min_m) {
+                return Err(refuse(
+                    "separation",
+                    None,
+                    "min_separation".into(),
+                    format!(
+                        "{} and {} come within {:.3} m (proven at least {:.3} m) at t = {:.3} s, \
+                         below d_min {} m, and the plan declares no separation violation",
+                        plan.vehicles[truth.pair[0]].id,
+                        plan.vehicles[truth.pair[1]].id,
+                        truth.distance_m,
+                        truth.lower_bound_m,
+                        truth.time_s,
+                        plan.problem.d_min_m
+                    ),
+                ));
+            }
+        }
+        _ => {}
+    }
+    Ok(recomputed)
+}
