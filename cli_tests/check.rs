@@ -131,3 +131,56 @@ fn optimizer_and_its_settings_are_read_through_typetag() {
         "{err}"
     );
 }
+
+#[test]
+fn a_plan_file_is_checked_and_a_mutated_one_refused_by_every_reader() {
+    let (code, out, err) = run_reform(&["plan", "--json"], None);
+    assert_eq!(code, 0, "{err}");
+    let good = temp_file("plan_good", "json", &out);
+    let (code, text, err) = run_reform(&["check", &good.display().to_string()], None);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        text.contains("valid") && text.contains("separation recomputed"),
+        "{text}"
+    );
+    // The path of uav2 moved 5 km east: refused by check, simulate, export and upload, exit 2,
+    // with the vehicle, the check and the field named.
+    let mut plan: serde_json::Value = serde_json::from_str(&out).unwrap();
+    plan["vehicles"][1]["path"]["start"]["x"] = serde_json::json!(5000.0);
+    let bad = temp_file("plan_bad", "json", &plan.to_string());
+    let bad = bad.display().to_string();
+    let out_dir = std::env::temp_dir().join(format!("reform_check_export_{}", std::process::id()));
+    let out_dir = out_dir.display().to_string();
+    let home = "47.0,8.0,400";
+    for args in [
+        vec!["check", bad.as_str()],
+        vec!["simulate", bad.as_str()],
+        vec![
+            "export",
+            bad.as_str(),
+            "--home",
+            home,
+            "--format",
+            "wpl",
+            "--out",
+            out_dir.as_str(),
+        ],
+        vec![
+            "mavlink",
+            "upload",
+            bad.as_str(),
+            "--home",
+            home,
+            "--vehicle",
+            "uav1=udpout:127.0.0.1:9",
+        ],
+    ] {
+        let (code, _, err) = run_reform(&args, None);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(
+            err.contains("path start") && err.contains("uav2") && err.contains("vehicles[1].path.start.x"),
+            "{args:?}: {err}"
+        );
+    }
+    assert!(!std::path::Path::new(&out_dir).exists(), "nothing exported");
+}

@@ -136,7 +136,9 @@ fn an_infeasible_scenario_exits_with_1_and_says_why() {
     std::fs::remove_dir_all(&dir).unwrap();
     assert_eq!(code, 1, "stdout: {out}\nstderr: {err}");
     assert!(
-        out.contains("success            no") && out.contains("below v_min"),
+        out.contains("success            no")
+            && out.contains("violation")
+            && out.contains("cannot arrive at T"),
         "{out}"
     );
 }

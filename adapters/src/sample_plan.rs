@@ -7,7 +7,9 @@ use crate::mission::LoiterCircle;
 use reform_core::dubins::shortest;
 use reform_core::formation::PlacementVariable;
 use reform_core::optimizer::Fitness;
-use reform_core::plan::{DecisionVariable, OptimizerReport, Plan, PlanParts, ProblemEcho, VehiclePlan};
+use reform_core::plan::{
+    DecisionVariable, OptimizerReport, Plan, PlanParts, ProblemEcho, VehiclePlan, Violation,
+};
 use reform_core::pose::Pose;
 use reform_core::separation::{min_separation, PreparedTrack};
 use reform_core::vehicle::Vehicle;
@@ -29,8 +31,9 @@ pub const SAMPLE_D_MIN_M: f64 = 40.0;
 /// The three vehicles of the paper flying Dubins paths of radius [`SAMPLE_RADIUS_M`] to the
 /// slots of `circle` at slot angle `theta_o1_rad`, each at the constant speed that makes all
 /// arrive at the time of the longest path flown at 20 m/s (the paper's vehicles: 15-20 m/s,
-/// R_min 150 m). Its separation is scanned like the planner's, so the plan's verdict is honest
-/// (for some slot angles the paths come closer than d_min and the plan fails).
+/// R_min 150 m). Its verdict is honest: the separation is scanned like the planner's, and a
+/// path too short to be flown at `v_min` until T is an arrival-window violation (at the
+/// sample's slot angle 0.3 rad both happen: the plan is sample data, not a solution).
 pub fn triangle_to_circle_plan(circle: LoiterCircle, theta_o1_rad: f64) -> Plan {
     let starts = [
         Pose::new(0.0, 0.0, 0.0),
@@ -98,13 +101,24 @@ pub fn triangle_to_circle_plan(circle: LoiterCircle, theta_o1_rad: f64) -> Plan 
         "radius_m": circle.radius_m,
         "direction": if circle.clockwise { "clockwise" } else { "anticlockwise" },
     });
+    // Honest verdict: a path too short to be flown at 15 m/s or more for T.
+    let violations = vehicles
+        .iter()
+        .filter(|v| v.arrival_window_s[1] < t_s)
+        .map(|v| Violation::ArrivalWindow {
+            vehicle: v.id.clone(),
+            earliest_s: v.arrival_window_s[0],
+            latest_s: v.arrival_window_s[1],
+            formation_time_s: t_s,
+        })
+        .collect();
     Plan::new(PlanParts {
         formation_time_s: t_s,
         min_separation: min_separation(&tracks, t_s),
         problem,
         decision_variables: DecisionVariable::of(&variables, &[theta_o1_rad], &radii),
         vehicles,
-        violations: Vec::new(),
+        violations,
         separation_margin_m: 0.0,
         optimizer: OptimizerReport::none("hand-built", Fitness::feasible(t_s)),
         seed: 0,

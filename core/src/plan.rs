@@ -546,8 +546,8 @@ impl Plan {
         violations.retain(|v| !matches!(v, Violation::Separation { .. }));
         if let Some(s) = min_separation {
             let d_min_m = problem.d_min_m;
-            // `!(>=)`: a NaN bound is a violation too.
-            if !(s.lower_bound_m >= d_min_m) {
+            // A NaN bound is a violation too.
+            if s.lower_bound_m.is_nan() || s.lower_bound_m < d_min_m {
                 let id = |k: usize| vehicles.get(k).map_or_else(|| format!("#{k}"), |v| v.id.clone());
                 violations.push(Violation::Separation {
                     pair: [id(s.pair[0]), id(s.pair[1])],

@@ -53,11 +53,11 @@ pub const END_POSITION_TOL_M: f64 = 1e-3;
 /// rounding of the heading accumulated over three segments with ample room.
 pub const END_HEADING_TOL_RAD: f64 = 1e-6;
 
-/// How far a vehicle's arrival may be from the forming time T, seconds: the arrival
-/// tolerance of the speed-profile solver ([`ARRIVAL_TOLERANCE_S`], 0.1 ms), which bounds the
-/// profiles of plans written before they were retimed to arrive at exactly T; constant-speed
-/// plans arrive at T to rounding.
-pub const ARRIVAL_CHECK_TOL_S: f64 = ARRIVAL_TOLERANCE_S;
+/// How far a vehicle's arrival may be from the forming time T, seconds: twice the arrival
+/// tolerance of the speed-profile solver ([`ARRIVAL_TOLERANCE_S`], 0.1 ms; a profile arrives
+/// within it of T, not exactly at T), the factor two for the rounding of the profile's time
+/// sum; constant-speed plans arrive at T to rounding.
+pub const ARRIVAL_CHECK_TOL_S: f64 = 2.0 * ARRIVAL_TOLERANCE_S;
 
 /// How far a speed may lie outside the vehicle's `[v_min, v_max]`, m/s: the constant speeds
 /// `l / T` hit `v_max` to rounding, and retiming a profile to arrive at exactly T changes its
@@ -402,7 +402,7 @@ fn check_path(plan: &Plan, k: usize) -> Result<(), CoreError> {
     let end = vp.path.end();
     let slot = vp.slot_pose;
     let miss_m = end.distance_to(&slot);
-    if !(miss_m <= END_POSITION_TOL_M) {
+    if miss_m.is_nan() || miss_m > END_POSITION_TOL_M {
         return Err(refuse(
             "path end",
             Some(id),
@@ -414,7 +414,7 @@ fn check_path(plan: &Plan, k: usize) -> Result<(), CoreError> {
         ));
     }
     let dh = crate::angle::signed_difference(end.heading, slot.heading).abs();
-    if !(dh <= END_HEADING_TOL_RAD) {
+    if dh.is_nan() || dh > END_HEADING_TOL_RAD {
         return Err(refuse(
             "path end",
             Some(id),
@@ -489,7 +489,7 @@ fn check_profile(p: &SpeedProfile, length_m: f64, field: &str, id: Option<&str>)
         ));
     }
     for j in 1..n {
-        if !(p.time_s[j] > p.time_s[j - 1]) {
+        if p.time_s[j] <= p.time_s[j - 1] {
             return Err(refuse(
                 "profile times",
                 id,
@@ -579,7 +579,8 @@ fn check_separation(plan: &Plan) -> Result<Option<MinSeparation>, CoreError> {
                     format!("{:?} is not a pair of the plan's {n} vehicles", claim.pair),
                 ));
             }
-            if !(claim.lower_bound_m <= truth.distance_m + SEPARATION_CLAIM_TOL_M) {
+            if claim.lower_bound_m.is_nan() || claim.lower_bound_m > truth.distance_m + SEPARATION_CLAIM_TOL_M
+            {
                 return Err(refuse(
                     "separation",
                     None,
@@ -598,7 +599,7 @@ fn check_separation(plan: &Plan) -> Result<Option<MinSeparation>, CoreError> {
                 .violations()
                 .iter()
                 .any(|v| matches!(v, Violation::Separation { .. }));
-            if !declared && !(truth.lower_bound_m >= plan.problem.d_min_m) {
+            if !declared && (truth.lower_bound_m.is_nan() || truth.lower_bound_m < plan.problem.d_min_m) {
                 return Err(refuse(
                     "separation",
                     None,

@@ -73,10 +73,8 @@ pub fn profile_window_s(vehicle: &Vehicle, path: &DubinsPath, formation_speed_mp
     }
 }
 
-/// The smooth on-time profile of `vehicle` on `path` arriving at `formation_time_s`: the
-/// profile of [`SpeedQp`], which arrives within [`crate::speed_qp::ARRIVAL_TOLERANCE_S`], retimed
-/// to arrive at exactly `formation_time_s` ([`retime`]), so that no vehicle waits at its slot
-/// or is still short of it at T.
+/// The smooth on-time profile of `vehicle` on `path` arriving at `formation_time_s` (within
+/// [`crate::speed_qp::ARRIVAL_TOLERANCE_S`]): the profile of [`SpeedQp`].
 ///
 /// # Errors
 /// As [`SpeedQp::new`] and [`SpeedQp::solve`] (notably [`CoreError::ArrivalOutsideWindow`]).
@@ -88,28 +86,7 @@ pub fn vehicle_profile(
 ) -> Result<SpeedProfile, CoreError> {
     let limits = SpeedLimits::of_vehicle(vehicle);
     let v0 = start_speed_mps(vehicle, formation_speed_mps);
-    let mut p =
-        SpeedQp::new(path, &limits, v0, formation_speed_mps, DEFAULT_INTERVALS)?.solve(formation_time_s)?;
-    retime(&mut p, formation_time_s);
-    Ok(p)
-}
-
-/// Stretches the time axis of `profile` so that it arrives at `arrival_s`: every time
-/// multiplied by `c = arrival_s / arrival`, every speed divided by it, which keeps the arc
-/// lengths and the constant acceleration between nodes (the motion is the same, `c` times
-/// slower). For the QP's profiles `c` differs from 1 by at most `1e-4 s / T`, so speeds and
-/// accelerations change by a few parts in a million.
-pub fn retime(profile: &mut SpeedProfile, arrival_s: f64) {
-    let arrival = profile.arrival_time_s();
-    if !(arrival > 0.0 && arrival_s > 0.0 && arrival.is_finite() && arrival_s.is_finite()) {
-        return;
-    }
-    let c = arrival_s / arrival;
-    profile.time_s.iter_mut().for_each(|t| *t *= c);
-    profile.speed_mps.iter_mut().for_each(|v| *v /= c);
-    if let Some(last) = profile.time_s.last_mut() {
-        *last = arrival_s;
-    }
+    SpeedQp::new(path, &limits, v0, formation_speed_mps, DEFAULT_INTERVALS)?.solve(formation_time_s)
 }
 
 /// A Dubins path flown along a speed profile.
@@ -161,8 +138,8 @@ impl Track for ProfileTrack<'_> {
 /// The scan runs to the first arrival of a profile (or the horizon, when earlier): there every
 /// track moves smoothly. A vehicle whose profile ends before the horizon then waits at its
 /// slot, and over that tail (at most [`crate::speed_qp::ARRIVAL_TOLERANCE_S`] for the
-/// planner's profiles, none after [`retime`]) no pair closes in faster than its speed bounds,
-/// which lowers the certified bound by their sum times the tail.
+/// planner's profiles) no pair closes in faster than the two largest speed bounds, which
+/// lowers the certified bound by their sum times the tail (at most 4 mm at 20 m/s).
 pub fn profile_separation(
     problem: &Problem,
     paths: &[DubinsPath],

@@ -21,6 +21,9 @@ const COARSE_DT_S: f64 = 1e-3;
 /// the sampled minimum is within 45 * 1e-6 / 2 = 23 um of the truth.
 const FINE_DT_S: f64 = 1e-6;
 
+/// Allowance for floating-point rounding of distances of hundreds of metres, metres.
+const ROUNDING_M: f64 = 1e-9;
+
 fn distance<T: Track>(a: &T, b: &T, t: f64) -> f64 {
     let (pa, _) = a.state_at(t);
     let (pb, _) = b.state_at(t);
@@ -42,13 +45,14 @@ fn assert_certified<T: Track>(a: &T, b: &T, horizon: f64, m: MinSeparation, case
     let fine = sampled_min(a, b, m.time_s - 0.05, (m.time_s + 0.05).min(horizon), FINE_DT_S);
     let sampled = coarse.min(fine);
     let bound = m.distance_m - m.lower_bound_m;
+    // The arithmetic is floating point: a nanometre covers its rounding at these distances.
     assert!(
-        m.lower_bound_m <= sampled,
+        m.lower_bound_m <= sampled + ROUNDING_M,
         "{case}: certified {} above sampled {sampled}",
         m.lower_bound_m
     );
     assert!(
-        m.distance_m <= sampled + bound + 1e-9,
+        m.distance_m <= sampled + bound + ROUNDING_M,
         "{case}: reported {} not within {bound} of sampled {sampled}",
         m.distance_m
     );

@@ -174,12 +174,18 @@ fn bad_speeds_are_refused() {
         "arrival at T",
         "vehicles[1].speed_mps",
     );
-    // Limits that the plan's speeds break, with no violation declared.
+    // Limits that the plan's speeds break, with no violation declared: v_max of the fastest
+    // vehicle 1 m/s below its speed.
+    let plan = constant_plan();
+    let speeds: Vec<f64> = (0..3)
+        .map(|k| plan["vehicles"][k]["speed_mps"].as_f64().unwrap())
+        .collect();
+    let fastest = (0..3).max_by(|&a, &b| speeds[a].total_cmp(&speeds[b])).unwrap();
     assert_refused(
-        constant_plan(),
-        |v| v["problem"]["vehicles"][2]["v_max_mps"] = json!(16.0),
+        plan,
+        |v| v["problem"]["vehicles"][fastest]["v_max_mps"] = json!(speeds[fastest] - 1.0),
         "speed limits",
-        "vehicles[2].speed_mps",
+        &format!("vehicles[{fastest}].speed_mps"),
     );
     assert_refused(
         constant_plan(),

@@ -270,7 +270,7 @@ mod tests {
         assert!(!plan.success());
         // a: 900 m, T = 45 s; b: 300 m, latest 20 s: b cannot arrive that late.
         assert!(
-            matches!(&plan.violations()[..], [Violation::ArrivalWindow { vehicle, latest_s, .. }]
+            matches!(plan.violations(), [Violation::ArrivalWindow { vehicle, latest_s, .. }]
                 if vehicle == "b" && (latest_s - 20.0).abs() < 1e-9),
             "{:?}",
             plan.violations()
