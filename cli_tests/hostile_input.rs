@@ -194,6 +194,8 @@ fn vehicles_that_would_share_a_file_are_refused() {
         let path = plan_file(dir.path(), |v| {
             v["vehicles"][0]["id"] = serde_json::json!(ids[0]);
             v["vehicles"][1]["id"] = serde_json::json!(ids[1]);
+            v["problem"]["vehicles"][0]["id"] = serde_json::json!(ids[0]);
+            v["problem"]["vehicles"][1]["id"] = serde_json::json!(ids[1]);
         });
         let out = dir.path().join(format!("out-{}", ids[1]));
         let out = out.display().to_string();

@@ -176,7 +176,7 @@ pub fn check_plan(plan: &Plan) -> Result<PlanCheckReport, CoreError> {
                 } else {
                     "speed_mps"
                 }),
-                format!("the vehicle reaches its slot at {arrival_s} s, not at the forming time T = {t} s"),
+                format!("the vehicle reaches its slot at {arrival_s} s, not at the forming time formation_time_s = {t} s"),
             ));
         }
         if declared(&vp.id) {
@@ -331,12 +331,12 @@ fn check_path(plan: &Plan, k: usize) -> Result<(), CoreError> {
     finite_pose(d.start, &field("path.start"), id)?;
     finite_pose(vp.slot_pose, &field("slot_pose"), id)?;
     for (j, &l) in d.segment_lengths_m.iter().enumerate() {
-        if !(l.is_finite() && l >= 0.0) {
+        if !(l.is_finite() && (0.0..=crate::limits::MAX_LENGTH_M).contains(&l)) {
             return Err(refuse(
                 "path segments",
                 Some(id),
                 field(&format!("path.segment_lengths_m[{j}]")),
-                format!("{l} is not a length >= 0 m"),
+                format!("{l} is not a length in [0, {}] m", crate::limits::MAX_LENGTH_M),
             ));
         }
     }
