@@ -196,6 +196,12 @@ fn vehicles_that_would_share_a_file_are_refused() {
             v["vehicles"][1]["id"] = serde_json::json!(ids[1]);
             v["problem"]["vehicles"][0]["id"] = serde_json::json!(ids[0]);
             v["problem"]["vehicles"][1]["id"] = serde_json::json!(ids[1]);
+            // The plan's own verdict names the vehicles too: rename them there.
+            let renamed = serde_json::to_string(&v["violations"])
+                .unwrap()
+                .replace("\"uav1\"", &format!("{:?}", ids[0]))
+                .replace("\"uav2\"", &format!("{:?}", ids[1]));
+            v["violations"] = serde_json::from_str(&renamed).unwrap();
         });
         let out = dir.path().join(format!("out-{}", ids[1]));
         let out = out.display().to_string();
