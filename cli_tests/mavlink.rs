@@ -198,5 +198,33 @@ fn serve_sim_prints_its_counts_on_sigint_and_sigterm() {
             counts[1].starts_with("uav2: ") && counts[1].contains("\"uploads_accepted\":0"),
             "{counts:?}"
         );
+#[test]
+fn upload_time_outs_out_of_their_bounds_are_refused_naming_the_flag() {
+    // No vehicle is contacted: the options are checked first (exit 2, not a panic's 101).
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/triangle_to_circle.toml");
+    let vehicle = "uav1=udpout:127.0.0.1:9";
+    for (flag, value) in [
+        ("--total-timeout-s", "1e20"),
+        ("--total-timeout-s", "nan"),
+        ("--connect-timeout-s", "0"),
+        ("--connect-timeout-s", "inf"),
+        ("--retry-timeout-ms", "18446744073709551615"),
+    ] {
+        let (code, out, err) = run_reform(
+            &[
+                "mavlink",
+                "upload",
+                file,
+                "--home",
+                "47.397742,8.545594,488",
+                "--vehicle",
+                vehicle,
+                flag,
+                value,
+            ],
+            None,
+        );
+        assert_eq!(code, 2, "{flag} {value}: {out}\n{err}");
+        assert!(err.contains(flag), "{flag} {value}: {err}");
     }
 }

@@ -12,6 +12,7 @@ use reform_adapters::mavlink::params::plan_params;
 use reform_adapters::mavlink::sim_source::simulated_fleet;
 use reform_adapters::mavlink::state_source::{MissionSchedule, PlannedTrajectory, StateSource};
 use reform_adapters::mavlink::transport::UdpLink;
+use reform_adapters::mavlink::upload::{timeout_of_s, MAX_RETRY_TIMEOUT_S, MAX_TOTAL_TIMEOUT_S};
 use reform_adapters::mavlink::upload::{upload_mission, UploadConfig, UploadOutcome};
 use reform_adapters::mavlink::MavlinkVersion;
 use reform_adapters::mission::plan_missions;
@@ -70,6 +71,10 @@ pub struct UploadArgs {
     /// Re-sends of one message before giving up.
     #[arg(long, default_value_t = 10)]
     pub max_retries: u32,
+    /// Give up on a vehicle that has sent no HEARTBEAT within this, seconds (when its
+    /// address or system id is to be learnt from it).
+    #[arg(long, default_value_t = 10.0)]
+    pub connect_timeout_s: f64,
     /// Bound of each vehicle's whole upload, seconds.
     #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
     pub total_timeout_s: f64,
@@ -140,17 +145,16 @@ fn upload(a: UploadArgs) -> anyhow::Result<ExitCode> {
     let plan = load_plan(&a.input)?;
     let options = mission_options(&a.mission, &a.home, &plan)?;
     let missions = plan_missions(&plan, &options)?;
-    if !(a.total_timeout_s.is_finite() && a.total_timeout_s > 0.0) {
-        bail!(
-            "--total-timeout-s must be finite and positive, got {}",
-            a.total_timeout_s
-        );
-    }
     let config = UploadConfig {
         target_system: a.target_system,
-        retry_timeout: Duration::from_millis(a.retry_timeout_ms.max(1)),
+        retry_timeout: timeout_of_s(
+            "--retry-timeout-ms",
+            a.retry_timeout_ms as f64 / 1e3,
+            MAX_RETRY_TIMEOUT_S,
+        )?,
         max_retries: a.max_retries,
-        total_timeout: Duration::from_secs_f64(a.total_timeout_s),
+        connect_timeout: timeout_of_s("--connect-timeout-s", a.connect_timeout_s, MAX_TOTAL_TIMEOUT_S)?,
+        total_timeout: timeout_of_s("--total-timeout-s", a.total_timeout_s, MAX_TOTAL_TIMEOUT_S)?,
         version: if a.mavlink1 {
             MavlinkVersion::V1
         } else {

@@ -344,7 +344,7 @@ mod tests {
     fn item(k: u16) -> MissionItem {
         MissionItem {
             command: ::mavlink::dialects::common::MavCmd::MAV_CMD_NAV_WAYPOINT,
-            frame: MavFrame::MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
+            frame: MavFrame::MAV_FRAME_GLOBAL_RELATIVE_ALT,
             current: k == 0,
             autocontinue: true,
             params: [0.0; 4],
