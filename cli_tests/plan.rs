@@ -117,17 +117,23 @@ fn a_scenario_file_is_planned() {
 
 #[test]
 fn an_infeasible_scenario_exits_with_1_and_says_why() {
-    let text = std::fs::read_to_string(concat!(
+    let mut text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/scenarios/triangle_to_circle.toml"
     ))
-    .unwrap()
-    .replace("v_min_mps = 15.0", "v_min_mps = 20.0")
-    .replace(
-        "speed_model = \"constant\"",
-        "speed_model = \"constant\"\nrho_max_m = 150.0",
-    )
-    .replace("iterations = 200", "iterations = 10");
+    .unwrap();
+    // Each edit must find its line, or the scenario is not the infeasible one this test means.
+    for (from, to) in [
+        ("v_min_mps = 15.0", "v_min_mps = 20.0"),
+        (
+            "speed_model = \"constant\"",
+            "speed_model = \"constant\"\nrho_max_m = 150.0",
+        ),
+        ("iterations = 200", "iterations = 10"),
+    ] {
+        assert!(text.contains(from), "the scenario has no {from:?}");
+        text = text.replace(from, to);
+    }
     let dir = std::env::temp_dir().join(format!("reform-plan-infeasible-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("infeasible.toml");

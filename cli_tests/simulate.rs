@@ -36,10 +36,23 @@ fn csv_and_svg_are_written_and_wind_is_reported() {
         ],
         None,
     );
-    // Wind may or may not break the thresholds; the run completes and says which.
-    assert!(code == 0 || code == 1, "stderr: {err}");
+    // The plan is timed for still air: 5 m/s from the south changes every ground speed by up
+    // to 5 m/s, so over the 59 s re-forming the vehicles arrive seconds apart (18.6 s spread
+    // for this seed), far beyond the 1 s threshold: the verdict is FAILED, exit code 1.
+    assert_eq!(code, 1, "stderr: {err}\n{out}");
     assert!(out.contains("wind 5.0 m/s from 180 deg"), "{out}");
-    assert!(out.contains("success") || out.contains("FAILED"), "{out}");
+    assert!(out.contains("FAILED") && !out.contains("success"), "{out}");
+    let spread_s: f64 = out
+        .split("arrival spread ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no arrival spread in {out}"));
+    assert!(spread_s > 1.0, "{spread_s}");
+    assert!(
+        out.contains(&format!("arrival spread {spread_s:.3} s exceeds 1 s")),
+        "{out}"
+    );
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     assert_eq!(

@@ -11,6 +11,11 @@ use reform_adapters::sim::{simulate, AircraftParams, HoldPattern, SimConfig, Win
 use reform_core::vehicle::Vehicle;
 use reform_core::Pose;
 
+/// How far a flown distance between two vehicles may be from the planned one, metres: each
+/// follows its path to under 2 m (the paper's figure, asserted below), so a distance moves by
+/// under 4 m; 5 m leaves a margin for the 50 Hz sampling.
+const FOLLOWING_SEPARATION_TOLERANCE_M: f64 = 5.0;
+
 fn paper_aircraft() -> Vec<AircraftParams> {
     paper_case::vehicles()
         .iter()
@@ -32,13 +37,36 @@ fn paper_case_in_calm_air_meets_the_paper_figures() {
     );
     let sep = r.min_separation.unwrap();
     assert!(sep.distance_m >= 40.0, "{sep:?}");
-    // The flown separation is within a few metres of the planned one (the paths are followed
-    // to under 2 m, and the planned figure is sampled).
+    // Each phase against its own truth. Re-forming (t <= T): the flown minimum is within a
+    // few metres of the planned one (the paths are followed to under 2 m each, so a distance
+    // moves by under 4 m). Holding (t > T): the vehicles circle rigidly on their slots, so
+    // the distances are those between the slot poses, again within the following error.
+    let trace = &out.trace;
+    let phase_min = |hold: bool| {
+        trace
+            .time_s
+            .iter()
+            .zip(&trace.min_separation_m)
+            .filter(|(t, _)| (**t > plan.formation_time_s) == hold)
+            .map(|(_, d)| *d)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (forming, holding) = (phase_min(false), phase_min(true));
     assert!(
-        (sep.distance_m - plan.min_separation_m()).abs() < 5.0 || sep.time_s > plan.formation_time_s,
-        "flown {sep:?} planned {}",
+        (forming - plan.min_separation_m()).abs() < FOLLOWING_SEPARATION_TOLERANCE_M,
+        "flown {forming} planned {}",
         plan.min_separation_m()
     );
+    let slots: Vec<_> = plan.vehicles.iter().map(|v| v.slot_pose).collect();
+    let slot_min = (0..slots.len())
+        .flat_map(|i| (i + 1..slots.len()).map(move |j| (i, j)))
+        .map(|(i, j)| slots[i].distance_to(&slots[j]))
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        (holding - slot_min).abs() < FOLLOWING_SEPARATION_TOLERANCE_M,
+        "holding {holding} slots {slot_min}"
+    );
+    assert!(holding >= 40.0, "{holding}");
     assert!(r.success, "{:?}", r.failures);
     for v in &r.vehicles {
         assert_eq!(v.capture_time_s, Some(0.0));

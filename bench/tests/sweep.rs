@@ -169,19 +169,27 @@ fn every_method_gets_the_same_counted_budget() {
     let reached = calls.load(Ordering::SeqCst);
     let counted: usize = sweep.records.iter().map(|r| r.evaluations).sum();
     assert_eq!(reached, counted);
-    // Gaps: zero for the best method of each problem, non-negative everywhere.
+    // Gaps: a run has one exactly when it found a plan; zero for the best method of each
+    // problem, non-negative everywhere.
+    let mut checked = 0;
     for p in ["random-0000", "random-0001", "random-0002"] {
-        let gaps: Vec<f64> = sweep
-            .records
-            .iter()
-            .filter(|r| r.problem == p)
-            .filter_map(|r| r.gap)
-            .collect();
+        let runs: Vec<_> = sweep.records.iter().filter(|r| r.problem == p).collect();
+        for r in &runs {
+            assert_eq!(r.gap.is_some(), r.success, "{r:?}");
+        }
+        let gaps: Vec<f64> = runs.iter().filter_map(|r| r.gap).collect();
         if !gaps.is_empty() {
-            assert!(gaps.contains(&0.0));
-            assert!(gaps.iter().all(|&g| g >= 0.0));
+            assert!(gaps.contains(&0.0), "{p}: {gaps:?}");
+            assert!(gaps.iter().all(|&g| g >= 0.0), "{p}: {gaps:?}");
+            checked += 1;
         }
     }
+    // The gap checks above ran: some method found a plan on some problem.
+    assert!(
+        checked > 0,
+        "no method found a plan on any problem: {:?}",
+        sweep.records
+    );
 }
 
 #[test]
