@@ -274,7 +274,8 @@ impl Path for PlannedPath {
 pub struct VehiclePlan {
     /// Vehicle id.
     pub id: String,
-    /// Index of the slot it takes in the target formation.
+    /// Index of the slot it takes in the target formation, 0-based (slot 0 is the formation's
+    /// first; the command line's tables print it 1-based).
     pub slot: usize,
     /// The slot pose it reaches at the formation time.
     pub slot_pose: Pose,

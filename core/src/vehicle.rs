@@ -50,6 +50,35 @@ impl Vehicle {
         }
     }
 
+    /// A builder with every limit named, for code that would otherwise pass
+    /// [`Vehicle::new`] three bare floats in an order that is easy to swap:
+    ///
+    /// ```
+    /// use reform_core::vehicle::Vehicle;
+    /// use reform_core::Pose;
+    ///
+    /// let v = Vehicle::builder("uav1", Pose::new(0.0, 0.0, 0.0))
+    ///     .speed_range_mps(15.0, 20.0)
+    ///     .r_min_m(150.0)
+    ///     .build()?;
+    /// assert_eq!((v.v_min_mps, v.v_max_mps, v.r_min_m), (15.0, 20.0, 150.0));
+    /// // A missing limit is an error naming it, not a default.
+    /// let e = Vehicle::builder("uav2", Pose::new(0.0, 0.0, 0.0)).r_min_m(150.0).build();
+    /// assert!(e.unwrap_err().to_string().contains("uav2.v_min"));
+    /// # Ok::<(), reform_core::CoreError>(())
+    /// ```
+    pub fn builder(id: impl Into<String>, start: Pose) -> VehicleBuilder {
+        VehicleBuilder {
+            id: id.into(),
+            start,
+            speed_range_mps: None,
+            r_min_m: None,
+            speed_mps: None,
+            bank_max_rad: None,
+            accel_max_mps2: DEFAULT_ACCEL_MAX_MPS2,
+        }
+    }
+
     /// Minimum turning radius at speed `v` for bank limit `phi_max`, docs/model.md (2).
     pub fn r_min_from_bank(speed_mps: f64, bank_max_rad: f64) -> f64 {
         speed_mps * speed_mps / (GRAVITY_MPS2 * bank_max_rad.tan())
@@ -127,5 +156,84 @@ impl Vehicle {
             }
         }
         Ok(())
+    }
+}
+
+/// Builds a [`Vehicle`] with named limits ([`Vehicle::builder`]); [`VehicleBuilder::build`]
+/// validates it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VehicleBuilder {
+    id: String,
+    start: Pose,
+    speed_range_mps: Option<(f64, f64)>,
+    r_min_m: Option<f64>,
+    speed_mps: Option<f64>,
+    bank_max_rad: Option<f64>,
+    accel_max_mps2: f64,
+}
+
+impl VehicleBuilder {
+    /// The speed range, m/s: `v_min_mps` then `v_max_mps` (required).
+    pub fn speed_range_mps(mut self, v_min_mps: f64, v_max_mps: f64) -> Self {
+        self.speed_range_mps = Some((v_min_mps, v_max_mps));
+        self
+    }
+
+    /// The minimum turning radius, metres (required).
+    pub fn r_min_m(mut self, r_min_m: f64) -> Self {
+        self.r_min_m = Some(r_min_m);
+        self
+    }
+
+    /// The airspeed at the start, m/s (optional).
+    pub fn start_speed_mps(mut self, speed_mps: f64) -> Self {
+        self.speed_mps = Some(speed_mps);
+        self
+    }
+
+    /// The bank-angle limit, radians (optional).
+    pub fn bank_max_rad(mut self, bank_max_rad: f64) -> Self {
+        self.bank_max_rad = Some(bank_max_rad);
+        self
+    }
+
+    /// The longitudinal acceleration limit, m/s^2 (default [`DEFAULT_ACCEL_MAX_MPS2`]).
+    pub fn accel_max_mps2(mut self, accel_max_mps2: f64) -> Self {
+        self.accel_max_mps2 = accel_max_mps2;
+        self
+    }
+
+    /// The vehicle, validated ([`Vehicle::validate`], error paths prefixed by its id).
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidParameter`] naming a required limit that was not set, or the error
+    /// of [`Vehicle::validate`].
+    pub fn build(self) -> Result<Vehicle, CoreError> {
+        let Some((v_min_mps, v_max_mps)) = self.speed_range_mps else {
+            return Err(CoreError::invalid(
+                format!("{}.v_min", self.id),
+                "none",
+                "is required (speed_range_mps)",
+            ));
+        };
+        let Some(r_min_m) = self.r_min_m else {
+            return Err(CoreError::invalid(
+                format!("{}.r_min", self.id),
+                "none",
+                "is required (r_min_m)",
+            ));
+        };
+        let v = Vehicle {
+            id: self.id,
+            start: self.start,
+            speed_mps: self.speed_mps,
+            v_min_mps,
+            v_max_mps,
+            r_min_m,
+            bank_max_rad: self.bank_max_rad,
+            accel_max_mps2: self.accel_max_mps2,
+        };
+        v.validate(&v.id)?;
+        Ok(v)
     }
 }
