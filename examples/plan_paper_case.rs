@@ -1,6 +1,6 @@
 //! One whole plan of one of the paper's cases with the default budget and seed, printed with
 //! full precision: the program that the planner's instruction counts are taken on
-//! (`valgrind --tool=callgrind`, see `docs/planner.md`), and a quick check that a speed-up
+//! (`valgrind --tool=callgrind` on the `profiling` build, see `docs/planner.md`), and a quick check that a speed-up
 //! leaves the plan unchanged (the printed fingerprint covers the named decision variables after
 //! the repair; the fitness and the separation are printed in full).
 //!
