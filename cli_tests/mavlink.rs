@@ -198,6 +198,9 @@ fn serve_sim_prints_its_counts_on_sigint_and_sigterm() {
             counts[1].starts_with("uav2: ") && counts[1].contains("\"uploads_accepted\":0"),
             "{counts:?}"
         );
+    }
+}
+
 #[test]
 fn upload_time_outs_out_of_their_bounds_are_refused_naming_the_flag() {
     // No vehicle is contacted: the options are checked first (exit 2, not a panic's 101).
