@@ -1,8 +1,8 @@
 //! The optimiser trait and what it works on: an objective over a box with periodic dimensions.
 //!
 //! The split follows argmin: the problem ([`Objective`]), the method ([`Minimizer`], for most
-//! methods a [`Solver`](crate::executor::Solver) run by the one
-//! [`Executor`](crate::executor::Executor)), its budget ([`Budget`]) and what a run returns
+//! methods a [`Solver`] run by the one
+//! [`Executor`]), its budget ([`Budget`]) and what a run returns
 //! ([`OptimizationResult`]). A method used from code needs nothing more; one that scenario files
 //! name by `type = "pso"` with its settings also implements [`Optimizer`], the typetag registry
 //! (which needs serde). Implementations live in `reform-optimizers`.
