@@ -93,17 +93,8 @@ fn every_shipped_scenario_plans_to_a_plan_that_checks_out() {
         // sample agrees with the reported minimum within the scan's and the planner's
         // resolutions.
         let scanned = dense_min_separation_m(&plan);
-        assert!(
-            scanned >= scenario.problem.options.d_min_m,
-            "{name}: sampled {scanned} m"
-        );
-        let v_rel = 2.0
-            * scenario
-                .problem
-                .vehicles
-                .iter()
-                .map(|v| v.v_max_mps)
-                .fold(0.0, f64::max);
+        assert!(scanned >= problem.options.d_min_m, "{name}: sampled {scanned} m");
+        let v_rel = 2.0 * problem.vehicles.iter().map(|v| v.v_max_mps).fold(0.0, f64::max);
         let resolution_m = SEPARATION_REPORT_TOLERANCE_M + v_rel * SCAN_STEP_S / 2.0;
         assert!(
             (scanned - plan.min_separation_m).abs() <= resolution_m,
