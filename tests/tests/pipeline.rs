@@ -97,9 +97,9 @@ fn every_shipped_scenario_plans_to_a_plan_that_checks_out() {
         let v_rel = 2.0 * problem.vehicles.iter().map(|v| v.v_max_mps).fold(0.0, f64::max);
         let resolution_m = SEPARATION_REPORT_TOLERANCE_M + v_rel * SCAN_STEP_S / 2.0;
         assert!(
-            (scanned - plan.min_separation_m).abs() <= resolution_m,
+            (scanned - plan.min_separation_m()).abs() <= resolution_m,
             "{name}: sampled {scanned} m, reported {} m",
-            plan.min_separation_m
+            plan.min_separation_m()
         );
         // The JSON a ground station or another planner reads gives back the same plan.
         let json = serde_json::to_string(&plan).unwrap();
