@@ -275,6 +275,16 @@ fn check_problem(plan: &Plan) -> Result<(), CoreError> {
     for (k, (veh, vp)) in p.vehicles.iter().zip(&plan.vehicles).enumerate() {
         veh.validate(&format!("problem.vehicles[{k}]"))
             .map_err(|e| wrap(e, Some(&veh.id)))?;
+        // The echoed radius bounds: a turning radius of the limits, the lower one at least the
+        // vehicle's r_min, the upper one at least the lower one.
+        let [lower_m, upper_m] = p.radius_bounds_m[k];
+        let bounds_field = |j: usize| format!("problem.radius_bounds_m[{k}][{j}]");
+        let radius_range = |j: usize, value: f64, low: f64| {
+            crate::limits::check_range(bounds_field(j), value, low, crate::limits::MAX_LENGTH_M, "m")
+                .map_err(|e| refuse("radius bounds", Some(&veh.id), bounds_field(j), e.to_string()))
+        };
+        radius_range(0, lower_m, veh.r_min_m.max(crate::limits::MIN_TURN_RADIUS_M))?;
+        radius_range(1, upper_m, lower_m)?;
         if vp.id != veh.id {
             return Err(refuse(
                 "vehicle ids",

@@ -4,6 +4,8 @@
 //! evaluations, on the paper's triangle-to-circle case under both kinds of budget, and for
 //! the PSO also on the ten-vehicle case. The figures were printed by that commit's code with
 //! this test's calls; a change of any of them means that the seeded search itself changed.
+//! One pin (Nelder-Mead under an evaluation budget) was re-recorded when the search began to
+//! test the certified lower bound of the separation; the others were unchanged by it.
 
 use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::planner::Planner;
@@ -38,8 +40,11 @@ const BEFORE: [(Budget, &str, u64, u64, usize); 11] = [
     (
         Budget::Evaluations(3000),
         "nelder_mead",
-        0x4050dfef9db22d0e,
-        0x0a1a5329b1b33ed3,
+        // Re-recorded when feasibility began to test the certified lower bound of the
+        // separation (the pre-port loop gave 0x4050dfef9db22d0e, 0x0a1a5329b1b33ed3): a
+        // simplex vertex that passed by the reported minimum fails by the bound.
+        0x40553f6c8b439581,
+        0x579dc1b4ebc2f94d,
         3000,
     ),
     (
@@ -113,17 +118,21 @@ fn every_optimizer_gives_the_answer_it_gave_with_its_own_loop() {
         Box::new(RandomSearch {}),
         Box::new(GridSearch {}),
     ];
+    // Every mismatch is collected, with the figures the code gives now, before failing.
+    let mut mismatches = Vec::new();
     for (budget, name, t_bits, x_print, evaluations) in BEFORE {
         let m = methods.iter().find(|m| m.name() == name).unwrap();
         let r = m.minimize(&objective, &space, budget, 7).unwrap();
-        assert_eq!(
-            (r.best.value.to_bits(), fingerprint(&r.best_x), r.evaluations),
-            (t_bits, x_print, evaluations),
-            "{name} under {budget:?}: T = {} s",
-            r.best.value
-        );
+        let now = (r.best.value.to_bits(), fingerprint(&r.best_x), r.evaluations);
+        if now != (t_bits, x_print, evaluations) {
+            mismatches.push(format!(
+                "{name} under {budget:?}: now ({:#x}, {:#x}, {}), T = {} s",
+                now.0, now.1, now.2, r.best.value
+            ));
+        }
         assert!(r.best.is_feasible(), "{name}");
     }
+    assert!(mismatches.is_empty(), "{}", mismatches.join("\n"));
     let r = StructuredSearch::default()
         .solve(&triangle_to_circle(), &objective, &space, 3000, 7)
         .unwrap();

@@ -46,7 +46,8 @@ impl ScenarioError {
             ScenarioError::Invalid(e) => match e {
                 CoreError::NotFinite { field, .. }
                 | CoreError::InvalidParameter { field, .. }
-                | CoreError::Dimension { field, .. } => Some(field),
+                | CoreError::Dimension { field, .. }
+                | CoreError::PlanCheck { field, .. } => Some(field),
                 _ => None,
             },
         }
