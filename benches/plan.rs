@@ -8,8 +8,8 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use reform_core::optimizer::Objective;
 use reform_core::planner::{Planner, DEFAULT_BUDGET, DEFAULT_SEED};
-use reform_formations::paper_cases::{ten_circle_to_circle, triangle_to_circle};
 use reform_optimizers::Pso;
+use reform_scenario::paper_cases::{ten_circle_to_circle, triangle_to_circle};
 
 fn whole_plans(c: &mut Criterion) {
     let pso = Pso::default();

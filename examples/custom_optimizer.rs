@@ -17,7 +17,7 @@ use reform_core::executor::{Run, Solver, Step};
 use reform_core::optimizer::{Budget, Fitness};
 use reform_core::planner::{Planner, DEFAULT_SEED};
 use reform_core::CoreError;
-use reform_formations::paper_cases::triangle_to_circle;
+use reform_scenario::paper_cases::triangle_to_circle;
 
 /// Step factor of the 1/5 rule: widen by this after a success, narrow by its fourth root
 /// after a failure, which balances at one success in five (Rechenberg 1973).

@@ -7,8 +7,8 @@
 //! Run: `cargo run --release --example plan_paper_case -- [3|10] [repeats]`.
 
 use reform_core::planner::{Planner, DEFAULT_BUDGET, DEFAULT_SEED};
-use reform_formations::paper_cases::{ten_circle_to_circle, triangle_to_circle};
 use reform_optimizers::Pso;
+use reform_scenario::paper_cases::{ten_circle_to_circle, triangle_to_circle};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();

@@ -59,7 +59,7 @@ fn impossible_specs_are_errors_naming_the_field() {
 #[test]
 fn paper_cases_are_valid() {
     let cases = paper_cases();
-    assert!(cases.len() >= 3);
+    assert_eq!(cases.len(), 4);
     for c in &cases {
         c.problem.validate().unwrap();
     }

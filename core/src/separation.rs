@@ -30,11 +30,11 @@
 //!   `d0 + r0 tau - a_sum tau^2 / 2` and `d1 - r1 (h - tau) - a_sum (h - tau)^2 / 2`: with
 //!   `r'' >= -a_sum` (above), the distance lies above both parabolas, whose difference is
 //!   linear in `tau`, so the least of their upper envelope is at an end or at that point
-//!   ([`interval_lower_bound`]).
+//!   (`interval_lower_bound`).
 //!
 //! Where an interval's bound falls more than [`SEPARATION_CERTIFICATE_TOL_M`] below the running
 //! minimum (and below the level the caller needs, `stop_below_m` when positive), the interval
-//! is halved ([`certify_interval`]); each halving divides the parabolas' slack, about
+//! is halved (`certify_interval`); each halving divides the parabolas' slack, about
 //! `a_sum h^2 / 8`, by four. The bound of a pair is the least over its intervals; pairs that
 //! the coarse pass keeps above the running minimum are above the reported minimum anyway. So
 //! `distance_m - lower_bound_m` is the scan's error bound: at most
@@ -395,7 +395,7 @@ fn interval_lower_bound(s0: Sample, s1: Sample, v_sum: f64, a_sum: f64) -> f64 {
     speed_bound.max(accel_bound)
 }
 
-/// Most halvings of one interval of the scan by [`certify_interval`]: each halving divides
+/// Most halvings of one interval of the scan by `certify_interval`: each halving divides
 /// the slack of the tangent-parabola bound (about `a_sum h^2 / 8`) by four, so twenty take an
 /// interval of a second to a microsecond, far below what [`SEPARATION_CERTIFICATE_TOL_M`]
 /// needs; the cap only bounds the work where the distance has a kink (a collision).

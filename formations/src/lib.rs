@@ -16,7 +16,6 @@ pub mod diamond;
 pub mod echelon;
 pub mod grid;
 pub mod line;
-pub mod paper_cases;
 pub mod placement;
 pub mod rigid;
 pub mod slot_offset;

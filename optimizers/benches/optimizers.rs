@@ -10,8 +10,8 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::planner::Planner;
-use reform_formations::paper_cases::triangle_to_circle;
 use reform_optimizers::{ArgminPso, GridSearch, NelderMead, Pso, RandomSearch, SimulatedAnnealing};
+use reform_scenario::paper_cases::triangle_to_circle;
 
 /// Evaluations per run: the paper's 30 particles x 100 iterations, as in `reform bench`.
 const EVALUATIONS: usize = 3_000;

@@ -9,9 +9,9 @@
 
 use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::planner::Planner;
-use reform_formations::paper_cases::{ten_circle_to_circle, triangle_to_circle};
 use reform_optimizers::structured::StructuredSearch;
 use reform_optimizers::{ArgminPso, GridSearch, NelderMead, Pso, RandomSearch, SimulatedAnnealing};
+use reform_scenario::paper_cases::{ten_circle_to_circle, triangle_to_circle};
 
 /// FNV-1a over the bits of a point.
 fn fingerprint(x: &[f64]) -> u64 {

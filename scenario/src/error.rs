@@ -30,7 +30,7 @@ pub enum ScenarioError {
         message: String,
     },
     /// A value that parses but is refused: out of its range, inconsistent with another, or
-    /// beyond a limit of [`crate::limits`]. The core error names the field by its path in the
+    /// beyond a limit of [`reform_core::limits`]. The core error names the field by its path in the
     /// file.
     #[error(transparent)]
     Invalid(#[from] CoreError),

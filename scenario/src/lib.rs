@@ -14,6 +14,8 @@
 //!   the [`PlanRun`]: the one place where a scenario becomes a planner run, used by every
 //!   command of `reform` and the examples.
 //!
+//! - [`paper_cases`]: the paper's cases, read from the shipped `scenarios/*.toml` files.
+//!
 //! This crate links the built-in formations (`reform-formations`) and optimisers
 //! (`reform-optimizers`), so that every `type = "..."` they register is known to a program that
 //! reads scenarios through it.
@@ -26,6 +28,7 @@ use reform_optimizers as _;
 
 pub mod error;
 pub mod input_file;
+pub mod paper_cases;
 pub mod planner_run;
 pub mod scenario_file;
 

@@ -451,7 +451,7 @@ impl ScenarioFile {
     /// as the planner checks it ([`Planner::validate`]: at least one and at most
     /// [`MAX_VEHICLES`] vehicles, unique ids, every number within [`reform_core::limits`],
     /// the options, the formation holds the vehicles), and the optimiser's settings and budget
-    /// ([`reform_core::optimizer::Optimizer::validate`]). `reform check` and `reform plan` run
+    /// ([`reform_core::optimizer::Minimizer::validate`]). `reform check` and `reform plan` run
     /// exactly this.
     ///
     /// # Errors

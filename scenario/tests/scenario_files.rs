@@ -88,10 +88,10 @@ fn paper_cases_read_as_documented() {
     let ten = Scenario::from_path(scenarios_dir().join("ten_circle_to_circle.toml")).unwrap();
     assert_eq!(ten.problem.vehicles.len(), 10);
     assert_eq!(ten.problem.options.assignment, SlotAssignment::Optimal);
-    // The ten start on a circle of radius 300 m around the origin, headings tangent.
+    // The ten start on a circle of radius 400 m around the origin, headings tangent.
     for v in &ten.problem.vehicles {
         let r = v.start.x.hypot(v.start.y);
-        assert!((r - 300.0).abs() < 1e-3, "{r}");
+        assert!((r - 400.0).abs() < 1e-3, "{r}");
         let tangent = v.start.y.atan2(v.start.x) + std::f64::consts::FRAC_PI_2;
         assert!(reform_core::angle::signed_difference(v.start.heading, tangent).abs() < 1e-7);
     }

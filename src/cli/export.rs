@@ -9,7 +9,7 @@ use reform_adapters::mission::{
 };
 use reform_core::plan::Plan;
 use reform_core::vehicle::Vehicle;
-use reform_formations::paper_cases;
+use reform_scenario::paper_cases;
 use reform_scenario::{InputFile, Scenario};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -75,7 +75,7 @@ pub struct ExportArgs {
 }
 
 /// Reads a plan from `path`: a JSON [`Plan`] (`reform plan --json` output), re-checked by
-/// [`reform_core::plan_check::read_plan`], or a scenario (`.toml`, or a `.json` with a
+/// [`reform_core::plan_check::check_plan`], or a scenario (`.toml`, or a `.json` with a
 /// `formation`), which is planned here with its optimiser, budget and seed (PSO and the
 /// planner's defaults when it names none).
 ///

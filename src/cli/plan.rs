@@ -6,7 +6,7 @@ use clap::Args;
 use reform_core::path::Path as _;
 use reform_core::plan::Plan;
 use reform_core::problem::{Problem, SpeedModel};
-use reform_formations::paper_cases;
+use reform_scenario::paper_cases;
 use reform_scenario::Scenario;
 use std::io::Write;
 use std::process::ExitCode;

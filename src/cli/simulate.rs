@@ -9,7 +9,7 @@ use reform_adapters::sim::{
     plot, simulate, simulate_with, AircraftParams, SimConfig, SimOutcome, SimReport, WindConfig,
 };
 use reform_core::plan::Plan;
-use reform_formations::paper_cases;
+use reform_scenario::paper_cases;
 use reform_scenario::{InputFile, Scenario};
 use std::process::ExitCode;
 

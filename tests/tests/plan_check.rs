@@ -15,8 +15,8 @@ use reform_scenario::input_file::plan_from_json_str;
 fn read_plan(text: &str) -> Result<Plan, ScenarioError> {
     plan_from_json_str(text)
 }
-use reform_formations::paper_cases::{ten_circle_to_circle, triangle_to_circle};
 use reform_optimizers::Pso;
+use reform_scenario::paper_cases::{ten_circle_to_circle, triangle_to_circle};
 use serde_json::{json, Value};
 use std::sync::OnceLock;
 

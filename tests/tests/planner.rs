@@ -10,8 +10,8 @@ use reform_core::plan::{Plan, Violation};
 use reform_core::planner::{Planner, DEFAULT_BUDGET};
 use reform_core::problem::Problem;
 use reform_core::Pose;
-use reform_formations::paper_cases::{ten_circle_to_circle, triangle_to_circle};
 use reform_optimizers::Pso;
+use reform_scenario::paper_cases::{ten_circle_to_circle, triangle_to_circle};
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// Sampling step of the independent separation check, seconds (at most 40 m/s of closing

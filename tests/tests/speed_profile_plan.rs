@@ -13,8 +13,8 @@ use reform_core::profile_plan::formation_speed_mps;
 use reform_core::vehicle::Vehicle;
 use reform_core::Pose;
 use reform_formations::circle::{Circle, CircleDirection};
-use reform_formations::paper_cases;
 use reform_optimizers::Pso;
+use reform_scenario::paper_cases;
 
 /// Sampling step of the brute-force separation scan, seconds. Two vehicles close at most at
 /// 2 v_max = 40 m/s, but near a minimum the distance is flat (second order), so the sampled

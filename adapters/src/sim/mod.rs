@@ -7,14 +7,14 @@
 //! - [`aircraft`]: docs/model.md (1) kinematics with a first-order bank response and bounded
 //!   airspeed tracking, integrated with a fixed step;
 //! - [`wind`]: a constant wind plus seeded first-order Gauss-Markov gusts;
-//! - [`reference`]: the path to follow (the planned Dubins path, then the hold pattern) and
+//! - [`reference`](mod@reference): the path to follow (the planned Dubins path, then the hold pattern) and
 //!   the projection of a position onto it;
 //! - [`hold`]: what the vehicles fly after arrival (orbit the circle, or keep straight);
 //! - [`guidance`]: the L1 lateral guidance law of Park, Deyst and How (2004);
 //! - [`timekeeping`]: the speed command that follows the planned profile and corrects the
 //!   along-track time error;
 //! - [`config`]: step, hold time, thresholds, wind and gains;
-//! - [`runner`]: the [`Simulation`](runner::Simulation) that steps all vehicles together;
+//! - [`runner`]: the [`Simulation`] that steps all vehicles together;
 //! - [`dynamics`]: the interface of other flight dynamics engines, and [`jsbsim`] the 6-DOF
 //!   one: JSBSim through a Python bridge process, on a small airframe of its own;
 //! - [`trace`]: the recorded time series;
