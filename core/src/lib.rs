@@ -16,42 +16,33 @@
 //! for scenario files as [`optimizer::Optimizer`]) for search methods. Core depends on no other
 //! crate of the workspace.
 //!
+//! The modules are grouped by what they hold: [`geometry`] (poses, paths, the Dubins and
+//! continuous-curvature families, wind), [`planning`] (vehicles, problem, formations,
+//! assignment, objective, separation, planner, plan), [`search`] (the optimiser traits and the
+//! one run loop) and [`speed`] (envelopes, profiles, the QP). Every module is also reachable at
+//! the crate root (`reform_core::dubins` is `reform_core::geometry::dubins`).
+//!
 //! Conventions (docs/model.md): x east, y north, metres; heading in radians counter-clockwise from
 //! +x, normalised to `[0, 2 pi)`; time in seconds, speed in m/s; slots and vehicles are
 //! numbered from 0 in code ([`plan::VehiclePlan::slot`]; the command line prints them from 1).
 #![warn(missing_docs)]
 
-pub mod angle;
-pub mod arrival;
-pub mod assignment;
-pub mod cc_steer;
-pub mod counted;
-pub mod dubins;
+pub mod geometry;
+pub mod planning;
+pub mod search;
+pub mod speed;
+
+// The flat paths (`reform_core::dubins`, `reform_core::plan`, ...) of every module.
+use geometry::trig;
+pub use geometry::{angle, cc_steer, dubins, fresnel, math, path, pose, steering, wind};
+pub use planning::{
+    arrival, assignment, formation, objective, plan, plan_check, planner, problem, separation, vehicle,
+};
+pub use search::{counted, executor, observer, optimizer};
+pub use speed::{profile_plan, speed_envelope, speed_profile, speed_qp};
 pub mod error;
-pub mod executor;
-pub mod formation;
-pub mod fresnel;
 pub mod limits;
-pub mod math;
-pub mod objective;
-pub mod observer;
-pub mod optimizer;
-pub mod path;
-pub mod plan;
-pub mod plan_check;
-pub mod planner;
-pub mod pose;
 pub mod prelude;
-pub mod problem;
-pub mod profile_plan;
-pub mod separation;
-pub mod speed_envelope;
-pub mod speed_profile;
-pub mod speed_qp;
-pub mod steering;
-mod trig;
-pub mod vehicle;
-pub mod wind;
 
 pub use error::CoreError;
 pub use planner::Planner;

@@ -1,4 +1,4 @@
-//! The certified separation (core/src/separation.rs, "Certificate") against an independent
+//! The certified separation (core/src/planning/separation.rs, "Certificate") against an independent
 //! brute force: on seeded random pairs of Dubins tracks, at constant speeds and along random
 //! speed profiles, the certified lower bound is never above the densely sampled minimum (also
 //! sampled finely around the reported closest approach), and the reported minimum is within

@@ -1,4 +1,4 @@
-//! Speed profiles and arrival windows (core/src/speed_envelope.rs, core/src/speed_qp.rs)
+//! Speed profiles and arrival windows (core/src/speed/speed_envelope.rs, core/src/speed/speed_qp.rs)
 //! checked against closed forms of constant-acceleration kinematics and against the limits at
 //! every node.
 
