@@ -10,40 +10,18 @@
 // `criterion_group!` generates a public function that cannot carry a doc comment.
 #![allow(missing_docs)]
 
+#[path = "common/random_queries.rs"]
+mod random_queries;
+
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use random_queries::{queries, QUERIES};
 use reform_core::cc_steer::CcSteer;
 use reform_core::dubins::shortest_length;
 use reform_core::path::Path;
 use reform_core::steering::Steering;
-use reform_core::Pose;
-use std::f64::consts::TAU;
 
-/// Number of queries per iteration.
-const QUERIES: usize = 10_000;
 /// Paths sampled by the `pose_at` benchmark, ten points each.
 const SAMPLED_PATHS: usize = 1_000;
-/// Seed of the queries (that of `benches/dubins.rs`).
-const SEED: u64 = 2018;
-
-/// Positions uniform in a 2 km square, headings uniform, radii in [50, 300] m.
-fn queries() -> Vec<(Pose, Pose, f64)> {
-    let mut rng = ChaCha8Rng::seed_from_u64(SEED);
-    (0..QUERIES)
-        .map(|_| {
-            let mut pose = || {
-                Pose::new(
-                    rng.random_range(-1000.0..1000.0),
-                    rng.random_range(-1000.0..1000.0),
-                    rng.random_range(0.0..TAU),
-                )
-            };
-            let (a, b) = (pose(), pose());
-            (a, b, rng.random_range(50.0..300.0))
-        })
-        .collect()
-}
 
 fn bench(c: &mut Criterion) {
     let qs = queries();

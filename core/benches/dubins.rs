@@ -9,37 +9,13 @@
 // `criterion_group!` generates a public function that cannot carry a doc comment.
 #![allow(missing_docs)]
 
+#[path = "common/random_queries.rs"]
+mod random_queries;
+
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use dubins_paths::f64::{DubinsPath as Their, PosRot};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use random_queries::{queries, QUERIES};
 use reform_core::dubins::{shortest, shortest_in, shortest_length, WordSet};
-use reform_core::Pose;
-use std::f64::consts::TAU;
-
-/// Number of queries per iteration.
-const QUERIES: usize = 10_000;
-/// Seed of the queries.
-const SEED: u64 = 2018;
-
-/// The queries: positions uniform in a 2 km square, headings uniform, radii in [50, 300] m
-/// (the paper's scale: vehicles a few hundred metres apart, radii of 100-200 m).
-fn queries() -> Vec<(Pose, Pose, f64)> {
-    let mut rng = ChaCha8Rng::seed_from_u64(SEED);
-    (0..QUERIES)
-        .map(|_| {
-            let mut pose = || {
-                Pose::new(
-                    rng.random_range(-1000.0..1000.0),
-                    rng.random_range(-1000.0..1000.0),
-                    rng.random_range(0.0..TAU),
-                )
-            };
-            let (a, b) = (pose(), pose());
-            (a, b, rng.random_range(50.0..300.0))
-        })
-        .collect()
-}
 
 /// The benchmark group: the same queries for each implementation.
 fn bench(c: &mut Criterion) {

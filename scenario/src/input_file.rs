@@ -40,12 +40,7 @@ impl InputFile {
     /// field path (and line and column) of the first error of the chosen kind; the errors of
     /// [`Scenario::from_json_str`] for a scenario.
     pub fn from_path(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        let (text, is_json) = crate::scenario_file::read_input(path.as_ref())?;
         if is_json {
             Self::from_json_str(&text)
         } else {

@@ -558,18 +558,27 @@ impl Scenario {
     /// # Errors
     /// [`ScenarioError::Io`] when the file cannot be read, else as [`Scenario::from_toml_str`].
     pub fn from_path(path: impl AsRef<std::path::Path>) -> Result<Self, ScenarioError> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        let (text, is_json) = read_input(path.as_ref())?;
         if is_json {
             Self::from_json_str(&text)
         } else {
             Self::from_toml_str(&text)
         }
     }
+}
+
+/// The text of an input file and whether its name ends in `.json` (else it is read as TOML):
+/// the one reader of [`Scenario::from_path`] and [`crate::InputFile::from_path`].
+///
+/// # Errors
+/// [`ScenarioError::Io`] naming the path when the file cannot be read.
+pub(crate) fn read_input(path: &std::path::Path) -> Result<(String, bool), ScenarioError> {
+    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    Ok((text, is_json))
 }
 
 #[cfg(test)]
