@@ -33,12 +33,14 @@ fn small_sweep_prints_the_table_and_writes_the_files() {
         assert!(out.join(f).exists(), "{f} missing");
     }
     let runs = std::fs::read_to_string(out.join("runs.csv")).unwrap();
-    assert!(runs.starts_with("problem,optimizer,seed,success,t_s,gap,evaluations,wall_time_s"));
+    assert!(
+        runs.starts_with("problem,optimizer,seed,success,t_s,gap,gap_to_reference,evaluations,wall_time_s")
+    );
     // 2 problems x 2 methods, each within the budget.
     let rows: Vec<&str> = runs.lines().skip(1).collect();
     assert_eq!(rows.len(), 4, "{runs}");
     for r in rows {
-        let evals: usize = r.split(',').nth(6).unwrap().parse().unwrap();
+        let evals: usize = r.split(',').nth(7).unwrap().parse().unwrap();
         assert!(evals <= 150, "{r}");
     }
 }

@@ -120,6 +120,7 @@ pub fn triangle_to_circle_plan(circle: LoiterCircle, theta_o1_rad: f64) -> Plan 
         vehicles,
         violations,
         separation_margin_m: 0.0,
+        lower_bound: None,
         optimizer: OptimizerReport::none("hand-built", Fitness::feasible(t_s)),
         seed: 0,
     })

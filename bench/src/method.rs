@@ -12,7 +12,9 @@ use reform_core::optimizer::{Budget, Objective, OptimizationResult, Optimizer, S
 use reform_core::problem::Problem;
 use reform_core::CoreError;
 use reform_optimizers::counted::CountedObjective;
+use reform_optimizers::placement_search::{PlacementSearch, DEFAULT_SCREEN_POINTS};
 use reform_optimizers::structured::StructuredSearch;
+use reform_optimizers::Pso;
 use std::sync::Arc;
 
 /// Builds the objective of a problem and its search space (the planner's reduced problem,
@@ -106,6 +108,62 @@ impl Method for StructuredMethod {
         result.evaluations = result.evaluations.max(counted.evaluations());
         result.wall_time_s = started.elapsed().as_secs_f64();
         Ok(result)
+    }
+}
+
+/// How much denser the reference's placement grid is than the default placement search's.
+pub const REFERENCE_GRID_FACTOR: usize = 32;
+
+/// The reference's budget as a multiple of the sweep's, for each of its two searches.
+pub const REFERENCE_BUDGET_FACTOR: usize = 10;
+
+/// The reference of the gaps (`gap to reference` in the tables): the better of two searches
+/// on the planner's objective, each with [`REFERENCE_BUDGET_FACTOR`] times the sweep's
+/// budget: the placement search with a [`REFERENCE_GRID_FACTOR`] times denser grid and eight
+/// polished starts (a dense, deterministic scan of the placement with exact radius fits), and
+/// the paper's PSO (a swarm over placement and radii together, the radii searched freely).
+/// Two methods of different kinds, so that a blind spot of one (the placement search fits the
+/// radii along a few aims only) is covered by the other.
+pub struct ReferenceMethod {
+    /// How a problem becomes an objective.
+    pub formulation: Arc<Formulation>,
+}
+
+impl std::fmt::Debug for ReferenceMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ReferenceMethod").finish_non_exhaustive()
+    }
+}
+
+impl Method for ReferenceMethod {
+    fn name(&self) -> String {
+        crate::record::REFERENCE.into()
+    }
+
+    fn solve(&self, problem: &Problem, budget: usize, seed: u64) -> Result<OptimizationResult, BenchError> {
+        let big = budget.saturating_mul(REFERENCE_BUDGET_FACTOR);
+        let dense = OptimizerMethod {
+            optimizer: Box::new(PlacementSearch {
+                screen_points: DEFAULT_SCREEN_POINTS * REFERENCE_GRID_FACTOR,
+                polish_starts: 8,
+            }),
+            formulation: Arc::clone(&self.formulation),
+        };
+        let swarm = OptimizerMethod {
+            optimizer: Box::new(Pso::default()),
+            formulation: Arc::clone(&self.formulation),
+        };
+        let a = dense.solve(problem, big, seed)?;
+        let b = swarm.solve(problem, big, seed)?;
+        let (mut best, other) = if b.best.better_than(&a.best) {
+            (b, a)
+        } else {
+            (a, b)
+        };
+        best.optimizer = crate::record::REFERENCE.into();
+        best.evaluations += other.evaluations;
+        best.wall_time_s += other.wall_time_s;
+        Ok(best)
     }
 }
 

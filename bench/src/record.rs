@@ -19,6 +19,11 @@ pub struct RunRecord {
     /// Relative gap `(T - T_best) / T_best` to the best T any method found on the problem;
     /// `None` when this run failed or no method succeeded.
     pub gap: Option<f64>,
+    /// Relative gap `(T - T_ref) / T_ref` to the reference method's T on the problem
+    /// ([`REFERENCE`]; negative when this run beat it); `None` when this run or the reference
+    /// failed, or the sweep has no reference.
+    #[serde(default)]
+    pub gap_to_reference: Option<f64>,
     /// Objective evaluations spent (counted, not taken from settings).
     pub evaluations: usize,
     /// Wall time of the run, seconds.
@@ -39,14 +44,29 @@ pub struct TracePoint {
     pub best_t_s: f64,
 }
 
-/// Fills in [`RunRecord::gap`] from the best successful T per problem among `records`.
+/// The name of the reference method ([`crate::method::ReferenceMethod`]): its T is what the
+/// other methods' [`RunRecord::gap_to_reference`] is measured against.
+pub const REFERENCE: &str = "reference";
+
+/// Fills in [`RunRecord::gap`] from the best successful T per problem among `records`, and
+/// [`RunRecord::gap_to_reference`] from the [`REFERENCE`] method's T.
 pub fn fill_gaps(records: &mut [RunRecord]) {
     let mut best = std::collections::BTreeMap::<String, f64>::new();
+    let mut reference = std::collections::BTreeMap::<String, f64>::new();
     for r in records.iter() {
         if let (true, Some(t)) = (r.success, r.t_s) {
             let b = best.entry(r.problem.clone()).or_insert(t);
             *b = b.min(t);
+            if r.optimizer == REFERENCE {
+                reference.insert(r.problem.clone(), t);
+            }
         }
+    }
+    for r in records.iter_mut() {
+        r.gap_to_reference = match (r.success, r.t_s, reference.get(&r.problem)) {
+            (true, Some(t), Some(&b)) if b > 0.0 => Some((t - b) / b),
+            _ => None,
+        };
     }
     for r in records.iter_mut() {
         r.gap = match (r.success, r.t_s, best.get(&r.problem)) {

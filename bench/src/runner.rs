@@ -84,6 +84,7 @@ pub fn run_sweep(
                         success,
                         t_s: success.then_some(r.best.value),
                         gap: None,
+                        gap_to_reference: None,
                         evaluations: r.evaluations,
                         wall_time_s: r.wall_time_s,
                     });
@@ -99,6 +100,7 @@ pub fn run_sweep(
                         success: false,
                         t_s: None,
                         gap: None,
+                        gap_to_reference: None,
                         evaluations: 0,
                         wall_time_s: 0.0,
                     });

@@ -3,6 +3,8 @@
 //! Gap statistics are taken over the problems on which at least one method succeeded; a run
 //! that failed on such a problem counts as an infinite gap (it found nothing), so a method
 //! that fails on more than 5 % of them shows an infinite p95 rather than a flattering one.
+//! Gaps to the reference ([`crate::record::REFERENCE`]) are taken the same way over the
+//! problems the reference solved (a method may beat the reference: its gap is then negative).
 
 use crate::record::RunRecord;
 use std::collections::{BTreeMap, BTreeSet};
@@ -22,6 +24,12 @@ pub struct MethodSummary {
     pub median_gap: f64,
     /// 95th-percentile relative gap.
     pub p95_gap: f64,
+    /// Largest relative gap.
+    pub max_gap: f64,
+    /// 95th-percentile relative gap to the reference (NaN without a reference).
+    pub p95_gap_to_reference: f64,
+    /// Largest relative gap to the reference (NaN without a reference).
+    pub max_gap_to_reference: f64,
     /// Median evaluations per run.
     pub median_evaluations: f64,
     /// Median wall time per run, seconds.
@@ -64,6 +72,11 @@ pub fn summarize(records: &[RunRecord]) -> Vec<MethodSummary> {
         .filter(|r| r.success)
         .map(|r| r.problem.as_str())
         .collect();
+    let solved_by_reference: BTreeSet<&str> = records
+        .iter()
+        .filter(|r| r.success && r.optimizer == crate::record::REFERENCE)
+        .map(|r| r.problem.as_str())
+        .collect();
     let mut order: Vec<&str> = vec![];
     let mut by: BTreeMap<&str, Vec<&RunRecord>> = BTreeMap::new();
     for r in records {
@@ -81,6 +94,11 @@ pub fn summarize(records: &[RunRecord]) -> Vec<MethodSummary> {
                 .filter(|r| solved.contains(r.problem.as_str()))
                 .map(|r| r.gap.unwrap_or(f64::INFINITY))
                 .collect();
+            let to_reference: Vec<f64> = runs
+                .iter()
+                .filter(|r| solved_by_reference.contains(r.problem.as_str()))
+                .map(|r| r.gap_to_reference.unwrap_or(f64::INFINITY))
+                .collect();
             let evals: Vec<f64> = runs.iter().map(|r| r.evaluations as f64).collect();
             let walls: Vec<f64> = runs.iter().map(|r| r.wall_time_s).collect();
             MethodSummary {
@@ -93,6 +111,9 @@ pub fn summarize(records: &[RunRecord]) -> Vec<MethodSummary> {
                     .count(),
                 median_gap: quantile(&gaps, 0.5),
                 p95_gap: quantile(&gaps, 0.95),
+                max_gap: quantile(&gaps, 1.0),
+                p95_gap_to_reference: quantile(&to_reference, 0.95),
+                max_gap_to_reference: quantile(&to_reference, 1.0),
                 median_evaluations: quantile(&evals, 0.5),
                 median_wall_time_s: quantile(&walls, 0.5),
             }
@@ -113,12 +134,12 @@ fn percent(x: f64) -> String {
 /// The markdown table of the summaries.
 pub fn markdown_table(summaries: &[MethodSummary]) -> String {
     let mut s = String::from(
-        "| optimiser | success | missed | median gap | p95 gap | median evaluations | median wall time |\n\
-         |---|---|---|---|---|---|---|\n",
+        "| optimiser | success | missed | median gap | p95 gap | max gap | p95 gap to reference | max gap to reference | median evaluations | median wall time |\n\
+         |---|---|---|---|---|---|---|---|---|---|\n",
     );
     for m in summaries {
         s.push_str(&format!(
-            "| {} | {}/{} ({:.1} %) | {} | {} | {} | {:.0} | {:.2} ms |\n",
+            "| {} | {}/{} ({:.1} %) | {} | {} | {} | {} | {} | {} | {:.0} | {:.2} ms |\n",
             m.optimizer,
             m.successes,
             m.problems,
@@ -126,6 +147,9 @@ pub fn markdown_table(summaries: &[MethodSummary]) -> String {
             m.missed,
             percent(m.median_gap),
             percent(m.p95_gap),
+            percent(m.max_gap),
+            percent(m.p95_gap_to_reference),
+            percent(m.max_gap_to_reference),
             m.median_evaluations,
             1e3 * m.median_wall_time_s,
         ));
@@ -145,6 +169,7 @@ mod tests {
             success: t.is_some(),
             t_s: t,
             gap: None,
+            gap_to_reference: None,
             evaluations: 10,
             wall_time_s: 0.5,
         }

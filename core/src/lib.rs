@@ -38,7 +38,7 @@ pub use geometry::{angle, cc_steer, dubins, fresnel, math, path, pose, steering,
 pub use planning::{
     arrival, assignment, formation, objective, plan, plan_check, planner, problem, separation, vehicle,
 };
-pub use search::{counted, executor, observer, optimizer};
+pub use search::{counted, executor, observer, optimizer, placement_fit};
 pub use speed::{profile_plan, speed_envelope, speed_profile, speed_qp};
 pub mod error;
 pub mod limits;

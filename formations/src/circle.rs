@@ -2,6 +2,7 @@
 
 use reform_core::formation::{Formation, PlacementVariable};
 use reform_core::limits::{self, MAX_ANGLE_DEG};
+use reform_core::placement_fit::SlotDrift;
 use reform_core::{CoreError, Pose};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, TAU};
@@ -90,5 +91,21 @@ impl Formation for Circle {
                 )
             })
             .collect())
+    }
+
+    /// Every slot slides along the circle: as `theta_o1` grows by `delta`, each moves forward
+    /// by the arc `R_o delta` when the formation circles anticlockwise (headings `theta + pi/2`
+    /// point towards growing angles), as it falls when it circles clockwise; the arc's radius
+    /// is the circle's.
+    fn slot_drift(&self) -> Option<SlotDrift> {
+        Some(SlotDrift {
+            variable: 0,
+            forward_sign: match self.direction {
+                CircleDirection::Anticlockwise => 1.0,
+                CircleDirection::Clockwise => -1.0,
+            },
+            metres_per_unit: self.radius_m,
+            turn_radius_m: self.radius_m,
+        })
     }
 }

@@ -18,6 +18,7 @@ pub mod argmin_step;
 pub mod grid_search;
 pub mod nelder_mead;
 pub mod observers;
+pub mod placement_search;
 pub mod pso;
 pub mod random_search;
 pub mod run;
@@ -32,6 +33,7 @@ pub mod counted {
 pub use argmin_pso::ArgminPso;
 pub use grid_search::GridSearch;
 pub use nelder_mead::NelderMead;
+pub use placement_search::PlacementSearch;
 pub use pso::{BoundedInit, Pso};
 pub use random_search::RandomSearch;
 pub use simulated_annealing::SimulatedAnnealing;

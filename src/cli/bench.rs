@@ -5,7 +5,7 @@
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use reform_bench::generator::{random_problem, ProblemSpec, TargetKind};
-use reform_bench::method::{Method, OptimizerMethod, StructuredMethod};
+use reform_bench::method::{Method, OptimizerMethod, ReferenceMethod, StructuredMethod};
 use reform_bench::output::{merge, summary_markdown, write_sweep};
 use reform_bench::paper_cases::paper_cases;
 use reform_bench::runner::{run_sweep, Case};
@@ -18,7 +18,7 @@ use std::sync::Arc;
 
 /// The methods compared by default, by name.
 pub const DEFAULT_METHODS: &str =
-    "pso,structured,argmin_pso,nelder_mead,simulated_annealing,random_search,grid_search";
+    "placement,pso,structured,argmin_pso,nelder_mead,simulated_annealing,random_search,grid_search,reference";
 
 /// Default evaluation budget per run: the planner's default PSO run (30 particles, 100
 /// iterations) spends about this many.
@@ -62,7 +62,8 @@ pub struct SweepArgs {
     /// Objective evaluations per run, the same for every method.
     #[arg(long, default_value_t = DEFAULT_BUDGET)]
     pub budget: usize,
-    /// Comma-separated method names (optimiser typetag names, plus `structured`).
+    /// Comma-separated method names (optimiser typetag names, plus `structured` and
+    /// `reference`, the dense reference of the gaps).
     #[arg(long, default_value = DEFAULT_METHODS)]
     pub optimizers: String,
     /// Leave out the paper's cases.
@@ -114,6 +115,11 @@ pub fn methods_of(list: &str) -> anyhow::Result<Vec<Box<dyn Method>>> {
         .map(str::trim)
         .filter(|s| !s.is_empty())
         .map(|name| -> anyhow::Result<Box<dyn Method>> {
+            if name == reform_bench::record::REFERENCE {
+                return Ok(Box::new(ReferenceMethod {
+                    formulation: Arc::clone(&formulation),
+                }));
+            }
             if name == reform_optimizers::structured::NAME {
                 return Ok(Box::new(StructuredMethod {
                     search: StructuredSearch::default(),

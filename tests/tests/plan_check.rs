@@ -316,3 +316,64 @@ fn a_file_of_another_schema_is_refused_naming_the_version() {
     });
     assert!(message.contains("speed_mps"), "{message}");
 }
+
+/// The paper's case planned by the placement search, which reports a lower bound of T.
+fn bounded_plan() -> &'static Value {
+    static PLAN: OnceLock<Value> = OnceLock::new();
+    PLAN.get_or_init(|| {
+        let plan = Planner::new(triangle_to_circle())
+            .unwrap()
+            .plan(
+                &reform_optimizers::PlacementSearch::default(),
+                Budget::Iterations(30),
+                7,
+            )
+            .unwrap();
+        serde_json::to_value(plan).unwrap()
+    })
+}
+
+#[test]
+fn a_plan_with_a_lower_bound_passes_and_a_false_bound_is_refused() {
+    let plan: Plan = read_plan(&bounded_plan().to_string()).expect("the planner's plan passes");
+    assert!(plan.success());
+    let b = plan.lower_bound.expect("the placement search gives a bound");
+    assert!(b.lower_bound_s <= plan.formation_time_s);
+    assert_eq!(
+        b.gap,
+        Some((plan.formation_time_s - b.lower_bound_s) / plan.formation_time_s)
+    );
+    let t = plan.formation_time_s;
+    assert_refused(
+        bounded_plan(),
+        |v| v["lower_bound"]["lower_bound_s"] = json!(t + 1.0),
+        "lower bound",
+        "lower_bound.lower_bound_s",
+    );
+    assert_refused(
+        bounded_plan(),
+        |v| v["lower_bound"]["lower_bound_s"] = json!(-1.0),
+        "lower bound",
+        "lower_bound.lower_bound_s",
+    );
+    assert_refused(
+        bounded_plan(),
+        |v| v["lower_bound"]["gap"] = json!(0.5),
+        "lower bound",
+        "lower_bound.gap",
+    );
+    assert_refused(
+        bounded_plan(),
+        |v| {
+            v["lower_bound"].as_object_mut().unwrap().remove("gap");
+        },
+        "lower bound",
+        "lower_bound.gap",
+    );
+    assert_refused(
+        bounded_plan(),
+        |v| v["lower_bound"]["kind"] = json!("certain"),
+        "parse",
+        "lower_bound.kind",
+    );
+}

@@ -120,6 +120,7 @@ pub fn constant_speed_plan(
         vehicles: vehicle_plans,
         violations,
         separation_margin_m: 0.0,
+        lower_bound: None,
         optimizer: OptimizerReport::none(
             "none",
             Fitness {

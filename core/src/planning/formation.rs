@@ -5,6 +5,7 @@
 //! without touching core.
 
 use crate::error::CoreError;
+use crate::placement_fit::SlotDrift;
 use crate::pose::Pose;
 use serde::{Deserialize, Serialize};
 
@@ -51,4 +52,12 @@ pub trait Formation: Send + Sync + std::fmt::Debug {
     /// # Errors
     /// [`CoreError`] when the placement has the wrong length or the formation cannot hold `n`.
     fn slots(&self, placement: &[f64], n: usize) -> Result<Vec<Pose>, CoreError>;
+
+    /// How the slots move along one placement variable, when the formation can say so
+    /// ([`SlotDrift`], its `variable` an index into [`Formation::variables`]): what proves a
+    /// lower bound of the forming time between sampled placements. `None` (the default): no
+    /// such statement, and bounds are heuristic.
+    fn slot_drift(&self) -> Option<SlotDrift> {
+        None
+    }
 }

@@ -40,6 +40,7 @@ use crate::assignment::{bottleneck_threshold_row_major, perfect_matching};
 use crate::dubins::{self, DubinsPath, WordSet};
 use crate::error::CoreError;
 use crate::optimizer::{Fitness, Objective, SearchSpace};
+use crate::placement_fit::{EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit};
 use crate::plan::MinSeparation;
 use crate::pose::Pose;
 use crate::problem::{Problem, SlotAssignment, SpeedModel};
@@ -100,6 +101,23 @@ pub const STRETCH_BISECTIONS: usize = 12;
 /// (checked by running the remaining bisection after each of the early stops of a whole plan:
 /// none found a radius). It saves six of the thirteen queries of a failing repair.
 pub const STRETCH_SLOPE_BOUND: f64 = 25.0;
+
+/// Most steps of one radius fit of [`PlacementFit::fit`]: every step shrinks the bracket by at
+/// least a tenth and every third one halves it, so 72 steps shrink a few hundred metres of
+/// radius by more than 2^24 * 0.9^48 (below a micrometre), where a bracket that still
+/// straddles the window holds a jump of the length (a loop gained), not a steep piece.
+pub const FIT_BISECTIONS: usize = 72;
+
+/// How close to its aim a stretched vehicle's latest arrival must come, as a fraction of its
+/// window's width at T, `T (v_max / v_min - 1)`: a twentieth keeps the fit's aims (the least
+/// stretch, the middle, near full speed) distinct while stopping the bisection after a few
+/// halvings.
+pub const FIT_AIM_TOLERANCE: f64 = 0.05;
+
+/// Most rounds of the fit's search of T: each round either fits every vehicle or raises T past
+/// a jump of some vehicle's length; a jump moves T by a loop (seconds), and more than a few
+/// rounds mean lengths that jump again and again, where the placement is given up.
+pub const FIT_ROUNDS: usize = 16;
 
 /// Everything the objective computes for one candidate: what a [`crate::plan::Plan`] reports.
 #[derive(Debug, Clone, PartialEq)]
@@ -515,6 +533,255 @@ impl<'a> ReconfigurationObjective<'a> {
     }
 }
 
+/// The outcome of fitting one vehicle's radius to a forming time.
+enum VehicleFit {
+    /// A radius whose window holds the time.
+    Radius(f64),
+    /// The length jumps over the window: the earliest time this vehicle can arrive past the
+    /// jump, seconds.
+    LaterThan(f64),
+    /// Even the largest radius arrives too early.
+    TooShort,
+}
+
+impl ReconfigurationObjective<'_> {
+    /// The window of vehicle `i` to `slot` with radius `rho`, `None` when the word set has no
+    /// path.
+    fn window_at(&self, i: usize, slot: Pose, rho: f64, queries: &mut usize) -> Option<[f64; 2]> {
+        *queries += 1;
+        let (p, ok) = self.path_to(i, slot, rho);
+        ok.then(|| arrival_window_s(self.problem, i, &p))
+    }
+
+    /// Fits vehicle `i`'s radius so that its window holds `t` (module docs of
+    /// [`crate::placement_fit`]): with `critical`, its earliest arrival is aimed at `t` itself
+    /// (it sets the forming time, flying at full speed); otherwise its latest arrival at
+    /// `t (1 + fraction (v_max / v_min - 1))`, keeping `R_min` when it is long enough already.
+    fn fit_vehicle(
+        &self,
+        i: usize,
+        slot: Pose,
+        t: f64,
+        fraction: f64,
+        critical: bool,
+        queries: &mut usize,
+    ) -> VehicleFit {
+        let k = self.free.len();
+        let (mut lo, mut hi) = (self.space.lower[k + i], self.space.upper[k + i]);
+        let vehicle = &self.problem.vehicles[i];
+        let width_s = t * (vehicle.v_max_mps / vehicle.v_min_mps - 1.0);
+        let aim_s = t + fraction.clamp(0.0, 1.0) * width_s;
+        let tolerance_s = FIT_AIM_TOLERANCE * width_s;
+        // `long(w)`: the radius is at least as long as aimed; `accept(w)`: its window holds t
+        // close enough to the aim.
+        let long = |w: [f64; 2]| if critical { w[0] >= t } else { w[1] >= aim_s };
+        let accept = |w: [f64; 2]| {
+            if critical {
+                w[0] >= t && w[0] <= t + 0.5 * T_TIE_RESOLUTION_S
+            } else {
+                w[0] <= t && w[1] >= t && (w[1] - aim_s).abs() <= tolerance_s
+            }
+        };
+        let holds = |w: [f64; 2]| w[0] <= t + 0.5 * T_TIE_RESOLUTION_S && w[1] >= t;
+        let Some(w_lo) = self.window_at(i, slot, lo, queries) else {
+            return VehicleFit::TooShort;
+        };
+        if long(w_lo) {
+            return if holds(w_lo) {
+                VehicleFit::Radius(lo)
+            } else {
+                VehicleFit::LaterThan(w_lo[0])
+            };
+        }
+        let Some(w_hi) = self.window_at(i, slot, hi, queries) else {
+            return VehicleFit::TooShort;
+        };
+        if w_hi[1] < t {
+            return VehicleFit::TooShort;
+        }
+        if !long(w_hi) {
+            // Not as long as aimed even at the largest radius, but it holds t.
+            return if holds(w_hi) {
+                VehicleFit::Radius(hi)
+            } else {
+                VehicleFit::LaterThan(w_hi[0])
+            };
+        }
+        let (mut w_low, mut w_high) = (w_lo, w_hi);
+        // What the fit drives to zero: the aimed end of the window less its aim.
+        let miss = |w: [f64; 2]| if critical { w[0] - t } else { w[1] - aim_s };
+        for step in 0..FIT_BISECTIONS {
+            // Safeguarded false position: the length is nearly linear in the radius on one
+            // word, so interpolating the miss converges in a few queries; the point stays in
+            // the middle 80 % of the bracket, and every third step halves it, so a jump (where
+            // interpolation is useless) is still bracketed as fast as by bisection.
+            let (m_lo, m_hi) = (miss(w_low), miss(w_high));
+            let width = hi - lo;
+            let mid = if step % 3 == 2 || !(m_hi - m_lo).is_finite() || m_hi <= m_lo {
+                0.5 * (lo + hi)
+            } else {
+                (lo - m_lo * width / (m_hi - m_lo)).clamp(lo + 0.1 * width, hi - 0.1 * width)
+            };
+            let Some(w) = self.window_at(i, slot, mid, queries) else {
+                return VehicleFit::TooShort;
+            };
+            if accept(w) {
+                return VehicleFit::Radius(mid);
+            }
+            if long(w) {
+                (hi, w_high) = (mid, w);
+            } else {
+                (lo, w_low) = (mid, w);
+            }
+        }
+        // The bracket is below a nanometre: take whichever end holds t, else the length
+        // jumps over the window here.
+        if holds(w_high) {
+            VehicleFit::Radius(hi)
+        } else if holds(w_low) {
+            VehicleFit::Radius(lo)
+        } else {
+            VehicleFit::LaterThan(w_high[0])
+        }
+    }
+}
+
+impl PlacementFit for ReconfigurationObjective<'_> {
+    fn placement_dimension(&self) -> usize {
+        self.free.len()
+    }
+
+    fn vehicle_count(&self) -> usize {
+        self.problem.vehicles.len()
+    }
+
+    fn earliest(&self, placement: &[f64]) -> Option<EarliestArrivals> {
+        let n = self.problem.vehicles.len();
+        let full = self.placement_of(placement);
+        let Ok(slots) = self.problem.target.slots(&full, n) else {
+            return Some(EarliestArrivals {
+                slots: vec![],
+                assignment: (0..n).collect(),
+                windows_s: vec![[f64::INFINITY; 2]; n],
+                latest_s: f64::INFINITY,
+                dubins_queries: 0,
+            });
+        };
+        let radii: Vec<f64> = self.problem.vehicles.iter().map(|v| v.r_min_m).collect();
+        let (assignment, matrix) = self.assign(&slots, &radii, None);
+        let mut queries = if matrix.is_some() { n * n } else { 0 };
+        let windows_s: Vec<[f64; 2]> = (0..n)
+            .map(|i| {
+                let (p, ok) = match &matrix {
+                    Some(m) => m[i * n + assignment[i]],
+                    None => {
+                        queries += 1;
+                        self.path_to(i, slots[assignment[i]], radii[i])
+                    }
+                };
+                if ok && p.length().is_finite() {
+                    arrival_window_s(self.problem, i, &p)
+                } else {
+                    [f64::INFINITY; 2]
+                }
+            })
+            .collect();
+        let latest_s = windows_s
+            .iter()
+            .map(|w| if w[0].is_nan() { f64::INFINITY } else { w[0] })
+            .fold(0.0, f64::max);
+        Some(EarliestArrivals {
+            slots,
+            assignment,
+            windows_s,
+            latest_s,
+            dubins_queries: queries,
+        })
+    }
+
+    fn fit(&self, placement: &[f64], earliest: &EarliestArrivals, aim: FitAim) -> Option<FittedPlacement> {
+        let n = self.problem.vehicles.len();
+        let mut queries = 0;
+        let mut t = earliest.latest_s.max(aim.not_before_s);
+        let none = |t: f64, queries: usize| {
+            Some(FittedPlacement {
+                x: None,
+                formation_time_s: t,
+                dubins_queries: queries,
+            })
+        };
+        if !t.is_finite() || earliest.slots.len() != n {
+            return none(f64::INFINITY, queries);
+        }
+        // The vehicle that sets the earliest T: stretched to a later aim at full speed.
+        let critical = (0..n)
+            .max_by(|&a, &b| earliest.windows_s[a][0].total_cmp(&earliest.windows_s[b][0]))
+            .unwrap_or(0);
+        for _ in 0..FIT_ROUNDS {
+            let mut radii = Vec::with_capacity(n);
+            let mut later = t;
+            for i in 0..n {
+                let slot = earliest.slots[earliest.assignment[i]];
+                let w = earliest.windows_s[i];
+                let r_min = self.problem.vehicles[i].r_min_m;
+                // The latest vehicle sets T when T is later than every earliest arrival.
+                let sets_t = i == critical && t > earliest.latest_s + 0.5 * T_TIE_RESOLUTION_S;
+                let fit = if !sets_t && w[0] <= t && w[1] >= t && aim.window_fraction <= 0.0 {
+                    VehicleFit::Radius(r_min)
+                } else {
+                    self.fit_vehicle(i, slot, t, aim.window_fraction, sets_t, &mut queries)
+                };
+                match fit {
+                    VehicleFit::Radius(r) => radii.push(r),
+                    VehicleFit::LaterThan(t_i) => later = later.max(t_i),
+                    VehicleFit::TooShort => return none(t, queries),
+                }
+            }
+            if radii.len() == n {
+                let mut x = placement.to_vec();
+                x.extend(radii);
+                return Some(FittedPlacement {
+                    x: Some(x),
+                    formation_time_s: t,
+                    dubins_queries: queries,
+                });
+            }
+            if later <= t {
+                // A jump that does not move T: give up rather than loop.
+                break;
+            }
+            t = later;
+        }
+        none(t, queries)
+    }
+
+    fn earliest_is_bound(&self) -> bool {
+        let o = &self.problem.options;
+        o.speed_model == SpeedModel::Constant
+            && o.words == WordSet::ALL
+            && o.assignment == SlotAssignment::Fixed
+    }
+
+    fn drift(&self) -> Option<EarliestDrift> {
+        if !self.earliest_is_bound() {
+            return None;
+        }
+        let d = self.problem.target.slot_drift()?;
+        let variable = self.free.iter().position(|&j| j == d.variable)?;
+        let vehicles = &self.problem.vehicles;
+        let r_min = vehicles.iter().map(|v| v.r_min_m).fold(0.0, f64::max);
+        let v_max = vehicles.iter().map(|v| v.v_max_mps).fold(f64::INFINITY, f64::min);
+        let seconds_per_unit = d.metres_per_unit / v_max;
+        (d.turn_radius_m >= r_min && seconds_per_unit.is_finite() && seconds_per_unit >= 0.0).then_some(
+            EarliestDrift {
+                variable,
+                forward_sign: d.forward_sign,
+                seconds_per_unit,
+            },
+        )
+    }
+}
+
 /// A degenerate stand-in path (NaN segment lengths) for a vehicle that has no usable path:
 /// keeps the evaluation total, and any candidate that uses it infeasible or infinitely late.
 fn unreachable_path(start: Pose, radius_m: f64) -> DubinsPath {
@@ -593,5 +860,9 @@ impl Objective for ReconfigurationObjective<'_> {
     /// below this bound for any real problem.
     fn infeasible_offset(&self) -> f64 {
         1e9
+    }
+
+    fn placement_fit(&self) -> Option<&dyn PlacementFit> {
+        Some(self)
     }
 }

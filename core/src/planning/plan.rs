@@ -28,6 +28,7 @@
 //!                          "segment_lengths_m": [100.2, 700.1, 300.4]},
 //!                 "profile": {...}}],   // only under the profile speed model
 //!   "separation_margin_m": 0,
+//!   "lower_bound": {"lower_bound_s": 59.1, "kind": "proven", "gap": 0.003},  // when the optimiser gives one
 //!   "optimizer": {"optimizer": "pso", "best": {...}, "evaluations": 3030, "iterations": 100, "wall_time_s": 0.004},
 //!   "seed": 7
 //! }
@@ -38,7 +39,7 @@
 
 use crate::dubins::{DubinsPath, WordSet};
 use crate::formation::PlacementVariable;
-use crate::optimizer::{Fitness, OptimizationResult};
+use crate::optimizer::{Fitness, LowerBound, OptimizationResult};
 use crate::path::{Path, Segment};
 use crate::pose::Pose;
 use crate::problem::{Problem, SlotAssignment, SpeedModel};
@@ -488,6 +489,8 @@ pub struct PlanParts {
     pub violations: Vec<Violation>,
     /// Separation the search demanded beyond `d_min`, metres.
     pub separation_margin_m: f64,
+    /// The optimiser's lower bound of the forming time, with the gap of this plan's T to it.
+    pub lower_bound: Option<LowerBound>,
     /// What the optimiser reported.
     pub optimizer: OptimizerReport,
     /// The seed used.
@@ -522,6 +525,10 @@ pub struct Plan {
     /// planner searched again with this margin ([`crate::planner::Planner::plan`]).
     #[serde(default)]
     pub separation_margin_m: f64,
+    /// A lower bound of the forming time over the whole search, when the optimiser gives
+    /// one, with its kind (proven or heuristic) and the gap of this plan's T to it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lower_bound: Option<LowerBound>,
     /// What the optimiser reported.
     pub optimizer: OptimizerReport,
     /// The seed used.
@@ -541,6 +548,7 @@ impl Plan {
             vehicles,
             mut violations,
             separation_margin_m,
+            lower_bound,
             optimizer,
             seed,
         } = parts;
@@ -569,6 +577,7 @@ impl Plan {
             decision_variables,
             vehicles,
             separation_margin_m,
+            lower_bound,
             optimizer,
             seed,
         }
@@ -584,6 +593,7 @@ impl Plan {
             vehicles: self.vehicles,
             violations: self.violations,
             separation_margin_m: self.separation_margin_m,
+            lower_bound: self.lower_bound,
             optimizer: self.optimizer,
             seed: self.seed,
         }

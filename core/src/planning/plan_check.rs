@@ -13,6 +13,10 @@
 //!   length, finite, arc lengths from 0 to the path length, times from 0 increasing, arc length
 //!   gained equal to the speed integrated, [`PROFILE_CONSISTENCY_TOL_M`]);
 //! - arrival: every vehicle reaches its slot at the forming time T ([`ARRIVAL_CHECK_TOL_S`]);
+//! - the lower bound of T, when the plan has one: finite and `>= 0`, not above the T of a
+//!   successful plan, its gap `(T - bound) / T` as stated ([`LOWER_BOUND_GAP_TOL`]) and absent
+//!   from a failed plan (whether a bound marked proven is one cannot be recomputed from the
+//!   plan: that is the optimiser's claim);
 //! - the verdict: `success` equals "no violations"; each vehicle without a declared violation
 //!   flies within its speed limits ([`SPEED_CHECK_TOL_MPS`]) and, under profiles, its
 //!   acceleration limit ([`ACCEL_CHECK_TOL_MPS2`]); the separation, recomputed from the paths
@@ -84,6 +88,11 @@ pub const PROFILE_CONSISTENCY_REL_TOL: f64 = 1e-9;
 /// above an attained distance is false.
 pub const SEPARATION_CLAIM_TOL_M: f64 = 1e-6;
 
+/// How far a plan's stated gap to its lower bound may differ from `(T - bound) / T`
+/// recomputed: the planner computes it from the same two numbers, which JSON keeps exactly, so
+/// only the rounding of one subtraction and one division remains.
+pub const LOWER_BOUND_GAP_TOL: f64 = 1e-12;
+
 /// What [`check_plan`] recomputed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanCheckReport {
@@ -125,6 +134,7 @@ pub fn check_plan(plan: &Plan) -> Result<PlanCheckReport, CoreError> {
             format!("{t} is not a finite time >= 0 s"),
         ));
     }
+    check_lower_bound(plan)?;
     let profiled = plan.problem.speed_model == SpeedModel::Profile;
     for (k, vp) in plan.vehicles.iter().enumerate() {
         let veh = &plan.problem.vehicles[k];
@@ -227,6 +237,52 @@ pub fn check_plan(plan: &Plan) -> Result<PlanCheckReport, CoreError> {
     }
     let min_separation = check_separation(plan)?;
     Ok(PlanCheckReport { min_separation })
+}
+
+/// The lower bound of T and its gap (module docs).
+fn check_lower_bound(plan: &Plan) -> Result<(), CoreError> {
+    let Some(b) = plan.lower_bound else {
+        return Ok(());
+    };
+    let t = plan.formation_time_s;
+    let bad = |field: &str, message: String| {
+        Err(refuse(
+            "lower bound",
+            None,
+            format!("lower_bound.{field}"),
+            message,
+        ))
+    };
+    if !(b.lower_bound_s.is_finite() && b.lower_bound_s >= 0.0) {
+        return bad(
+            "lower_bound_s",
+            format!("{} s is not a finite time >= 0 s", b.lower_bound_s),
+        );
+    }
+    if plan.success() && b.lower_bound_s > t {
+        return bad(
+            "lower_bound_s",
+            format!(
+                "{} s is above the forming time formation_time_s = {t} s of a successful plan",
+                b.lower_bound_s
+            ),
+        );
+    }
+    // The gap is to a feasible forming time: none in a failed plan.
+    let expected = (plan.success() && t > 0.0).then(|| (t - b.lower_bound_s) / t);
+    match (b.gap, expected) {
+        (None, None) => Ok(()),
+        (Some(g), Some(e)) if (g - e).abs() <= LOWER_BOUND_GAP_TOL => Ok(()),
+        (g, e) => bad(
+            "gap",
+            format!(
+                "{} where the plan's T = {t} s (success: {}) gives {}",
+                g.map_or("none".into(), |g| g.to_string()),
+                plan.success(),
+                e.map_or("none".into(), |e| e.to_string())
+            ),
+        ),
+    }
 }
 
 /// The problem echo and the verdict's own consistency.

@@ -10,7 +10,7 @@
 use crate::error::CoreError;
 use crate::objective::{Evaluation, ReconfigurationObjective};
 use crate::observer::{NoObserver, Observer};
-use crate::optimizer::{Budget, Minimizer, OptimizationResult};
+use crate::optimizer::{Budget, LowerBound, Minimizer, OptimizationResult};
 use crate::plan::{DecisionVariable, OptimizerReport, Plan, PlanParts, ProblemEcho, VehiclePlan, Violation};
 use crate::problem::{Problem, SpeedModel};
 
@@ -174,7 +174,7 @@ impl Planner {
             .map(|(v, p)| (v.id.clone(), p.radius_m))
             .collect();
         let decision_variables = DecisionVariable::of(&self.problem.target.variables(), &e.placement, &radii);
-        Plan::new(PlanParts {
+        let mut plan = Plan::new(PlanParts {
             formation_time_s: t,
             min_separation: e.separation,
             problem: ProblemEcho::of(&self.problem),
@@ -182,9 +182,21 @@ impl Planner {
             vehicles,
             violations: self.violations(e),
             separation_margin_m: 0.0,
+            lower_bound: None,
             seed: optimizer.seed,
             optimizer: OptimizerReport::of(&optimizer),
-        })
+        });
+        // The optimiser's bound, its gap taken to this plan's exact T (a bound is never above
+        // a feasible T: the optimiser's is to its T rounded to the objective's resolution).
+        let feasible_t = plan.success().then_some(t);
+        plan.lower_bound = optimizer.lower_bound.map(|b| {
+            LowerBound::new(
+                feasible_t.map_or(b.lower_bound_s, |t| b.lower_bound_s.min(t)),
+                b.kind,
+                feasible_t,
+            )
+        });
+        plan
     }
 
     /// What a candidate violates besides separation (which [`Plan::new`] derives).

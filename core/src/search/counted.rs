@@ -4,9 +4,14 @@
 //! method. The bench wraps objectives in one too, to credit any [`Minimizer`] only with what it
 //! really spent.
 //!
+//! The placement-level work of [`PlacementFit`] (Dubins queries of the earliest arrivals and
+//! of the radius fits) is charged too, each query at `1 / (QUERIES_PER_VEHICLE n)` evaluation
+//! for `n` vehicles ([`QUERIES_PER_VEHICLE`]). Charged queries count against the same cap.
+//!
 //! [`Minimizer`]: crate::optimizer::Minimizer
 
 use crate::optimizer::{Budget, Fitness, HistoryPoint, Objective, OptimizationResult};
+use crate::placement_fit::{EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -18,6 +23,13 @@ pub const EXHAUSTED: Fitness = Fitness {
     violation: f64::NAN,
     tie_break: 0.0,
 };
+
+/// Dubins queries charged as one evaluation, per vehicle: a full evaluation computes `n`
+/// paths and scans the separation of `n (n - 1) / 2` pairs; for three vehicles it costs
+/// 3.9 us against 85 ns per query (README figures), 45 queries. Charging `4 n` queries (12 for
+/// three vehicles) keeps the charge above the true cost by about four times for three
+/// vehicles, and more for larger groups, whose evaluations grow with the pairs.
+pub const QUERIES_PER_VEHICLE: usize = 4;
 
 /// What the counter has seen so far.
 #[derive(Debug, Default)]
@@ -34,6 +46,8 @@ pub struct CountedObjective<'a, O: Objective + ?Sized> {
     inner: &'a O,
     cap: Option<usize>,
     requested: AtomicUsize,
+    /// Dubins queries of placement-level work, charged at `1 / n` evaluation each.
+    queries: AtomicUsize,
     record: Mutex<Record>,
 }
 
@@ -44,6 +58,7 @@ impl<'a, O: Objective + ?Sized> CountedObjective<'a, O> {
             inner,
             cap,
             requested: AtomicUsize::new(0),
+            queries: AtomicUsize::new(0),
             record: Mutex::new(Record::default()),
         }
     }
@@ -57,10 +72,19 @@ impl<'a, O: Objective + ?Sized> CountedObjective<'a, O> {
         }
     }
 
-    /// Evaluations that reached the inner objective.
+    /// Evaluations that reached the inner objective, plus the charged placement-level work
+    /// (module docs).
     pub fn evaluations(&self) -> usize {
-        let r = self.requested.load(Ordering::SeqCst);
+        let r = self.requested.load(Ordering::SeqCst) + self.charged();
         self.cap.map_or(r, |c| r.min(c))
+    }
+
+    /// Evaluations charged for placement-level Dubins queries.
+    fn charged(&self) -> usize {
+        let n = self.inner.placement_fit().map_or(1, |p| p.vehicle_count().max(1));
+        self.queries
+            .load(Ordering::SeqCst)
+            .div_ceil(QUERIES_PER_VEHICLE * n)
     }
 
     /// Evaluations asked for, including refused ones beyond the cap.
@@ -71,13 +95,13 @@ impl<'a, O: Objective + ?Sized> CountedObjective<'a, O> {
     /// Whether the cap is reached: the next evaluation would be refused.
     pub fn exhausted(&self) -> bool {
         self.cap
-            .is_some_and(|c| self.requested.load(Ordering::SeqCst) >= c)
+            .is_some_and(|c| self.requested.load(Ordering::SeqCst) + self.charged() >= c)
     }
 
     /// Evaluations still allowed (`usize::MAX` without a cap).
     pub fn remaining(&self) -> usize {
         self.cap.map_or(usize::MAX, |c| {
-            c.saturating_sub(self.requested.load(Ordering::SeqCst))
+            c.saturating_sub(self.requested.load(Ordering::SeqCst) + self.charged())
         })
     }
 
@@ -89,7 +113,7 @@ impl<'a, O: Objective + ?Sized> CountedObjective<'a, O> {
     /// Like [`Objective::evaluate_against`] within the budget: `None` once the budget is
     /// spent, `Some(None)` when the inner objective proved `x` no better than `bound`.
     pub fn try_evaluate_against(&self, x: &[f64], bound: Option<&Fitness>) -> Option<Option<Fitness>> {
-        let index = self.requested.fetch_add(1, Ordering::SeqCst);
+        let index = self.requested.fetch_add(1, Ordering::SeqCst) + self.charged();
         if self.cap.is_some_and(|c| index >= c) {
             return None;
         }
@@ -177,6 +201,55 @@ impl<O: Objective + ?Sized> Objective for CountedObjective<'_, O> {
 
     fn infeasible_offset(&self) -> f64 {
         self.inner.infeasible_offset()
+    }
+
+    /// The inner objective's placement-level view, counted (module docs).
+    fn placement_fit(&self) -> Option<&dyn PlacementFit> {
+        self.inner.placement_fit().map(|_| self as &dyn PlacementFit)
+    }
+}
+
+impl<O: Objective + ?Sized> CountedObjective<'_, O> {
+    fn inner_fit(&self) -> Option<&dyn PlacementFit> {
+        if self.exhausted() {
+            return None;
+        }
+        self.inner.placement_fit()
+    }
+
+    fn charge(&self, queries: usize) {
+        self.queries.fetch_add(queries, Ordering::SeqCst);
+    }
+}
+
+/// Refuses the work once the budget is spent; charges what the inner objective spent.
+impl<O: Objective + ?Sized> PlacementFit for CountedObjective<'_, O> {
+    fn placement_dimension(&self) -> usize {
+        self.inner.placement_fit().map_or(0, |p| p.placement_dimension())
+    }
+
+    fn vehicle_count(&self) -> usize {
+        self.inner.placement_fit().map_or(0, |p| p.vehicle_count())
+    }
+
+    fn earliest(&self, placement: &[f64]) -> Option<EarliestArrivals> {
+        let e = self.inner_fit()?.earliest(placement)?;
+        self.charge(e.dubins_queries);
+        Some(e)
+    }
+
+    fn fit(&self, placement: &[f64], earliest: &EarliestArrivals, aim: FitAim) -> Option<FittedPlacement> {
+        let f = self.inner_fit()?.fit(placement, earliest, aim)?;
+        self.charge(f.dubins_queries);
+        Some(f)
+    }
+
+    fn earliest_is_bound(&self) -> bool {
+        self.inner.placement_fit().is_some_and(|p| p.earliest_is_bound())
+    }
+
+    fn drift(&self) -> Option<EarliestDrift> {
+        self.inner.placement_fit().and_then(|p| p.drift())
     }
 }
 

@@ -51,7 +51,9 @@
 pub use crate::counted::{CountedObjective, EXHAUSTED};
 use crate::error::CoreError;
 use crate::observer::{NoObserver, Observer, Progress};
-use crate::optimizer::{Budget, Fitness, HistoryPoint, Objective, OptimizationResult, SearchSpace};
+use crate::optimizer::{
+    BoundKind, Budget, Fitness, HistoryPoint, LowerBound, Objective, OptimizationResult, SearchSpace,
+};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
@@ -118,6 +120,13 @@ pub trait Solver: Send + Sync + std::fmt::Debug {
     /// [`CoreError`] when the method fails (not when the budget ends: evaluations are then
     /// refused, and the solver returns [`Step::Done`] or carries on with what it has).
     fn next_iter(&self, run: &Run<'_>, state: &mut Self::State) -> Result<Step, CoreError>;
+
+    /// A lower bound of the objective over the whole space from the final `state`, and
+    /// whether it is proven ([`BoundKind`]), when the method gives one; the executor puts it
+    /// into the result with its gap to the best value ([`LowerBound`]). The default: none.
+    fn lower_bound(&self, _state: &Self::State) -> Option<(f64, BoundKind)> {
+        None
+    }
 
     /// Runs the whole loop `f`; the default calls it in place. A method that evaluates in
     /// parallel may run it inside its thread pool (the particle swarm runs it on a rayon
@@ -386,12 +395,19 @@ impl<'a, S: Solver> Executor<'a, S> {
             // What a last, partial iteration (cut by the budget) found.
             record(&mut history, iterations);
             let (best_x, best) = run.best().unwrap_or_else(|| (space.lower.clone(), EXHAUSTED));
+            // The solver's bound, never above the best feasible value found (to rounding).
+            let best_value = (best.is_feasible() && best.value.is_finite()).then_some(best.value);
+            let lower_bound = solver
+                .lower_bound(&state)
+                .filter(|(b, _)| b.is_finite())
+                .map(|(b, kind)| LowerBound::new(best_value.map_or(b, |t| b.min(t)), kind, best_value));
             Ok(OptimizationResult::new(name, best_x, best)
                 .with_counts(run.evaluations(), iterations)
                 .with_history(history)
                 .with_seed(seed)
                 .with_wall_time_s(started.elapsed().as_secs_f64())
-                .with_interrupted(interrupted))
+                .with_interrupted(interrupted)
+                .with_lower_bound(lower_bound))
         })
     }
 }

@@ -11,6 +11,7 @@ use crate::error::CoreError;
 use crate::executor::{Executor, Solver};
 use crate::limits::{self, MAX_EVALUATIONS, MAX_ITERATIONS};
 use crate::observer::{NoObserver, Observer};
+use crate::placement_fit::PlacementFit;
 use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 
@@ -107,6 +108,13 @@ pub trait Objective: Sync {
     /// `1e12`; objectives with a known bound should return it.
     fn infeasible_offset(&self) -> f64 {
         1e12
+    }
+
+    /// The placement-level view of the objective, for optimisers that search the placement
+    /// only and fit the radii exactly ([`crate::placement_fit`]); `None` (the default) for
+    /// objectives without that structure.
+    fn placement_fit(&self) -> Option<&dyn PlacementFit> {
+        None
     }
 }
 
@@ -273,6 +281,45 @@ pub struct HistoryPoint {
     pub best: Fitness,
 }
 
+/// How far a reported lower bound can be trusted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundKind {
+    /// Proven: no candidate of the search box has a smaller value.
+    Proven,
+    /// An estimate from samples (for example the sampled minimum of a relaxation less an
+    /// estimated slope times the sample spacing): not a proof.
+    Heuristic,
+}
+
+/// A lower bound of the objective over the whole search box, and the gap of the best value
+/// found to it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LowerBound {
+    /// The bound (for the planner, of the forming time T), seconds.
+    pub lower_bound_s: f64,
+    /// Proven or heuristic.
+    pub kind: BoundKind,
+    /// `(best - bound) / best`, the relative gap of the best value found to the bound;
+    /// `None` when no feasible value was found.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gap: Option<f64>,
+}
+
+impl LowerBound {
+    /// The bound `lower_bound_s` of `kind`, with its gap to the feasible value `best_s`
+    /// (`None`, not finite or not positive: no gap).
+    pub fn new(lower_bound_s: f64, kind: BoundKind, best_s: Option<f64>) -> Self {
+        LowerBound {
+            lower_bound_s,
+            kind,
+            gap: best_s
+                .filter(|b| b.is_finite() && *b > 0.0)
+                .map(|b| (b - lower_bound_s) / b),
+        }
+    }
+}
+
 /// What an optimiser run returns. Built with [`OptimizationResult::new`] and the `with_*`
 /// methods (the fields stay readable; a struct literal outside this crate is refused, so a field
 /// can be added without breaking callers).
@@ -299,6 +346,9 @@ pub struct OptimizationResult {
     /// Whether an observer stopped the run early (Ctrl-C): the result is the best so far.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub interrupted: bool,
+    /// A lower bound of the best value over the box, when the method gives one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lower_bound: Option<LowerBound>,
 }
 
 impl OptimizationResult {
@@ -315,6 +365,7 @@ impl OptimizationResult {
             seed: 0,
             wall_time_s: 0.0,
             interrupted: false,
+            lower_bound: None,
         }
     }
 
@@ -346,6 +397,12 @@ impl OptimizationResult {
     /// The same result marked as stopped early by an observer (or not).
     pub fn with_interrupted(mut self, interrupted: bool) -> Self {
         self.interrupted = interrupted;
+        self
+    }
+
+    /// The same result with the method's lower bound of the best value (or none).
+    pub fn with_lower_bound(mut self, lower_bound: Option<LowerBound>) -> Self {
+        self.lower_bound = lower_bound;
         self
     }
 }

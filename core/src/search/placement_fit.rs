@@ -1,0 +1,137 @@
+//! The reduced problem seen from the placement alone (docs/model.md (13)): for a placement of
+//! the target formation, each vehicle's earliest arrival, and the turning radii that let every
+//! vehicle arrive at one forming time T. Optimisers that search the placement only (issue 14's
+//! "search whose dimension does not grow with N") reach it through
+//! [`crate::optimizer::Objective::placement_fit`].
+//!
+//! For a fixed placement the slots are fixed, and the shortest Dubins path of vehicle `i` to
+//! its slot with radius `rho` has a length `l_i(rho)` that never decreases with `rho`: a path
+//! whose curvature stays below `1 / rho'` also stays below `1 / rho` for `rho < rho'`, so the
+//! shortest path under the looser limit is at most as long (Dubins 1957; with every word of
+//! the set, [`crate::dubins::WordSet::ALL`], the shortest of the six words is that shortest
+//! path). Hence:
+//! - the earliest arrival of vehicle `i` is its path at `R_min` flown at `v_max`, and no
+//!   candidate of the placement has a forming time below the latest of these
+//!   ([`EarliestArrivals::latest_s`], the relaxation of the windows and of separation);
+//! - for a forming time `T`, the radii whose arrival window holds `T` form one interval of
+//!   `rho` (a monotone length meets the band `[T v_min, T v_max]` in an interval), found by
+//!   bisection; where the length jumps over the band (the shortest path gains a loop), no
+//!   radius arrives at `T` and the earliest `T` beyond the jump is known from the length just
+//!   past it ([`PlacementFit::fit`]).
+//!
+//! With another word set or the profile speed model the length or the window need not be
+//! monotone in `rho`; the same fit is then a heuristic, and [`PlacementFit::drift`] says
+//! `None`, so no bound is called proven.
+
+use crate::pose::Pose;
+
+/// Each vehicle's earliest arrival at its slot for one placement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EarliestArrivals {
+    /// The slot poses, indexed by slot.
+    pub slots: Vec<Pose>,
+    /// The slot of each vehicle (the problem's assignment rule, for paths at `R_min`).
+    pub assignment: Vec<usize>,
+    /// The arrival window of each vehicle on its path at `R_min`, seconds.
+    pub windows_s: Vec<[f64; 2]>,
+    /// The latest earliest arrival, `max_i windows_s[i][0]`, seconds: no candidate of this
+    /// placement forms earlier (infinite when a slot cannot be built or reached).
+    pub latest_s: f64,
+    /// Dubins queries spent.
+    pub dubins_queries: usize,
+}
+
+/// What a fit aims at, besides the earliest forming time of the placement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitAim {
+    /// The forming time is at least this, seconds (0: the earliest the placement allows).
+    /// When it is later than the placement's earliest, the latest vehicle is stretched to
+    /// arrive then at full speed.
+    pub not_before_s: f64,
+    /// Where in its window a vehicle that must be stretched is put, in `[0, 1]`: its latest
+    /// arrival aimed at `T (1 + f (v_max / v_min - 1))`, i.e. under constant speeds a path of
+    /// length `T (v_min + f (v_max - v_min))`: 0 is the least stretch (it flies at `v_min`),
+    /// 1 the most (at `v_max`).
+    pub window_fraction: f64,
+}
+
+/// The radii fitted to one placement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FittedPlacement {
+    /// The decision vector (the free placement variables, then one radius per vehicle), each
+    /// vehicle's window holding [`FittedPlacement::formation_time_s`]; `None` when a vehicle
+    /// cannot arrive that late even on its largest radius (then no later T helps either).
+    pub x: Option<Vec<f64>>,
+    /// The forming time the radii were fitted to, seconds: the earliest T at least
+    /// [`FitAim::not_before_s`] that every vehicle's radius interval allows.
+    pub formation_time_s: f64,
+    /// Dubins queries spent.
+    pub dubins_queries: usize,
+}
+
+/// How the slots move along one placement variable, for a proven lower bound of T between
+/// sampled placements.
+///
+/// When the variable moves by `delta >= 0` in the direction `forward_sign`, every slot moves
+/// forward along a flyable path of length `metres_per_unit * delta` whose turns have a radius
+/// of at least `turn_radius_m` (a circle's slots slide along the circle). Then for any vehicle
+/// with `R_min <= turn_radius_m`, by the triangle inequality of the Dubins distance `D`:
+/// `D(start, slot(p)) >= D(start, slot(p + forward_sign * delta)) - metres_per_unit * delta`,
+/// a one-sided Lipschitz bound (the Dubins distance itself is not continuous in the goal).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlotDrift {
+    /// Index of the variable into [`crate::formation::Formation::variables`].
+    pub variable: usize,
+    /// `+1` when the slots move forward as the variable grows, `-1` when as it falls.
+    pub forward_sign: f64,
+    /// Path length of each slot's motion per unit of the variable, metres.
+    pub metres_per_unit: f64,
+    /// Smallest turning radius along those motions, metres.
+    pub turn_radius_m: f64,
+}
+
+/// The bound that a [`SlotDrift`] gives on the earliest forming time: for placements `p` and
+/// `p' = p + forward_sign * delta` along the free variable `variable` (`delta >= 0`),
+/// `T(p) >= T(p') - seconds_per_unit * delta`, where `T` is [`EarliestArrivals::latest_s`]
+/// (each vehicle's earliest arrival drops by at most `metres_per_unit * delta / v_max`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EarliestDrift {
+    /// Index of the variable among the free placement variables.
+    pub variable: usize,
+    /// `+1` when the slots move forward as the variable grows, `-1` when as it falls.
+    pub forward_sign: f64,
+    /// The one-sided slope bound, seconds per unit of the variable: the drift's
+    /// `metres_per_unit` over the smallest `v_max` of the vehicles.
+    pub seconds_per_unit: f64,
+}
+
+/// The placement-level interface of an objective whose decision vector is the placement
+/// followed by one turning radius per vehicle (module docs). `None` from a method means the
+/// caller's budget is spent (a counting wrapper refuses the work).
+pub trait PlacementFit: Sync {
+    /// Number of free placement variables (the first entries of a decision vector).
+    fn placement_dimension(&self) -> usize;
+
+    /// Number of vehicles (one radius each after the placement).
+    fn vehicle_count(&self) -> usize;
+
+    /// The earliest arrivals at the placement `placement` (free variables only).
+    fn earliest(&self, placement: &[f64]) -> Option<EarliestArrivals>;
+
+    /// Radii for `placement` such that every vehicle's arrival window holds one forming time,
+    /// the earliest that `aim` allows; `earliest` is [`PlacementFit::earliest`] of the same
+    /// placement.
+    fn fit(&self, placement: &[f64], earliest: &EarliestArrivals, aim: FitAim) -> Option<FittedPlacement>;
+
+    /// Whether [`EarliestArrivals::latest_s`] is a proven lower bound of the forming time of
+    /// every candidate of its placement: under constant speeds, with every Dubins word (the
+    /// length is then monotone in the radius, module docs) and the fixed assignment (the
+    /// optimal one reassigns per radius).
+    fn earliest_is_bound(&self) -> bool;
+
+    /// The drift bound of the earliest forming time between placements: `Some` only when
+    /// [`PlacementFit::earliest_is_bound`] holds, the formation declares a [`SlotDrift`] of a
+    /// free variable, and its turn radius is at least every vehicle's `R_min` (so each slot's
+    /// motion is flyable by every vehicle).
+    fn drift(&self) -> Option<EarliestDrift>;
+}
