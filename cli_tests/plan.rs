@@ -148,3 +148,33 @@ fn an_infeasible_scenario_exits_with_1_and_says_why() {
         "{out}"
     );
 }
+
+#[test]
+fn wind_is_planned_for_and_recorded_in_the_plan_file() {
+    let (code, out, err) = run_reform(&["plan", "--json", "--wind", "5,180"], None);
+    assert_eq!(code, 0, "stderr: {err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    // From the west: the air mass moves towards +x.
+    let w = &v["problem"]["wind"];
+    assert!((w["east_mps"].as_f64().unwrap() - 5.0).abs() < 1e-12, "{w}");
+    assert!(w["north_mps"].as_f64().unwrap().abs() < 1e-12, "{w}");
+    let (_, calm, _) = run_reform(&["plan", "--json"], None);
+    let calm: serde_json::Value = serde_json::from_str(&calm).unwrap();
+    assert!(
+        calm["problem"].get("wind").is_none(),
+        "a calm plan records no wind"
+    );
+    let (t, t_calm) = (
+        v["formation_time_s"].as_f64().unwrap(),
+        calm["formation_time_s"].as_f64().unwrap(),
+    );
+    assert!((t - t_calm).abs() > 0.05, "{t} vs {t_calm}");
+    let (code, out, _) = run_reform(&["plan", "--wind", "5,180"], None);
+    assert_eq!(code, 0);
+    assert!(out.contains("wind 5.0 m/s from 180 deg"), "{out}");
+    for bad in ["5", "5,180,1", "-5,180", "5,north"] {
+        let (code, _, err) = run_reform(&["plan", "--wind", bad], None);
+        assert_eq!(code, 2, "{bad}: {err}");
+        assert!(err.contains("--wind"), "{bad}: {err}");
+    }
+}

@@ -29,6 +29,7 @@ fn csv_and_svg_are_written_and_wind_is_reported() {
             "simulate",
             "--wind",
             "5,180",
+            "--calm-plan",
             "--csv",
             csv.to_str().unwrap(),
             "--svg",
@@ -36,7 +37,7 @@ fn csv_and_svg_are_written_and_wind_is_reported() {
         ],
         None,
     );
-    // The plan is timed for still air: 5 m/s from the south changes every ground speed by up
+    // The plan is timed for still air (--calm-plan): 5 m/s from the south changes every ground speed by up
     // to 5 m/s, so over the 59 s re-forming the vehicles arrive seconds apart (18.6 s spread
     // for this seed), far beyond the 1 s threshold: the verdict is FAILED, exit code 1.
     assert_eq!(code, 1, "stderr: {err}\n{out}");
@@ -277,4 +278,59 @@ fn wind_takes_an_optional_gust_sigma() {
     let (code, _, err) = run_reform(&["simulate", "--wind", "3,90,-1"], None);
     assert_eq!(code, 2);
     assert!(err.contains("gust sigma -1"), "{err}");
+}
+
+#[test]
+fn planned_for_the_wind_it_is_flown_in_the_paper_case_arrives_together() {
+    // The default case planned for 5 m/s from the west and flown in it, gusts off.
+    let (code, out, err) = run_reform(&["simulate", "--wind", "5,180,0", "--json"], None);
+    assert_eq!(code, 0, "stderr: {err}\n{out}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["arrival_spread_s"].as_f64().unwrap() < 1.0, "{out}");
+    assert!(v["max_cross_track_m"].as_f64().unwrap() < 2.0, "{out}");
+    assert_eq!(v["wind"]["gust_sigma_mps"].as_f64().unwrap(), 0.0, "{out}");
+}
+
+#[test]
+fn a_scenario_with_a_wind_table_is_planned_for_it_and_flown_in_it() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/triangle_to_circle_wind.toml"
+    );
+    let (code, out, err) = run_reform(&["simulate", file, "--json"], None);
+    assert_eq!(code, 0, "stderr: {err}\n{out}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    // Flown in the scenario's steady wind.
+    assert!(
+        (v["wind"]["speed_mps"].as_f64().unwrap() - 5.0).abs() < 1e-12,
+        "{}",
+        v["wind"]
+    );
+    assert_eq!(v["wind"]["gust_sigma_mps"].as_f64().unwrap(), 0.0);
+    assert!(v["arrival_spread_s"].as_f64().unwrap() < 1.0, "{out}");
+    assert!(v["max_cross_track_m"].as_f64().unwrap() < 2.0, "{out}");
+    // The same scenario planned for calm air arrives spread in that wind.
+    let (code, out, _) = run_reform(&["simulate", file, "--calm-plan", "--json"], None);
+    assert_eq!(code, 1, "{out}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["arrival_spread_s"].as_f64().unwrap() > 2.0, "{out}");
+    // A wind-aware plan file is re-checked on loading and flown as it is.
+    let (code, plan, err) = run_reform(&["plan", file, "--json"], None);
+    assert_eq!(code, 0, "{err}");
+    let path = temp_path("windy-plan.json");
+    std::fs::write(&path, &plan).unwrap();
+    let (code, out, err) = run_reform(
+        &["simulate", path.to_str().unwrap(), "--wind", "5,180,0", "--json"],
+        None,
+    );
+    assert_eq!(code, 0, "stderr: {err}\n{out}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["arrival_spread_s"].as_f64().unwrap() < 1.0, "{out}");
+    // With its wind edited out, the plan's paths no longer end on the slots: refused.
+    let mut edited: serde_json::Value = serde_json::from_str(&plan).unwrap();
+    edited["problem"].as_object_mut().unwrap().remove("wind");
+    std::fs::write(&path, edited.to_string()).unwrap();
+    let (code, _, err) = run_reform(&["simulate", path.to_str().unwrap()], None);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("path end"), "{err}");
 }

@@ -14,8 +14,9 @@ protocol:
 Through the binary:
 4. the paper's case planned and flown on JSBSim in calm air meets the goals: max cross-track
    after capture < 5 m, arrival spread < 1 s, separation >= d_min;
-5. in 5 m/s steady wind (`--wind 5,180,0`) the figures are printed as they come (no goal
-   asserted);
+5. in 5 m/s steady wind from 180 deg (`--wind 5,180,0`), the case planned for that wind meets
+   the same goals; the calm-air plan flown in it (`--calm-plan`) is printed as it comes (no
+   goal asserted: it arrives seconds apart);
 6. `--compare` prints both engines side by side.
 
 Prints one line per check and 'N passed, N failed'; exits non-zero on any failure.
@@ -154,10 +155,21 @@ def paper_case(reform):
     if rep is None:
         check("reform simulate --engine jsbsim --wind 5,180,0 --json", False, err)
         return
-    print(f"     (steady 5 m/s from 180 deg, as flown: max cross-track {rep['max_cross_track_m']:.3f} m, "
+    xt, spread = rep["max_cross_track_m"], rep["arrival_spread_s"]
+    sep, d_min = rep["min_separation_m"], rep["thresholds"]["d_min_m"]
+    check(f"paper's case planned for 5 m/s from 180 deg and flown in it on JSBSim: max cross-track after capture "
+          f"{xt:.3f} m (< {CROSS_TRACK_GOAL_M}), arrival spread {spread:.3f} s (< {ARRIVAL_SPREAD_GOAL_S}), "
+          f"separation {sep:.2f} m (>= {d_min})",
+          code == 0 and xt < CROSS_TRACK_GOAL_M and spread is not None and spread < ARRIVAL_SPREAD_GOAL_S
+          and sep >= d_min and all(v["capture_time_s"] is not None for v in rep["vehicles"]), (code, rep))
+    code, rep, err = reform_json(reform, ["--engine", "jsbsim", "--wind", "5,180,0", "--calm-plan"])
+    if rep is None:
+        check("reform simulate --engine jsbsim --wind 5,180,0 --calm-plan --json", False, err)
+        return
+    print(f"     (calm-air plan in steady 5 m/s from 180 deg, as flown: max cross-track {rep['max_cross_track_m']:.3f} m, "
           f"arrival spread {rep['arrival_spread_s']} s, separation {rep['min_separation_m']:.2f} m, "
           f"success {rep['success']}: {'; '.join(rep['failures'])})", flush=True)
-    check("5 m/s wind on JSBSim: the report is consistent with its thresholds (exit code and success)",
+    check("5 m/s wind on JSBSim, calm-air plan: the report is consistent with its thresholds (exit code and success)",
           (code == 0) == rep["success"] and (rep["success"] == (not rep["failures"])), (code, rep["failures"]))
 
 

@@ -33,6 +33,10 @@
 //! bank_max_deg = 30.0        # bank limit; R_min = v_max^2 / (g tan phi_max), docs/model.md (2)
 //! speed_mps = 18.0           # optional current speed; default none
 //! accel_max_mps2 = 1.0       # optional; default vehicle::DEFAULT_ACCEL_MAX_MPS2 = 1 m/s^2
+//! [wind]                     # optional: a steady uniform wind to plan for (docs/model.md (23)-(25))
+//! speed_mps = 5.0            # required in the table: mean speed, m/s, >= 0
+//! from_deg = 180.0           # required in the table: where it comes FROM, degrees
+//!                            # counter-clockwise from east (as `reform simulate --wind`)
 //! [simulation]               # optional: pass thresholds of `reform simulate`
 //! cross_track_max_m = 2.0    # default 2 m (the paper's path-following result)
 //! arrival_spread_max_s = 1.0 # default 1 s
@@ -62,6 +66,7 @@ use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::planner::Planner;
 use reform_core::problem::{PlannerOptions, Problem, SlotAssignment, SpeedModel};
 use reform_core::vehicle::{Vehicle, DEFAULT_ACCEL_MAX_MPS2};
+use reform_core::wind::Wind;
 use reform_core::{CoreError, Pose};
 use serde::{Deserialize, Serialize};
 
@@ -105,7 +110,32 @@ impl PlannerSection {
             rho_max_m: self.rho_max_m.or(d.rho_max_m),
             speed_model: self.speed_model.unwrap_or(d.speed_model),
             formation_speed_mps: self.formation_speed_mps.or(d.formation_speed_mps),
+            wind: d.wind,
         }
+    }
+}
+
+/// The `[wind]` table: a steady uniform wind the plan is made for (docs/model.md (23)-(25)),
+/// in the convention of `reform simulate --wind SPEED_MPS,FROM_DEG`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindSection {
+    /// Wind speed, m/s.
+    pub speed_mps: f64,
+    /// The direction the wind comes from, degrees counter-clockwise from east.
+    pub from_deg: f64,
+}
+
+impl WindSection {
+    /// The wind, checked: a speed in `[0, MAX_SPEED_MPS]` (0 is calm air), a direction within
+    /// [`MAX_ANGLE_DEG`].
+    ///
+    /// # Errors
+    /// [`CoreError`] naming `wind.speed_mps` or `wind.from_deg` and the value.
+    pub fn to_wind(&self) -> Result<Wind, CoreError> {
+        limits::check_magnitude("wind.speed_mps", self.speed_mps, MAX_SPEED_MPS, "m/s")?;
+        limits::check_magnitude("wind.from_deg", self.from_deg, MAX_ANGLE_DEG, "deg")?;
+        Wind::from_speed_and_direction(self.speed_mps, self.from_deg.to_radians())
     }
 }
 
@@ -268,6 +298,9 @@ pub struct ScenarioFile {
     pub budget: Option<Budget>,
     /// The vehicles, in order.
     pub vehicles: Vec<VehicleSpec>,
+    /// A steady uniform wind to plan for; calm when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind: Option<WindSection>,
     /// Pass thresholds of a simulated flight of the plan.
     #[serde(default, skip_serializing_if = "SimulationSection::is_default")]
     pub simulation: SimulationSection,
@@ -474,10 +507,14 @@ impl ScenarioFile {
             .enumerate()
             .map(|(i, v)| v.to_vehicle(&format!("vehicles[{i}]")))
             .collect::<Result<Vec<_>, _>>()?;
+        let mut options = self.planner.to_options();
+        if let Some(w) = &self.wind {
+            options.wind = w.to_wind()?;
+        }
         let problem = Problem {
             vehicles,
             target: self.formation,
-            options: self.planner.to_options(),
+            options,
         };
         // The planner's own check: what passes here, `Planner::new` accepts.
         Planner::validate(&problem).map_err(planner_field)?;

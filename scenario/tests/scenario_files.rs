@@ -67,6 +67,7 @@ fn every_shipped_scenario_loads_and_validates() {
         "ten_circle_to_circle",
         "triangle_to_circle",
         "triangle_to_circle_alt",
+        "triangle_to_circle_wind",
     ] {
         assert!(
             names.iter().any(|n| n == required),
@@ -342,4 +343,35 @@ fn bad_formation_placement_names_the_field() {
 fn missing_file_is_an_io_error() {
     let e = Scenario::from_path(scenarios_dir().join("no_such_file.toml")).unwrap_err();
     assert!(matches!(e, ScenarioError::Io { .. }), "{e:?}");
+}
+
+#[test]
+fn the_wind_table_sets_the_planned_wind_and_bad_values_name_the_field() {
+    let s = Scenario::from_path(scenarios_dir().join("triangle_to_circle_wind.toml")).unwrap();
+    let w = s.problem.options.wind;
+    // 5 m/s from the west: the air mass moves east.
+    assert!(
+        (w.east_mps - 5.0).abs() < 1e-12 && w.north_mps.abs() < 1e-12,
+        "{w:?}"
+    );
+    let calm = Scenario::from_path(scenarios_dir().join("triangle_to_circle.toml")).unwrap();
+    assert!(calm.problem.options.wind.is_calm());
+    let text = std::fs::read_to_string(scenarios_dir().join("triangle_to_circle_wind.toml")).unwrap();
+    for (from, to, field) in [
+        ("speed_mps = 5.0", "speed_mps = -5.0", "wind.speed_mps"),
+        ("speed_mps = 5.0", "speed_mps = 1e9", "wind.speed_mps"),
+        ("from_deg = 180.0", "from_deg = nan", "wind.from_deg"),
+        ("from_deg = 180.0", "from_dge = 180.0", "wind"),
+    ] {
+        let bad = text.replace(from, to);
+        assert_ne!(bad, text, "{to}: the edit must apply");
+        let e = Scenario::from_toml_str(&bad).unwrap_err().to_string();
+        assert!(e.contains(field), "{to}: {e}");
+    }
+    // The same table as JSON.
+    let file = ScenarioFile::from_toml_str(&text).unwrap();
+    let json = file.to_json_string().unwrap();
+    assert!(json.contains("\"from_deg\": 180.0"), "{json}");
+    let back = Scenario::from_json_str(&json).unwrap();
+    assert_eq!(back.problem.options.wind, w);
 }

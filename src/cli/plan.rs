@@ -34,6 +34,12 @@ pub struct PlanArgs {
     /// its current speed to the formation speed within its acceleration and bank limits.
     #[arg(long, value_name = "MODEL", value_parser = ["constant", "profile"])]
     pub speed_model: Option<String>,
+    /// Plan for a steady wind `SPEED_MPS,FROM_DEG` (overrides the scenario's `[wind]`): mean
+    /// speed and the direction it comes from, degrees counter-clockwise from east, as
+    /// `reform simulate --wind`. The paths are planned in the air frame and reach the slots over
+    /// the ground at T (docs/model.md (23)-(25)).
+    #[arg(long, value_name = "SPEED_MPS,FROM_DEG", allow_hyphen_values = true)]
+    pub wind: Option<String>,
 }
 
 /// What to plan: a scenario and a title.
@@ -66,6 +72,12 @@ pub fn run(a: PlanArgs) -> anyhow::Result<ExitCode> {
     };
     if let Some(seed) = a.seed {
         job.scenario.seed = seed;
+    }
+    if let Some(w) = &a.wind {
+        if w.split(',').count() != 2 {
+            anyhow::bail!("--wind: expected SPEED_MPS,FROM_DEG (gusts are not planned for), got {w:?}");
+        }
+        job.scenario.problem.options.wind = super::simulate::planned_wind(&super::simulate::parse_wind(w)?)?;
     }
     match a.speed_model.as_deref() {
         Some("profile") => job.scenario.problem.options.speed_model = SpeedModel::Profile,
@@ -109,11 +121,19 @@ pub fn run_default() -> anyhow::Result<ExitCode> {
         svg: None,
         seed: None,
         speed_model: None,
+        wind: None,
     })
 }
 
 fn print_table(title: &str, plan: &Plan, problem: &Problem, planning_s: f64) -> std::io::Result<()> {
     outln!("reform plan: {title}")?;
+    if !plan.wind().is_calm() {
+        outln!(
+            "wind {:.1} m/s from {:.0} deg: paths in the air frame, speeds are airspeeds, slots reached over the ground at T",
+            plan.wind().speed_mps(),
+            plan.wind().from_rad().to_degrees()
+        )?;
+    }
     outln!()?;
     outln!(
         "{:<10} {:>4} {:>4} {:>10} {:>30} {:>10} {:>9} {:>17}",

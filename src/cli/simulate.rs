@@ -9,6 +9,7 @@ use reform_adapters::sim::{
     plot, simulate, simulate_with, AircraftParams, SimConfig, SimOutcome, SimReport, WindConfig,
 };
 use reform_core::plan::Plan;
+use reform_core::wind::Wind;
 use reform_scenario::paper_cases;
 use reform_scenario::{InputFile, Scenario};
 use std::process::ExitCode;
@@ -22,9 +23,15 @@ pub struct SimulateArgs {
     pub input: Option<String>,
     /// Wind `SPEED_MPS,FROM_DEG[,GUST_SIGMA_MPS]`: mean speed and the direction it comes from
     /// (degrees counter-clockwise from east), plus seeded gusts of standard deviation
-    /// GUST_SIGMA_MPS (default 20 % of the speed; 0 for a steady wind).
+    /// GUST_SIGMA_MPS (default 20 % of the speed; 0 for a steady wind). A scenario (or the
+    /// default case) is planned for this mean wind (docs/model.md (23)-(25)) unless
+    /// `--calm-plan`; a plan file is flown as it is, in this wind.
     #[arg(long, allow_hyphen_values = true)]
     pub wind: Option<String>,
+    /// Plan a scenario (or the default case) for calm air, whatever the wind it is flown in:
+    /// the comparison of a calm-air plan with a wind-aware one.
+    #[arg(long)]
+    pub calm_plan: bool,
     /// Print the report as JSON.
     #[arg(long)]
     pub json: bool,
@@ -57,7 +64,9 @@ pub enum Engine {
     Jsbsim,
 }
 
-fn parse_wind(s: &str) -> anyhow::Result<WindConfig> {
+/// `SPEED_MPS,FROM_DEG[,GUST_SIGMA_MPS]` as the simulator's wind, checked (speed finite and
+/// >= 0, direction finite, sigma finite and >= 0); errors name `--wind`.
+pub fn parse_wind(s: &str) -> anyhow::Result<WindConfig> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     if !(2..=3).contains(&parts.len()) {
         bail!("--wind: expected SPEED_MPS,FROM_DEG[,GUST_SIGMA_MPS], got {s:?}");
@@ -85,6 +94,11 @@ fn parse_wind(s: &str) -> anyhow::Result<WindConfig> {
         wind.gust_sigma_mps = sigma;
     }
     Ok(wind)
+}
+
+/// The planner's wind for a simulator wind: its mean.
+pub(crate) fn planned_wind(config: &WindConfig) -> anyhow::Result<Wind> {
+    Ok(Wind::from_speed_and_direction(config.speed_mps, config.from_rad)?)
 }
 
 /// Plans a scenario (with the defaults of [`Scenario::into_run`]); returns the plan, the
@@ -296,6 +310,11 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     if let Some(w) = &a.wind {
         config.wind = parse_wind(w)?;
     }
+    // The wind a scenario is planned for: that of --wind, unless --calm-plan.
+    let plan_wind = match (&a.wind, a.calm_plan) {
+        (Some(_), false) => Some(planned_wind(&config.wind)?),
+        _ => None,
+    };
     let scenario = match &a.input {
         None => None,
         Some(path) => Some(
@@ -305,8 +324,11 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     };
     let (plan, aircraft) = match scenario {
         None => {
-            let (plan, aircraft, d_min_m) =
-                plan_scenario(Scenario::from_problem(paper_cases::triangle_to_circle()))?;
+            let mut scenario = Scenario::from_problem(paper_cases::triangle_to_circle());
+            if let Some(w) = plan_wind {
+                scenario.problem.options.wind = w;
+            }
+            let (plan, aircraft, d_min_m) = plan_scenario(scenario)?;
             config.thresholds.d_min_m = d_min_m;
             (plan, aircraft)
         }
@@ -319,9 +341,27 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
                 .map(AircraftParams::from_vehicle)
                 .collect();
             config.thresholds.d_min_m = plan.problem.d_min_m;
+            let planned = plan.wind();
+            if a.wind.is_none() && !planned.is_calm() {
+                // No --wind: a wind-aware plan is flown in the steady wind it is made for.
+                config.wind = WindConfig::constant(planned.speed_mps(), planned.from_rad());
+            }
             (*plan, aircraft)
         }
-        Some(InputFile::Scenario(s)) => {
+        Some(InputFile::Scenario(mut s)) => {
+            let scenario_wind = s.problem.options.wind;
+            match plan_wind {
+                Some(w) => s.problem.options.wind = w,
+                None if a.wind.is_none() && !scenario_wind.is_calm() => {
+                    // No --wind: flown in the steady wind of the scenario's [wind] table (the
+                    // plan is made for it unless --calm-plan).
+                    config.wind = WindConfig::constant(scenario_wind.speed_mps(), scenario_wind.from_rad());
+                }
+                None => {}
+            }
+            if a.calm_plan {
+                s.problem.options.wind = Wind::CALM;
+            }
             if let Some(v) = s.simulation.cross_track_max_m {
                 config.thresholds.cross_track_max_m = v;
             }

@@ -69,15 +69,19 @@ fn every_shipped_scenario_plans_to_a_plan_that_checks_out() {
         assert!(plan.success(), "{name}: {:?}", plan.violations());
         assert_eq!(plan.seed, run.seed, "{name}: the seed is reported");
         let t = plan.formation_time_s;
-        for (v, veh) in plan.vehicles.iter().zip(&problem.vehicles) {
+        for (k, (v, veh)) in plan.vehicles.iter().zip(&problem.vehicles).enumerate() {
             assert_eq!(v.id, veh.id);
+            // The path ends on the slot's air-frame target (the slot itself in calm air,
+            // `G - W T` in a scenario's wind), and the vehicle is on its slot over the ground
+            // at T.
+            let target = plan.wind().air_target(v.slot_pose, t);
             assert!(
-                v.path.end().distance_to(&v.slot_pose) < END_TOLERANCE_M,
+                v.path.end().distance_to(&target) < END_TOLERANCE_M,
                 "{name}: {}",
                 v.id
             );
             assert!(
-                v.pose_at_time(t).distance_to(&v.slot_pose) < END_TOLERANCE_M,
+                plan.ground_pose_at_time(k, t).unwrap().distance_to(&v.slot_pose) < END_TOLERANCE_M,
                 "{name}: {}",
                 v.id
             );

@@ -1,4 +1,5 @@
-//! GeoJSON (RFC 7946) of a whole plan: per vehicle its planned path as a `LineString` with the
+//! GeoJSON (RFC 7946) of a whole plan: per vehicle its planned path (its ground track, for a
+//! plan made for a wind) as a `LineString` with the
 //! plan's figures as properties, and its mission's positioned items as `Point`s. Coordinates
 //! are `[longitude, latitude]`, as the RFC orders them.
 
@@ -25,7 +26,12 @@ pub fn plan_geojson(plan: &Plan, missions: &[Mission], frame: &LocalFrame, sampl
         };
         let coords: Vec<Value> = (0..=n)
             .map(|k| {
-                let p = v.path.pose_at(len * k as f64 / n as f64);
+                // Over the ground at the planned time (the air-frame path plus the drift of a
+                // plan made for a wind, docs/model.md (23)).
+                let s = len * k as f64 / n as f64;
+                let p = plan
+                    .wind()
+                    .ground_pose(v.path.pose_at(s), super::time_at_arc_length(v, s));
                 let (lat, lon) = frame.to_geodetic(p.x, p.y);
                 json!([lon, lat])
             })

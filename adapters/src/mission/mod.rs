@@ -14,6 +14,12 @@
 //!   clockwise when param3 > 0, anticlockwise when < 0. Placed last, on the target circle when
 //!   the target is a circle: the vehicles keep the formation's circle after the forming time.
 //!
+//! A plan made for a steady wind (`Plan::wind`, docs/model.md (23)) has its paths in the air
+//! frame; its missions are ground-referenced: each waypoint is the vehicle's planned ground
+//! position at its planned time (air-frame pose plus the wind's drift), and each
+//! `DO_CHANGE_SPEED` sets the leg's ground speed (param1 = 1), its ground length over its planned
+//! duration, so that the vehicle still reaches every waypoint at the planned time.
+//!
 //! Items use `MAV_FRAME_GLOBAL_RELATIVE_ALT` (3): altitude above home; DO items use
 //! `MAV_FRAME_MISSION` (2). The home point is not an item: formats that carry it (WPL line 0,
 //! `.plan` `plannedHomePosition`) write it separately.
@@ -32,6 +38,7 @@ use ::mavlink::dialects::common::{MavCmd, MavFrame};
 use reform_core::limits::{self, MAX_LENGTH_M};
 use reform_core::path::{Path as _, SegmentKind};
 use reform_core::plan::{Plan, VehiclePlan};
+use reform_core::wind::Wind;
 
 /// Segments shorter than this are skipped when placing waypoints, metres: a Dubins word whose
 /// middle or end segment is zero (e.g. a pure turn) would otherwise give two waypoints at the
@@ -304,26 +311,52 @@ pub fn time_at_arc_length(vehicle: &VehiclePlan, s_m: f64) -> f64 {
     }
 }
 
-fn change_speed(speed_mps: f64) -> MissionItem {
+/// `DO_CHANGE_SPEED` param1 of an airspeed target.
+const SPEED_TYPE_AIRSPEED: f32 = 0.0;
+
+/// `DO_CHANGE_SPEED` param1 of a ground-speed target.
+const SPEED_TYPE_GROUND_SPEED: f32 = 1.0;
+
+fn change_speed(speed_type: f32, speed_mps: f64) -> MissionItem {
     MissionItem {
         command: MavCmd::MAV_CMD_DO_CHANGE_SPEED,
         frame: MavFrame::MAV_FRAME_MISSION,
         current: false,
         autocontinue: true,
-        params: [0.0, speed_mps as f32, -1.0, 0.0],
+        params: [speed_type, speed_mps as f32, -1.0, 0.0],
         lat_deg: 0.0,
         lon_deg: 0.0,
         alt_m: 0.0,
     }
 }
 
-/// The mission of one vehicle: speed changes, waypoints along its Dubins path, and the loiter
-/// on the target circle when one is given.
+/// The mission of one vehicle of a calm-air plan: airspeed changes, waypoints along its Dubins
+/// path, and the loiter on the target circle when one is given.
 ///
 /// # Errors
 /// [`AdapterError::InvalidParameter`] when the options are invalid.
 pub fn vehicle_mission(vehicle: &VehiclePlan, options: &MissionOptions) -> Result<Mission, AdapterError> {
+    vehicle_mission_in_wind(vehicle, Wind::CALM, options)
+}
+
+/// The mission of one vehicle of a plan made for `wind` (module docs): in calm air as
+/// [`vehicle_mission`]; in wind the waypoints are ground positions at the planned times and the
+/// speed changes are ground speeds.
+///
+/// # Errors
+/// [`AdapterError::InvalidParameter`] when the options are invalid, or the wind is not finite.
+pub fn vehicle_mission_in_wind(
+    vehicle: &VehiclePlan,
+    wind: Wind,
+    options: &MissionOptions,
+) -> Result<Mission, AdapterError> {
     options.validate()?;
+    let wind = wind.validated("plan.problem.wind")?;
+    let speed_type = if wind.is_calm() {
+        SPEED_TYPE_AIRSPEED
+    } else {
+        SPEED_TYPE_GROUND_SPEED
+    };
     check_path_in_frame(vehicle)?;
     let waypoints = waypoint_count(vehicle, options.arc_spacing_m);
     // Each waypoint may bring a speed change; the loiter is one more item.
@@ -346,19 +379,27 @@ pub fn vehicle_mission(vehicle: &VehiclePlan, options: &MissionOptions) -> Resul
     let mut times = Vec::new();
     let mut commanded: Option<f64> = None;
     let (mut s_prev, mut t_prev) = (0.0, 0.0);
+    let mut ground_prev = wind.ground_pose(vehicle.path.start(), 0.0);
     for s in waypoint_arc_lengths(vehicle, options.arc_spacing_m) {
         let t = time_at_arc_length(vehicle, s);
+        // Over the ground: the air-frame pose plus the drift (the pose itself in calm air).
+        let p = wind.ground_pose(vehicle.path.pose_at(s), t);
+        let leg_m = if wind.is_calm() {
+            s - s_prev
+        } else {
+            p.distance_to(&ground_prev)
+        };
         let leg_speed = if t > t_prev {
-            (s - s_prev) / (t - t_prev)
+            leg_m / (t - t_prev)
         } else {
             vehicle.speed_mps
         };
         if commanded.is_none_or(|c| (c - leg_speed).abs() > SPEED_CHANGE_TOL_MPS) {
-            items.push(change_speed(leg_speed));
+            items.push(change_speed(speed_type, leg_speed));
             times.push(None);
             commanded = Some(leg_speed);
         }
-        let p = vehicle.path.pose_at(s);
+        ground_prev = p;
         let (lat_deg, lon_deg) = frame.to_geodetic(p.x, p.y);
         items.push(MissionItem {
             command: MavCmd::MAV_CMD_NAV_WAYPOINT,
@@ -399,14 +440,15 @@ pub fn vehicle_mission(vehicle: &VehiclePlan, options: &MissionOptions) -> Resul
     })
 }
 
-/// The missions of every vehicle of a plan, in the plan's order.
+/// The missions of every vehicle of a plan, in the plan's order (ground-referenced for a plan
+/// made for a wind, [`vehicle_mission_in_wind`]).
 ///
 /// # Errors
 /// [`AdapterError::InvalidParameter`] when the options are invalid.
 pub fn plan_missions(plan: &Plan, options: &MissionOptions) -> Result<Vec<Mission>, AdapterError> {
     plan.vehicles
         .iter()
-        .map(|v| vehicle_mission(v, options))
+        .map(|v| vehicle_mission_in_wind(v, plan.wind(), options))
         .collect()
 }
 

@@ -240,3 +240,73 @@ fn invalid_options_are_named() {
     let h = GeoPoint::parse("47.5, 8.25 ,400", "home").unwrap();
     assert_eq!((h.lat_deg, h.lon_deg, h.alt_m), (47.5, 8.25, 400.0));
 }
+
+#[test]
+fn a_plan_made_for_a_wind_exports_ground_positions_and_ground_speeds() {
+    // The sample plan's paths read as air-frame paths in 5 m/s from the west (the air mass
+    // moves east): every waypoint is the planned ground position at its planned time, and on
+    // a straight leg the commanded ground speed is |v u + W| (the wind triangle, closed form).
+    let mut plan = triangle_to_circle_plan(SAMPLE_CIRCLE, 0.3);
+    let wind = Wind::from_speed_and_direction(5.0, std::f64::consts::PI).unwrap();
+    plan.problem.wind = wind;
+    let frame = LocalFrame::new(home());
+    let o = MissionOptions {
+        loiter: None,
+        ..options()
+    };
+    let missions = plan_missions(&plan, &o).unwrap();
+    for (k, (v, m)) in plan.vehicles.iter().zip(&missions).enumerate() {
+        let s = waypoint_arc_lengths(v, o.arc_spacing_m);
+        let mut waypoint = 0;
+        let mut speed = None;
+        let mut straight_legs = 0;
+        for (item, t) in m.items.iter().zip(&m.planned_times_s) {
+            if item.command == MavCmd::MAV_CMD_DO_CHANGE_SPEED {
+                assert_eq!(item.params[0], 1.0, "{}: a ground speed", v.id);
+                speed = Some(f64::from(item.params[1]));
+                continue;
+            }
+            let t = t.unwrap();
+            let truth = plan.ground_pose_at_time(k, t).unwrap();
+            let (x, y) = frame.to_local(item.lat_deg, item.lon_deg);
+            assert!(
+                (x - truth.x).hypot(y - truth.y) < ON_PATH_TOL_M,
+                "{} waypoint {waypoint}: ({x}, {y}) against {truth:?}",
+                v.id
+            );
+            // The leg that ends here: on a straight, the ground speed of the wind triangle.
+            let s0 = if waypoint == 0 { 0.0 } else { s[waypoint - 1] };
+            let mid = v.path.pose_at(0.5 * (s0 + s[waypoint]));
+            if v.path.curvature_at(0.5 * (s0 + s[waypoint])) == 0.0 && s[waypoint] - s0 > 1.0 {
+                let (gx, gy) = wind.ground_velocity_mps(mid.heading, v.speed_mps);
+                let c = speed.unwrap();
+                assert!(
+                    (c - gx.hypot(gy)).abs() < 1e-3,
+                    "{} leg {waypoint}: {c} m/s, triangle {}",
+                    v.id,
+                    gx.hypot(gy)
+                );
+                straight_legs += 1;
+            }
+            waypoint += 1;
+        }
+        assert_eq!(waypoint, s.len());
+        assert!(straight_legs >= 1, "{}: no straight leg checked", v.id);
+        // The last waypoint is the slot over the ground at T.
+        let truth = plan.ground_pose_at_time(k, plan.formation_time_s).unwrap();
+        let last = m.items.iter().rev().find(|i| i.has_position()).unwrap();
+        let (x, y) = frame.to_local(last.lat_deg, last.lon_deg);
+        assert!((x - truth.x).hypot(y - truth.y) < ON_PATH_TOL_M);
+    }
+    // In calm air the same plan commands airspeeds.
+    plan.problem.wind = Wind::CALM;
+    for m in plan_missions(&plan, &o).unwrap() {
+        for item in m
+            .items
+            .iter()
+            .filter(|i| i.command == MavCmd::MAV_CMD_DO_CHANGE_SPEED)
+        {
+            assert_eq!(item.params[0], 0.0);
+        }
+    }
+}

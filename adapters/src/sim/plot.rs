@@ -57,7 +57,21 @@ pub fn svg(plan: &Plan, trace: &Trace, report: &SimReport) -> Result<String, Ada
         let planned: Vec<Vec<(f64, f64)>> = plan
             .vehicles
             .iter()
-            .map(|v| v.path.sample(PATH_SAMPLE_M).iter().map(|p| (p.x, p.y)).collect())
+            .enumerate()
+            .map(|(i, v)| {
+                if plan.wind().is_calm() {
+                    v.path.sample(PATH_SAMPLE_M).iter().map(|p| (p.x, p.y)).collect()
+                } else {
+                    // A plan made for a wind: its ground track (docs/model.md (23)), sampled in
+                    // time at the spacing of the path samples at the plan's speed.
+                    let t_end = plan.formation_time_s;
+                    let n = ((v.length_m() / PATH_SAMPLE_M).ceil() as usize).clamp(1, 100_000);
+                    (0..=n)
+                        .filter_map(|k| plan.ground_pose_at_time(i, t_end * k as f64 / n as f64))
+                        .map(|p| (p.x, p.y))
+                        .collect()
+                }
+            })
             .collect();
         let xs = planned
             .iter()

@@ -5,7 +5,11 @@
 //! computes its bank command (guidance on its reference path) and airspeed command (time
 //! keeping against the plan), integrates one RK4 step with the commands and the wind held, and
 //! projects its new position onto its path; then the gusts advance and the sample is recorded
-//! (positions, errors, closest pair). The vehicles do not interact within a step, so the
+//! (positions, errors, closest pair). A plan made for a wind (`Plan::wind`, docs/model.md
+//! (23)) is flown in the frame that moves with that wind, where its paths are: guidance, time
+//! keeping and the cross-track error work on the air-frame paths, the aircraft feel the rest of
+//! the wind (gusts, or any difference from the planned wind), and positions are recorded over
+//! the ground (separation is the same in both frames, (25)). The vehicles do not interact within a step, so the
 //! vehicle updates run in parallel (rayon) from [`PARALLEL_MIN_VEHICLES`] vehicles on, with
 //! results identical to the sequential loop
 //! ([`SimConfig::parallel_min_vehicles`], default [`PARALLEL_MIN_VEHICLES`]).
@@ -82,6 +86,9 @@ pub struct Simulation {
     hold_speed_mps: f64,
     formation_time_s: f64,
     planned_min_separation_m: f64,
+    /// The wind the plan was made for (docs/model.md (23)): the vehicles follow their paths in
+    /// the frame that moves with it, and are recorded over the ground. Zero for calm-air plans.
+    plan_wind: Vector2,
     trace: Trace,
 }
 
@@ -159,6 +166,15 @@ impl Simulation {
             ));
         }
         let total_steps = steps as usize;
+        let wind = plan.wind();
+        let plan_wind = Vector2::new(wind.east_mps, wind.north_mps);
+        if !(plan_wind.x.is_finite() && plan_wind.y.is_finite()) {
+            return Err(AdapterError::invalid(
+                "plan.problem.wind",
+                format!("{wind:?}"),
+                "is not a finite wind",
+            ));
+        }
         let mut flyers = Vec::with_capacity(plan.vehicles.len());
         for (k, (vp, params)) in plan.vehicles.iter().zip(aircraft).enumerate() {
             vp.path
@@ -178,7 +194,7 @@ impl Simulation {
             // Established on course before t = 0: crabbed into the mean wind so that the
             // ground track starts along the path, `v sin(psi - chi) = -w . n` (n the left
             // normal of the course chi).
-            let w = config.wind.mean_mps();
+            let w = config.wind.mean_mps() - plan_wind;
             let w_left = -w.x * start.heading.sin() + w.y * start.heading.cos();
             let crab = (-w_left / airspeed_mps).clamp(-1.0, 1.0).asin();
             let state = AircraftState {
@@ -221,6 +237,7 @@ impl Simulation {
             hold_speed_mps,
             formation_time_s: plan.formation_time_s,
             planned_min_separation_m: plan.min_separation_m(),
+            plan_wind,
             trace,
         };
         sim.record();
@@ -237,9 +254,17 @@ impl Simulation {
         self.steps_done >= self.total_steps
     }
 
-    /// The current state of every vehicle.
+    /// The current state of every vehicle, over the ground.
     pub fn states(&self) -> Vec<AircraftState> {
-        self.flyers.iter().map(|f| f.state).collect()
+        let drift = self.plan_wind * self.time_s();
+        self.flyers
+            .iter()
+            .map(|f| AircraftState {
+                x_m: f.state.x_m + drift.x,
+                y_m: f.state.y_m + drift.y,
+                ..f.state
+            })
+            .collect()
     }
 
     /// The pattern flown after arrival.
@@ -255,7 +280,8 @@ impl Simulation {
     /// The guidance's command for flyer `f` at time `t`: the L1 bank and the time keeping's
     /// airspeed.
     fn command_of(&self, f: &Flyer, t: f64) -> Command {
-        let wind = self.wind.current();
+        // In the frame of the plan's wind the air moves at the rest of the wind.
+        let wind = self.wind.current() - self.plan_wind;
         let bank_rad =
             self.config
                 .guidance
@@ -265,7 +291,7 @@ impl Simulation {
             v_ref,
             s_ref - f.proj.s_m,
             f.proj.foot.heading,
-            self.wind.mean(),
+            self.wind.mean() - self.plan_wind,
             f.params.v_min_mps,
             f.params.v_max_mps,
         );
@@ -280,7 +306,8 @@ impl Simulation {
     pub fn step(&mut self) {
         let t = self.time_s();
         let dt = self.config.step_s;
-        let wind = self.wind.current();
+        // In the frame of the plan's wind (docs/model.md (23)) the air moves at the rest.
+        let wind = self.wind.current() - self.plan_wind;
         let this = &*self;
         let advance = |f: &Flyer| -> (AircraftState, Projection) {
             let command = this.command_of(f, t);
@@ -310,11 +337,18 @@ impl Simulation {
     pub fn step_with(&mut self, dynamics: &mut dyn FleetDynamics) -> Result<(), AdapterError> {
         let t = self.time_s();
         let commands: Vec<Command> = self.flyers.iter().map(|f| self.command_of(f, t)).collect();
+        // The engine flies over the ground in the whole wind; the flyers are kept in the
+        // frame of the plan's wind.
         let mut states = self.states();
         dynamics.step(&mut states, &commands, self.wind.current(), self.config.step_s)?;
+        let drift = self.plan_wind * ((self.steps_done + 1) as f64 * self.config.step_s);
         for (f, state) in self.flyers.iter_mut().zip(states) {
-            f.state = state;
-            f.proj = f.reference.project(state.x_m, state.y_m, f.proj.s_m);
+            f.state = AircraftState {
+                x_m: state.x_m - drift.x,
+                y_m: state.y_m - drift.y,
+                ..state
+            };
+            f.proj = f.reference.project(f.state.x_m, f.state.y_m, f.proj.s_m);
         }
         self.steps_done += 1;
         self.wind.advance();
@@ -326,11 +360,12 @@ impl Simulation {
     fn record(&mut self) {
         let t = self.time_s();
         let wind = self.wind.current();
+        let drift = self.plan_wind * t;
         self.trace.time_s.push(t);
         for (f, tr) in self.flyers.iter().zip(self.trace.vehicles.iter_mut()) {
             let s = &f.state;
-            tr.x_m.push(s.x_m);
-            tr.y_m.push(s.y_m);
+            tr.x_m.push(s.x_m + drift.x);
+            tr.y_m.push(s.y_m + drift.y);
             tr.heading_rad.push(s.heading_rad);
             tr.bank_rad.push(s.bank_rad);
             tr.airspeed_mps.push(s.airspeed_mps);
@@ -365,11 +400,17 @@ impl Simulation {
             .iter()
             .map(|f| {
                 let s_ref = f.reference_at(t_end, self.hold_speed_mps).0;
+                let end = f.reference.pose_at(s_ref);
+                let drift = self.plan_wind * t_end;
                 VehicleFacts {
                     planned_arrival_s: f.planned_arrival_s,
                     planned_length_m: f.reference.planned_length_m(),
                     slot_pose: f.plan.slot_pose,
-                    final_reference: f.reference.pose_at(s_ref),
+                    final_reference: Pose {
+                        x: end.x + drift.x,
+                        y: end.y + drift.y,
+                        ..end
+                    },
                 }
             })
             .collect();

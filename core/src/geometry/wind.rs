@@ -74,6 +74,9 @@ impl Wind {
         if speed_mps < 0.0 {
             return Err(CoreError::invalid("wind.speed_mps", speed_mps, "must be >= 0"));
         }
+        if speed_mps == 0.0 {
+            return Ok(Wind::CALM);
+        }
         let (s, c) = from_rad.sin_cos();
         Ok(Wind {
             east_mps: -speed_mps * c,

@@ -45,6 +45,7 @@ use crate::plan::MinSeparation;
 use crate::pose::Pose;
 use crate::problem::{Problem, SlotAssignment, SpeedModel};
 use crate::separation::{min_separation_until, PreparedTrack};
+use crate::wind::{forming_time_search, Wind};
 
 /// Forming times closer than this are ties, seconds. A millisecond is 2 cm of flight at
 /// 20 m/s: two orders of magnitude below the path-following error of the paper's flight test
@@ -150,6 +151,16 @@ pub struct Evaluation {
 /// Paths of every vehicle (row) to every slot (column), with whether the word set has one,
 /// row after row (vehicle `i` to slot `j` at `i * n + j`).
 type PathMatrix = Vec<(DubinsPath, bool)>;
+
+/// What [`ReconfigurationObjective::arrivals`] gives: per vehicle its slot, path, whether the
+/// word set has it and its window, and the latest earliest arrival `T`.
+struct Arrivals {
+    assignment: Vec<usize>,
+    paths: Vec<DubinsPath>,
+    has_path: Vec<bool>,
+    windows_s: Vec<[f64; 2]>,
+    t: f64,
+}
 
 /// The objective of the reconfiguration problem, docs/model.md (13).
 #[derive(Debug)]
@@ -403,27 +414,22 @@ impl<'a> ReconfigurationObjective<'a> {
         let late_cutoff_s = bound
             .filter(|b| b.is_feasible())
             .map(|b| b.value + T_TIE_RESOLUTION_S);
-        let (assignment, matrix) = self.assign(&slots, radii, late_cutoff_s);
-        let mut paths = Vec::with_capacity(n);
-        let mut has_path = Vec::with_capacity(n);
-        let mut windows_s = Vec::with_capacity(n);
-        for i in 0..n {
-            let (p, ok) = match &matrix {
-                Some(m) => m[i * n + assignment[i]],
-                None => self.path_to(i, slots[assignment[i]], radii[i]),
-            };
-            // A stand-in path (a pair the assignment's cutoff ruled out) arrives never: an
-            // infinite window makes T infinite, where its NaN window would be skipped by the
-            // maximum below.
-            windows_s.push(if p.length().is_finite() {
-                arrival_window_s(self.problem, i, &p)
-            } else {
-                [f64::INFINITY, f64::INFINITY]
-            });
-            paths.push(p);
-            has_path.push(ok);
-        }
-        let t = windows_s.iter().map(|w| w[0]).fold(0.0, f64::max);
+        // In wind the paths are planned in the air frame to the slots' air-frame targets at T,
+        // and T is found with them (docs/model.md (23)-(24)); in calm air the targets are the slots.
+        let wind = self.problem.options.wind;
+        let (air_targets, arrivals, wind_failed) = if wind.is_calm() {
+            (None, self.arrivals(&slots, radii, late_cutoff_s), false)
+        } else {
+            self.arrivals_in_wind(&slots, radii, wind)
+        };
+        let targets = air_targets.as_deref().unwrap_or(&slots);
+        let Arrivals {
+            assignment,
+            mut paths,
+            has_path,
+            mut windows_s,
+            t,
+        } = arrivals;
         let value = (t / T_TIE_RESOLUTION_S).round() * T_TIE_RESOLUTION_S;
         // Against a feasible bound only a feasible candidate no later than the bound can win:
         // the repair cannot change T or give a path to a vehicle without one, so it is
@@ -437,7 +443,7 @@ impl<'a> ReconfigurationObjective<'a> {
                 break;
             }
             if has_path[i] && windows_s[i][1] < t {
-                match self.stretch(i, slots[assignment[i]], radii[i], paths[i].length(), t) {
+                match self.stretch(i, targets[assignment[i]], radii[i], paths[i].length(), t) {
                     Some((p, w)) => {
                         paths[i] = p;
                         windows_s[i] = w;
@@ -447,7 +453,7 @@ impl<'a> ReconfigurationObjective<'a> {
                 }
             }
         }
-        let mut violation = 0.0;
+        let mut violation = if wind_failed { NO_PATH_VIOLATION } else { 0.0 };
         for (w, ok) in windows_s.iter().zip(&has_path) {
             violation += (t - w[1]).max(0.0);
             if !ok {
@@ -474,6 +480,65 @@ impl<'a> ReconfigurationObjective<'a> {
                 violation,
                 tie_break: 0.0,
             },
+        }
+    }
+
+    /// The assignment, paths, windows and latest earliest arrival for the targets `targets`
+    /// (the slots in calm air, their air-frame targets in wind), with the assignment's
+    /// `late_cutoff_s` (see [`Self::assign`]).
+    fn arrivals(&self, targets: &[Pose], radii: &[f64], late_cutoff_s: Option<f64>) -> Arrivals {
+        let n = self.problem.vehicles.len();
+        let (assignment, matrix) = self.assign(targets, radii, late_cutoff_s);
+        let mut paths = Vec::with_capacity(n);
+        let mut has_path = Vec::with_capacity(n);
+        let mut windows_s = Vec::with_capacity(n);
+        for i in 0..n {
+            let (p, ok) = match &matrix {
+                Some(m) => m[i * n + assignment[i]],
+                None => self.path_to(i, targets[assignment[i]], radii[i]),
+            };
+            // A stand-in path (a pair the assignment's cutoff ruled out) arrives never: an
+            // infinite window makes T infinite, where its NaN window would be skipped by the
+            // maximum below.
+            windows_s.push(if p.length().is_finite() {
+                arrival_window_s(self.problem, i, &p)
+            } else {
+                [f64::INFINITY, f64::INFINITY]
+            });
+            paths.push(p);
+            has_path.push(ok);
+        }
+        let t = windows_s.iter().map(|w| w[0]).fold(0.0, f64::max);
+        Arrivals {
+            assignment,
+            paths,
+            has_path,
+            windows_s,
+            t,
+        }
+    }
+
+    /// [`Self::arrivals`] in `wind`: the forming time `T` and the air-frame targets `G - W T`
+    /// found together ([`forming_time_search`], docs/model.md (24)), with `T` the search's answer
+    /// (every vehicle can arrive by it). Without the assignment's cutoff, whose distances would
+    /// be those of intermediate targets. When the search fails, the calm-air arrivals and a flag
+    /// that makes the candidate infeasible.
+    fn arrivals_in_wind(
+        &self,
+        slots: &[Pose],
+        radii: &[f64],
+        wind: Wind,
+    ) -> (Option<Vec<Pose>>, Arrivals, bool) {
+        let air = |t: f64| -> Vec<Pose> { slots.iter().map(|g| wind.air_target(*g, t)).collect() };
+        let latest = |t: f64| self.arrivals(&air(t), radii, None).t;
+        match forming_time_search(latest, latest(0.0)) {
+            Ok((t, _)) => {
+                let targets = air(t);
+                let mut a = self.arrivals(&targets, radii, None);
+                a.t = t;
+                (Some(targets), a, false)
+            }
+            Err(_) => (None, self.arrivals(slots, radii, None), true),
         }
     }
 

@@ -45,6 +45,7 @@ use crate::pose::Pose;
 use crate::problem::{Problem, SlotAssignment, SpeedModel};
 use crate::speed_profile::SpeedProfile;
 use crate::vehicle::Vehicle;
+use crate::wind::Wind;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -339,6 +340,12 @@ pub struct ProblemEcho {
     pub formation_speed_mps: Option<f64>,
     /// Per vehicle the bounds `[r_min, rho_max]` of its turning radius, metres.
     pub radius_bounds_m: Vec<[f64; 2]>,
+    /// The steady uniform wind the plan is made for (docs/model.md (23)-(25)): the paths are
+    /// in the air frame, and a vehicle is over the ground at its path's pose plus `W t`, so
+    /// each path ends on its slot's air-frame target `G - W T`. Calm (and left out of the
+    /// file) for a calm-air plan.
+    #[serde(default, skip_serializing_if = "Wind::is_calm")]
+    pub wind: Wind,
     /// The target formation as a scenario names it (`type` and its parameters); a plan made
     /// from given slots without a formation holds `{"type": "given_slots"}`.
     pub formation: serde_json::Value,
@@ -363,6 +370,7 @@ impl ProblemEcho {
             speed_model: problem.options.speed_model,
             formation_speed_mps: problem.options.formation_speed_mps,
             radius_bounds_m,
+            wind: problem.options.wind,
             formation: serde_json::to_value(&problem.target)
                 .unwrap_or_else(|e| serde_json::json!({ "type": "unknown", "error": e.to_string() })),
         }
@@ -379,6 +387,7 @@ impl ProblemEcho {
             speed_model: SpeedModel::Constant,
             formation_speed_mps: None,
             radius_bounds_m,
+            wind: Wind::CALM,
             formation: serde_json::json!({ "type": "given_slots" }),
         }
     }
@@ -618,6 +627,20 @@ impl Plan {
     /// The minimum separation distance, metres (infinite for a single vehicle).
     pub fn min_separation_m(&self) -> f64 {
         self.min_separation.map_or(f64::INFINITY, |s| s.distance_m)
+    }
+
+    /// The steady uniform wind the plan is made for ([`ProblemEcho::wind`]; calm for a
+    /// calm-air plan).
+    pub fn wind(&self) -> Wind {
+        self.problem.wind
+    }
+
+    /// Ground pose of vehicle `i` at time `t` seconds: its planned (air-frame) pose plus the
+    /// wind's drift, docs/model.md (23); the planned pose itself in calm air. `None` for an index
+    /// beyond the vehicles.
+    pub fn ground_pose_at_time(&self, i: usize, t: f64) -> Option<Pose> {
+        let v = self.vehicles.get(i)?;
+        Some(self.problem.wind.ground_pose(v.pose_at_time(t), t.max(0.0)))
     }
 
     /// The value of the decision variable `name`, when the plan has it.

@@ -6,8 +6,11 @@
 //!
 //! - the problem echo: at least one vehicle, one plan per echoed vehicle with the same id, valid
 //!   vehicle limits, a valid `d_min`, one radius bound per vehicle, distinct slots;
+//! - the wind (when the plan is made for one): finite, no faster than
+//!   [`crate::limits::MAX_SPEED_MPS`];
 //! - each path: finite, starting at its vehicle's start pose ([`START_POSITION_TOL_M`]) and
-//!   ending on its slot pose ([`END_POSITION_TOL_M`]), with a turning radius of at least `r_min`
+//!   ending on its slot pose ([`END_POSITION_TOL_M`]; in a wind-aware plan, on the slot's
+//!   air-frame target `G - W T`, docs/model.md (23): the ground track ends on the slot at T), with a turning radius of at least `r_min`
 //!   and at most the radius bound, equal to its named decision variable when the plan has one;
 //! - each speed: finite and positive; with a profile, the profile is consistent (arrays of equal
 //!   length, finite, arc lengths from 0 to the path length, times from 0 increasing, arc length
@@ -327,6 +330,12 @@ fn check_problem(plan: &Plan) -> Result<(), CoreError> {
     let wrap =
         |e: CoreError, vehicle: Option<&str>| refuse("problem", vehicle, "problem".into(), e.to_string());
     CoreError::check_positive("problem.d_min_m", p.d_min_m).map_err(|e| wrap(e, None))?;
+    p.wind
+        .validated("problem.wind")
+        .and_then(|w| {
+            crate::limits::check_magnitude("problem.wind", w.speed_mps(), crate::limits::MAX_SPEED_MPS, "m/s")
+        })
+        .map_err(|e| refuse("wind", None, "problem.wind".into(), e.to_string()))?;
     let mut slots = std::collections::HashSet::new();
     for (k, (veh, vp)) in p.vehicles.iter().zip(&plan.vehicles).enumerate() {
         veh.validate(&format!("problem.vehicles[{k}]"))
@@ -466,16 +475,27 @@ fn check_path(plan: &Plan, k: usize) -> Result<(), CoreError> {
         ));
     }
     let end = vp.path.end();
-    let slot = vp.slot_pose;
+    // In a wind-aware plan the path is in the air frame: it ends on the slot's air-frame
+    // target G - W T, and the ground track on the slot at T (docs/model.md (23)).
+    let wind = plan.wind();
+    let slot = wind.air_target(vp.slot_pose, plan.formation_time_s);
     let miss_m = end.distance_to(&slot);
     if miss_m.is_nan() || miss_m > END_POSITION_TOL_M {
+        let target = if wind.is_calm() {
+            String::new()
+        } else {
+            format!(
+                " (the air-frame target ({:.3}, {:.3}) of the slot in the plan's wind at T)",
+                slot.x, slot.y
+            )
+        };
         return Err(refuse(
             "path end",
             Some(id),
             field("path"),
             format!(
-                "ends at ({:.3}, {:.3}), {miss_m:.3} m from its slot pose ({}, {})",
-                end.x, end.y, slot.x, slot.y
+                "ends at ({:.3}, {:.3}), {miss_m:.3} m from its slot pose ({}, {}){target}",
+                end.x, end.y, vp.slot_pose.x, vp.slot_pose.y
             ),
         ));
     }

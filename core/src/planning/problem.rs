@@ -5,6 +5,7 @@ use crate::error::{compact_number, CoreError};
 use crate::formation::Formation;
 use crate::limits::{self, MAX_POSITION_M, MAX_VEHICLES};
 use crate::vehicle::Vehicle;
+use crate::wind::Wind;
 use serde::{Deserialize, Serialize};
 
 /// Which vehicle takes which slot.
@@ -51,6 +52,10 @@ pub struct PlannerOptions {
     /// `[v_min, v_max]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub formation_speed_mps: Option<f64>,
+    /// The steady uniform wind the plan is made for (docs/model.md (23)-(25)): paths are
+    /// planned in the air frame, the slots reached over the ground at `T`. Calm by default.
+    #[serde(default, skip_serializing_if = "Wind::is_calm")]
+    pub wind: Wind,
 }
 
 impl Default for PlannerOptions {
@@ -62,6 +67,7 @@ impl Default for PlannerOptions {
             rho_max_m: None,
             speed_model: SpeedModel::Constant,
             formation_speed_mps: None,
+            wind: Wind::CALM,
         }
     }
 }
@@ -124,6 +130,7 @@ impl Problem {
                 ));
             }
         }
+        self.options.wind.validated("wind")?;
         if self.options.words.is_empty() {
             return Err(CoreError::invalid("words", "[]", "the word set is empty"));
         }
