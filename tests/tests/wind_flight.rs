@@ -9,8 +9,8 @@ use reform_core::plan_check::check_plan;
 use reform_core::planner::DEFAULT_BUDGET;
 use reform_core::wind::Wind;
 use reform_core::Planner;
-use reform_formations::paper_cases::triangle_to_circle;
 use reform_optimizers::Pso;
+use reform_scenario::paper_cases::triangle_to_circle;
 
 /// The paper's d_min, metres.
 const D_MIN_M: f64 = 40.0;
