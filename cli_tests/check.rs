@@ -22,8 +22,20 @@ fn temp_file(test: &str, ext: &str, text: &str) -> PathBuf {
 #[test]
 fn every_shipped_scenario_checks() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    // The files of scenarios/ and of its subfolders (the swarm cases in scenarios/swarm/).
+    let mut files = Vec::new();
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
+        if path.is_dir() {
+            files.extend(std::fs::read_dir(&path).unwrap().map(|e| e.unwrap().path()));
+        } else {
+            files.push(path);
+        }
+    }
+    assert!(files
+        .iter()
+        .any(|p| p.ends_with("swarm/circle_to_circle_100.toml")));
+    for path in files {
         let (code, out, err) = run_reform(&["check", &path.display().to_string()], None);
         assert_eq!(code, 0, "{}: {err}", path.display());
         assert!(out.contains(": valid"), "{out}");

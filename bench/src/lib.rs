@@ -18,5 +18,6 @@ pub mod record;
 pub mod runner;
 pub mod shard;
 pub mod stats;
+pub mod swarm;
 
 pub use error::BenchError;

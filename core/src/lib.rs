@@ -34,9 +34,10 @@ pub mod speed;
 
 // The flat paths (`reform_core::dubins`, `reform_core::plan`, ...) of every module.
 use geometry::trig;
-pub use geometry::{angle, cc_steer, dubins, fresnel, math, path, pose, steering, wind};
+pub use geometry::{angle, cc_steer, dubins, elongation, fresnel, math, path, pose, steering, wind};
 pub use planning::{
-    arrival, assignment, formation, objective, plan, plan_check, planner, problem, separation, vehicle,
+    arrival, assignment, formation, objective, plan, plan_check, planner, problem, separation,
+    separation_broad_phase, vehicle,
 };
 pub use search::{counted, executor, observer, optimizer, placement_fit};
 pub use speed::{profile_plan, speed_envelope, speed_profile, speed_qp};

@@ -9,4 +9,5 @@ pub mod plan_check;
 pub mod planner;
 pub mod problem;
 pub mod separation;
+pub mod separation_broad_phase;
 pub mod vehicle;

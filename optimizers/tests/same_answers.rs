@@ -5,7 +5,8 @@
 //! the PSO also on the ten-vehicle case. The figures were printed by that commit's code with
 //! this test's calls; a change of any of them means that the seeded search itself changed.
 //! One pin (Nelder-Mead under an evaluation budget) was re-recorded when the search began to
-//! test the certified lower bound of the separation; the others were unchanged by it.
+//! test the certified lower bound of the separation; the others were unchanged by it. The
+//! ten-vehicle pin (optimal assignment) was re-recorded for the CAPT assignment.
 
 use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::planner::Planner;
@@ -146,9 +147,12 @@ fn every_optimizer_gives_the_answer_it_gave_with_its_own_loop() {
     let plan = ten.plan(&Pso::default(), Budget::Iterations(30), 7).unwrap();
     assert_eq!(
         // The plan holds the decision variables after the repair, not the optimiser's point:
-        // T and the evaluations pin the answer.
+        // T and the evaluations pin the answer. Re-recorded for the CAPT assignment with its
+        // fixed floor (issue 13): the optimal search now ends at T = 108.13614 s (the
+        // bottleneck assignment gave 0x405b08ea6995bc83, 108.13931 s, in 930 evaluations), and
+        // the planner's floor search under `fixed` (108.13945 s) adds its 930 evaluations.
         (plan.formation_time_s.to_bits(), plan.optimizer.evaluations),
-        (0x405b08ea6995bc83, 930),
+        (0x405b08b6841fd538, 1860),
         "ten vehicles: T = {} s",
         plan.formation_time_s
     );

@@ -69,9 +69,18 @@ pub struct SweepArgs {
     /// Leave out the paper's cases.
     #[arg(long)]
     pub no_paper: bool,
-    /// Vehicles per random problem.
-    #[arg(long, default_value_t = 3)]
-    pub vehicles: usize,
+    /// Vehicles per random problem; a comma-separated list of several counts (e.g.
+    /// `10,30,100`) runs the swarm sweep instead: the circle-to-circle swarm of each count
+    /// (`reform_bench::swarm`), under both assignments, with success, T, separation and wall
+    /// time per count.
+    #[arg(long, default_value = "3", value_delimiter = ',')]
+    pub vehicles: Vec<usize>,
+    /// Run the swarm sweep even for a single vehicle count.
+    #[arg(long)]
+    pub swarm: bool,
+    /// PSO iterations per swarm plan (the swarm sweep's budget; the scenarios' 200).
+    #[arg(long, default_value_t = 200)]
+    pub iterations: usize,
     /// Side of the square start region, metres.
     #[arg(long, default_value_t = 400.0, allow_negative_numbers = true)]
     pub region_m: f64,
@@ -147,11 +156,13 @@ pub const MAX_THREADS: usize = 1_024;
 fn cases_of(a: &SweepArgs) -> anyhow::Result<Vec<Case>> {
     use reform_core::limits::{check_count, MAX_EVALUATIONS, MAX_VEHICLES};
     check_count("--problems", a.problems, 0, MAX_PROBLEMS)?;
-    check_count("--vehicles", a.vehicles, 1, MAX_VEHICLES)?;
+    for &n in &a.vehicles {
+        check_count("--vehicles", n, 1, MAX_VEHICLES)?;
+    }
     check_count("--budget", a.budget, 1, MAX_EVALUATIONS)?;
     check_count("--threads", a.threads, 1, MAX_THREADS)?;
     let spec = ProblemSpec {
-        vehicles: a.vehicles,
+        vehicles: a.vehicles[0],
         region_m: a.region_m,
         target: a.target.parse::<TargetKind>()?,
         v_min_mps: a.v_min_mps,
@@ -184,6 +195,10 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let a = args.sweep;
+    anyhow::ensure!(!a.vehicles.is_empty(), "--vehicles: no vehicle count given");
+    if a.swarm || a.vehicles.len() > 1 {
+        return run_swarm_sweep(&a);
+    }
     let shard: Shard = a.shard.parse()?;
     let methods = methods_of(&a.optimizers)?;
     anyhow::ensure!(!methods.is_empty(), "--optimizers: no method named");
@@ -220,7 +235,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
     bar.finish_and_clear();
     let mut notes = format!(
         "Budget {} evaluations per run; base seed {}; shard {}; {} vehicles per random problem, target {}.\n",
-        a.budget, a.seed, a.shard, a.vehicles, a.target
+        a.budget, a.seed, a.shard, a.vehicles[0], a.target
     );
     if sweep.cancelled {
         notes.push_str("Interrupted: only the problems finished before Ctrl-C are counted.\n");
@@ -239,4 +254,48 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// The swarm sweep: for each vehicle count, the circle-to-circle swarm planned by the default
+/// PSO with `--iterations` iterations under the fixed and then the optimal assignment (seed
+/// `--seed`, speeds `--v-min-mps`..`--v-max-mps`, `--r-min-m`, `--d-min-m`); a markdown table
+/// on stdout, one row per count and assignment, printed as each finishes.
+fn run_swarm_sweep(a: &SweepArgs) -> anyhow::Result<ExitCode> {
+    use reform_bench::swarm::{run_swarm_case, swarm_markdown, SwarmSpec};
+    use reform_core::problem::SlotAssignment;
+    anyhow::ensure!(a.iterations >= 1, "--iterations: {} must be >= 1", a.iterations);
+    for &n in &a.vehicles {
+        reform_core::limits::check_count("--vehicles", n, 2, reform_core::limits::MAX_VEHICLES)?;
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(a.threads)
+        .build_global()
+        .context("--threads: the thread pool cannot be built")?;
+    let optimizer = reform_optimizers::Pso::default();
+    let budget = reform_core::optimizer::Budget::Iterations(a.iterations);
+    println!(
+        "Swarm sweep: circle to circle, v in [{}, {}] m/s, R_min {} m, d_min {} m, PSO {} iterations, seed {}, {} thread(s).\n",
+        a.v_min_mps, a.v_max_mps, a.r_min_m, a.d_min_m, a.iterations, a.seed, a.threads
+    );
+    let mut runs = Vec::new();
+    for &n in &a.vehicles {
+        for assignment in [SlotAssignment::Fixed, SlotAssignment::Optimal] {
+            let spec = SwarmSpec {
+                vehicles: n,
+                speed_range_mps: [a.v_min_mps, a.v_max_mps],
+                r_min_m: a.r_min_m,
+                d_min_m: a.d_min_m,
+                assignment,
+            };
+            let run = run_swarm_case(&spec, &optimizer, budget, a.seed)?;
+            eprintln!(
+                "{n} vehicles, {assignment:?}: {} in {:.2} s",
+                if run.plan.success() { "success" } else { "failure" },
+                run.wall_time_s
+            );
+            runs.push(run);
+        }
+    }
+    print!("{}", swarm_markdown(&runs));
+    Ok(ExitCode::SUCCESS)
 }

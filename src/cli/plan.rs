@@ -3,12 +3,14 @@
 
 use anyhow::Context;
 use clap::Args;
+use reform_core::observer::{Observer, Progress, StopFlag};
 use reform_core::path::Path as _;
 use reform_core::plan::Plan;
 use reform_core::problem::{Problem, SpeedModel};
 use reform_scenario::paper_cases;
 use reform_scenario::Scenario;
-use std::io::Write;
+use std::io::{IsTerminal, Write};
+use std::ops::ControlFlow;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -87,7 +89,16 @@ pub fn run(a: PlanArgs) -> anyhow::Result<ExitCode> {
     let started = Instant::now();
     let run = job.scenario.into_run()?;
     let planner = &run.planner;
-    let plan = run.plan()?;
+    let mut observer =
+        BarObserver::new(!a.json && std::io::stdout().is_terminal() && std::io::stderr().is_terminal());
+    {
+        let stop = observer.stop.clone();
+        if let Err(e) = ctrlc::set_handler(move || stop.stop()) {
+            eprintln!("warning: Ctrl-C will not return the best plan so far: {e}");
+        }
+    }
+    let plan = planner.plan_observed(run.optimizer.as_ref(), run.budget, run.seed, &mut observer)?;
+    observer.bar.finish_and_clear();
     let planning_s = started.elapsed().as_secs_f64();
     if let Some(file) = &a.svg {
         let svg = reform_adapters::plot_plan::plan_svg(&plan, planner.problem())?;
@@ -106,11 +117,64 @@ pub fn run(a: PlanArgs) -> anyhow::Result<ExitCode> {
     } else {
         print_table(&job.title, &plan, planner.problem(), planning_s)?;
     }
-    Ok(if plan.success() {
+    Ok(if plan.optimizer.interrupted {
+        ExitCode::from(INTERRUPTED_EXIT_CODE)
+    } else if plan.success() {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
     })
+}
+
+/// Exit code of a plan stopped by Ctrl-C (128 + SIGINT, the shell's convention).
+pub const INTERRUPTED_EXIT_CODE: u8 = 130;
+
+/// The progress of `reform plan`: a bar on stderr (iterations, best T so far, whether a
+/// feasible plan exists yet) when shown, and the Ctrl-C flag that stops the search.
+struct BarObserver {
+    bar: indicatif::ProgressBar,
+    stop: StopFlag,
+}
+
+impl BarObserver {
+    fn new(visible: bool) -> Self {
+        let bar = if visible {
+            indicatif::ProgressBar::new(0)
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        if let Ok(style) =
+            indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} iterations, {elapsed} | {msg}")
+        {
+            bar.set_style(style);
+        }
+        BarObserver {
+            bar,
+            stop: StopFlag::new(),
+        }
+    }
+}
+
+impl Observer for BarObserver {
+    fn observe(&mut self, p: &Progress<'_>) -> ControlFlow<()> {
+        if let reform_core::optimizer::Budget::Iterations(total) = p.budget {
+            self.bar.set_length(total as u64);
+            self.bar.set_position(p.iteration as u64);
+        } else if let reform_core::optimizer::Budget::Evaluations(total) = p.budget {
+            self.bar.set_length(total as u64);
+            self.bar.set_position(p.evaluations as u64);
+        }
+        self.bar.set_message(match p.best {
+            Some(b) if b.is_feasible() && b.value.is_finite() => {
+                format!("best T {:.2} s, feasible plan found (Ctrl-C keeps it)", b.value)
+            }
+            Some(b) if b.violation.is_finite() => {
+                format!("no feasible plan yet (violation {:.2})", b.violation)
+            }
+            _ => "no feasible plan yet".to_string(),
+        });
+        self.stop.observe(p)
+    }
 }
 
 /// Runs the built-in default (what `reform` with no arguments does).
@@ -195,6 +259,12 @@ fn print_table(title: &str, plan: &Plan, problem: &Problem, planning_s: f64) -> 
         outln!(
             "speed model        profile: each vehicle from its current speed to the formation \
              speed (speed_m/s above is the mean l / T)"
+        )?;
+    }
+    if plan.optimizer.interrupted {
+        outln!(
+            "interrupted        yes: the best plan after {} of the budget's iterations (Ctrl-C)",
+            o.iterations
         )?;
     }
     if plan.success() {

@@ -377,3 +377,79 @@ fn a_plan_with_a_lower_bound_passes_and_a_false_bound_is_refused() {
         "lower_bound.kind",
     );
 }
+
+/// Ten fixed-speed vehicles (`v_min = v_max = 20`, `rho_max = r_min`): some fly elongated paths
+/// (`"family": "elongated_dubins"`), as JSON.
+fn elongated_plan() -> &'static Value {
+    static PLAN: OnceLock<Value> = OnceLock::new();
+    PLAN.get_or_init(|| {
+        let mut problem = ten_circle_to_circle();
+        for v in &mut problem.vehicles {
+            v.v_min_mps = 20.0;
+            v.v_max_mps = 20.0;
+        }
+        problem.options.rho_max_m = Some(150.0);
+        let plan = plan_of(problem, 30);
+        assert!(plan.success(), "{:?}", plan.violations());
+        serde_json::to_value(plan).unwrap()
+    })
+}
+
+/// The index of a vehicle of `plan` whose path is elongated with the extension `kind`.
+fn elongated_vehicle(plan: &Value, kind: &str) -> Option<usize> {
+    plan["vehicles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|v| v["path"]["family"] == "elongated_dubins" && v["path"]["extension"]["kind"] == kind)
+}
+
+#[test]
+fn elongated_paths_pass_and_their_edits_are_refused() {
+    let plan = elongated_plan();
+    let read = read_plan(&plan.to_string()).unwrap();
+    assert_eq!(serde_json::to_value(&read).unwrap(), *plan);
+    let k = elongated_vehicle(plan, "trombone")
+        .or_else(|| elongated_vehicle(plan, "loiter"))
+        .expect("some path is elongated");
+    assert_refused(
+        plan,
+        |v| v["vehicles"][k]["path"]["extension"]["radius_m"] = json!(100.0),
+        "path extension",
+        &format!("vehicles[{k}].path.extension.radius_m"),
+    );
+    assert_refused(
+        plan,
+        |v| v["vehicles"][k]["path"]["extension"]["side"] = json!(0.5),
+        "path extension",
+        &format!("vehicles[{k}].path.extension.side"),
+    );
+    assert_refused(
+        plan,
+        |v| v["vehicles"][k]["path"]["base"]["radius_m"] = json!(100.0),
+        "turning radius",
+        &format!("vehicles[{k}].path.base.radius_m"),
+    );
+    // Without its extension the path is shorter than the speed times T: it arrives early.
+    let (check, _, message) = refusal(plan, |v| {
+        let base = v["vehicles"][k]["path"]["base"].clone();
+        let mut path = base.as_object().unwrap().clone();
+        path.insert("family".into(), json!("dubins"));
+        v["vehicles"][k]["path"] = Value::Object(path);
+    });
+    assert_eq!(check, "arrival at T", "{message}");
+    let k = elongated_vehicle(plan, "trombone").expect("some path has a trombone");
+    // A trombone wider than the straight it sits on.
+    assert_refused(
+        plan,
+        |v| v["vehicles"][k]["path"]["base"]["segment_lengths_m"][1] = json!(1.0),
+        "path extension",
+        &format!("vehicles[{k}].path.extension.turn_rad"),
+    );
+    assert_refused(
+        plan,
+        |v| v["vehicles"][k]["path"]["extension"]["turn_rad"] = json!(2.0),
+        "path extension",
+        &format!("vehicles[{k}].path.extension.turn_rad"),
+    );
+}

@@ -6,7 +6,7 @@
 use reform_core::dubins;
 use reform_core::optimizer::Budget;
 use reform_core::path::Path as _;
-use reform_core::plan::{Plan, Violation};
+use reform_core::plan::{Plan, PlannedPath, Violation};
 use reform_core::planner::{Planner, DEFAULT_BUDGET};
 use reform_core::problem::Problem;
 use reform_core::Pose;
@@ -202,21 +202,60 @@ fn same_seed_same_plan_whatever_the_thread_count() {
 
 #[test]
 fn an_infeasible_problem_is_an_answer_not_an_error() {
-    // One fixed speed and no room to stretch the paths: the windows cannot meet.
+    // A safety distance larger than the vehicles' start spacing (141 m): violated at t = 0.
     let mut problem = triangle_to_circle();
-    for v in &mut problem.vehicles {
-        v.v_min_mps = 20.0;
-    }
-    problem.options.rho_max_m = Some(150.0);
+    problem.options.d_min_m = 200.0;
     let p = plan(problem, Budget::Iterations(20), 1);
     assert!(!p.success());
-    // The binding vehicle arrives at T; another's path is too short to arrive that late.
     assert!(
-        p.violations().iter().any(|v| matches!(v,
-            Violation::ArrivalWindow { latest_s, formation_time_s, .. } if latest_s < formation_time_s)),
+        p.violations()
+            .iter()
+            .any(|v| matches!(v, Violation::Separation { .. })),
         "{:?}",
         p.violations()
     );
+}
+
+/// Fixed-speed aircraft (`v_min = v_max`): every window is a single time, so every vehicle but
+/// the latest flies an elongated path of exactly `T v` (crate::elongation). Before elongation
+/// no such plan succeeded.
+#[test]
+fn fixed_speed_vehicles_are_planned_with_elongated_paths() {
+    let mut problem = ten_circle_to_circle();
+    for v in &mut problem.vehicles {
+        v.v_min_mps = 20.0;
+        v.v_max_mps = 20.0;
+    }
+    problem.options.rho_max_m = Some(150.0);
+    let mut check = ten_circle_to_circle();
+    for v in &mut check.vehicles {
+        v.v_min_mps = 20.0;
+        v.v_max_mps = 20.0;
+    }
+    let p = plan(problem, DEFAULT_BUDGET, 7);
+    check_plan(&p, &check);
+    assert!(
+        p.vehicles
+            .iter()
+            .any(|v| matches!(v.path, PlannedPath::ElongatedDubins(_))),
+        "some path is elongated"
+    );
+    for v in &p.vehicles {
+        assert!((v.speed_mps - 20.0).abs() < 1e-9, "{}: {} m/s", v.id, v.speed_mps);
+        // The path flown is flyable at R_min and has the planned length.
+        let segments = v.path.segments();
+        for s in &segments {
+            assert!(s.curvature_start.abs() <= 1.0 / 150.0 + 1e-12);
+        }
+        let total: f64 = segments.iter().map(|s| s.length_m).sum();
+        assert!((total - v.length_m()).abs() < 1e-6);
+    }
+    // The plan file's re-check (run on every plan read from a file) accepts it, after a
+    // round trip through JSON.
+    let json = serde_json::to_string(&p).unwrap();
+    let read: Plan = serde_json::from_str(&json).unwrap();
+    assert_eq!(read, p);
+    reform_core::plan_check::check_plan(&read).unwrap();
 }
 
 #[test]

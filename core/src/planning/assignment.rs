@@ -1,9 +1,127 @@
 //! Slot assignment: which vehicle takes which slot.
 //!
-//! The forming time is a maximum over vehicles (docs/model.md (13)), so the assignment that
-//! minimises it is a bottleneck assignment: minimise the largest cost of an assigned
-//! (vehicle, slot) pair. Solved exactly by a threshold search over the sorted costs with a
-//! bipartite perfect matching (augmenting paths, Kuhn 1955) as the feasibility test.
+//! Two problems are solved here, both exactly:
+//! - the bottleneck assignment: minimise the largest cost of an assigned (vehicle, slot) pair
+//!   (the forming time is a maximum over vehicles, docs/model.md (13)), by a threshold search
+//!   over the sorted costs with a bipartite perfect matching (augmenting paths, Kuhn 1955) as
+//!   the feasibility test;
+//! - the CAPT assignment (Turpin, Michael and Kumar 2014): minimise the sum of squared
+//!   start-to-slot distances, a linear assignment solved by Kuhn-Munkres (the `pathfinding`
+//!   crate) on integer costs ([`CAPT_COST_UNIT_M2`]). For holonomic robots moving on straight
+//!   lines at a common time scaling this assignment has no two paths crossing, which is why the
+//!   planner starts from it; [`refine_bottleneck`] then lowers the latest arrival by swaps.
+
+use pathfinding::kuhn_munkres::kuhn_munkres_min;
+use pathfinding::matrix::Matrix;
+
+/// Unit of the integer costs given to Kuhn-Munkres, square metres: squared distances are
+/// rounded to a hundredth of a square metre. Two assignments whose sums of squared distances
+/// differ by less than that (a few millimetres of displacement over kilometres) are the same
+/// motion for any vehicle, and integers make the solver exact (no floating tolerance).
+pub const CAPT_COST_UNIT_M2: f64 = 0.01;
+
+/// Largest total cost handed to Kuhn-Munkres, in cost units: far below `i64::MAX` (9.2e18),
+/// so that the solver's sums and differences of potentials cannot overflow. Larger problems
+/// get a coarser unit (a 1,000-vehicle swarm spread over 100 km stays below it at the
+/// default unit).
+const CAPT_MAX_TOTAL_UNITS: f64 = 1e17;
+
+/// The CAPT assignment: the slot of each vehicle minimising the sum over vehicles of the
+/// squared distance from its start position to its slot position (Turpin, Michael and Kumar
+/// 2014), by Kuhn-Munkres, O(n^3). `starts` and `slots` are `(x, y)` in metres, one per
+/// vehicle and one per slot. Returns `None` when the counts differ or a coordinate is not
+/// finite. Deterministic.
+pub fn capt_assignment(starts: &[[f64; 2]], slots: &[[f64; 2]]) -> Option<Vec<usize>> {
+    let n = starts.len();
+    if slots.len() != n || starts.iter().chain(slots).flatten().any(|c| !c.is_finite()) {
+        return None;
+    }
+    if n == 0 {
+        return Some(Vec::new());
+    }
+    let squared: Vec<f64> = starts
+        .iter()
+        .flat_map(|a| {
+            slots.iter().map(move |b| {
+                let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+                dx * dx + dy * dy
+            })
+        })
+        .collect();
+    let largest = squared.iter().copied().fold(0.0, f64::max);
+    let unit = CAPT_COST_UNIT_M2.max(largest * n as f64 / CAPT_MAX_TOTAL_UNITS);
+    // Rounded to whole units: exact integers below 2^53, so the cast is exact.
+    let costs: Vec<i64> = squared.iter().map(|d2| (d2 / unit).round() as i64).collect();
+    let matrix = Matrix::from_vec(n, n, costs).ok()?;
+    let (_, assignment) = kuhn_munkres_min(&matrix);
+    Some(assignment)
+}
+
+/// Lowers the bottleneck of `assignment` (slot of each vehicle) by pairwise swaps: the vehicle
+/// with the largest cost exchanges its slot with the vehicle for which the larger of the two
+/// new costs is least, when that is below its current cost; repeated at most `max_swaps`
+/// times, and stopped when no swap lowers it. `cost(vehicle, slot)` is the cost of a pair
+/// (NaN for a pair that cannot be used); `lower_bound(vehicle, slot)` a cheap bound below it
+/// that lets pairs be skipped without computing their cost. Returns the number of swaps made.
+///
+/// A local search: it does not reach the bottleneck optimum in general (the exact one is
+/// [`bottleneck_assignment`]), but it starts from a conflict-avoiding assignment (CAPT) and
+/// moves away from it only where the latest vehicle gains.
+pub fn refine_bottleneck(
+    assignment: &mut [usize],
+    mut cost: impl FnMut(usize, usize) -> f64,
+    lower_bound: impl Fn(usize, usize) -> f64,
+    max_swaps: usize,
+) -> usize {
+    let n = assignment.len();
+    let mut current: Vec<f64> = (0..n).map(|i| cost(i, assignment[i])).collect();
+    let mut swaps = 0;
+    while swaps < max_swaps {
+        // The latest vehicle (NaN costs first: any usable swap is an improvement).
+        let Some(b) = (0..n).max_by(|&a, &c| {
+            let key = |i: usize| {
+                if current[i].is_nan() {
+                    f64::INFINITY
+                } else {
+                    current[i]
+                }
+            };
+            key(a).total_cmp(&key(c)).then(c.cmp(&a))
+        }) else {
+            break;
+        };
+        let worst = if current[b].is_nan() {
+            f64::INFINITY
+        } else {
+            current[b]
+        };
+        let mut best: Option<(usize, f64, f64, f64)> = None;
+        for j in (0..n).filter(|&j| j != b) {
+            let (slot_b, slot_j) = (assignment[b], assignment[j]);
+            let limit = best.map_or(worst, |s| s.1);
+            if lower_bound(b, slot_j) >= limit || lower_bound(j, slot_b) >= limit {
+                continue;
+            }
+            let cb = cost(b, slot_j);
+            if cb.is_nan() || cb >= limit {
+                continue;
+            }
+            let cj = cost(j, slot_b);
+            if cj.is_nan() || cj >= limit {
+                continue;
+            }
+            best = Some((j, cb.max(cj), cb, cj));
+        }
+        let Some((j, _, cb, cj)) = best else {
+            break;
+        };
+        assignment.swap(b, j);
+        current[b] = cb;
+        current[j] = cj;
+        swaps += 1;
+    }
+    swaps
+}
 
 /// Sentinel of [`Matching::col_owner`]: the column is not matched yet.
 const UNMATCHED: usize = usize::MAX;
@@ -343,6 +461,138 @@ mod tests {
             }
         }
         assert!(none_seen > 0, "the NaN-blocked case must be exercised");
+    }
+
+    /// Sum of squared distances of an assignment.
+    fn squared_sum(starts: &[[f64; 2]], slots: &[[f64; 2]], assign: &[usize]) -> f64 {
+        starts
+            .iter()
+            .zip(assign)
+            .map(|(a, &j)| {
+                let (dx, dy) = (slots[j][0] - a[0], slots[j][1] - a[1]);
+                dx * dx + dy * dy
+            })
+            .sum()
+    }
+
+    #[test]
+    fn capt_matches_brute_force() {
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        for n in 1..=7 {
+            for _ in 0..20 {
+                let mut point = || {
+                    [
+                        rng.random_range(-2000.0..2000.0),
+                        rng.random_range(-2000.0..2000.0),
+                    ]
+                };
+                let starts: Vec<[f64; 2]> = (0..n).map(|_| point()).collect();
+                let slots: Vec<[f64; 2]> = (0..n).map(|_| point()).collect();
+                let assign = capt_assignment(&starts, &slots).unwrap();
+                let mut cols = assign.clone();
+                cols.sort_unstable();
+                assert_eq!(cols, (0..n).collect::<Vec<_>>(), "a permutation");
+                let brute = permutations(n)
+                    .iter()
+                    .map(|p| squared_sum(&starts, &slots, p))
+                    .fold(f64::INFINITY, f64::min);
+                // Optimal up to the rounding of each cost to CAPT_COST_UNIT_M2.
+                let got = squared_sum(&starts, &slots, &assign);
+                assert!(
+                    got <= brute + n as f64 * CAPT_COST_UNIT_M2,
+                    "{got} vs brute {brute}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn capt_of_a_translated_line_is_the_translation() {
+        // Straight-line motions of a translated formation: the translation itself, no crossing.
+        let starts: Vec<[f64; 2]> = (0..30).map(|k| [k as f64 * 190.0, 0.0]).collect();
+        let slots: Vec<[f64; 2]> = starts.iter().rev().map(|p| [p[0] + 500.0, 3000.0]).collect();
+        let assign = capt_assignment(&starts, &slots).unwrap();
+        for (i, &j) in assign.iter().enumerate() {
+            assert_eq!(j, 29 - i);
+        }
+    }
+
+    #[test]
+    fn capt_rejects_bad_input() {
+        assert!(capt_assignment(&[[0.0, 0.0]], &[]).is_none());
+        assert!(capt_assignment(&[[f64::NAN, 0.0]], &[[0.0, 0.0]]).is_none());
+        assert_eq!(capt_assignment(&[], &[]), Some(vec![]));
+    }
+
+    #[test]
+    fn bottleneck_refinement_never_raises_the_bottleneck_and_stops_at_a_local_optimum() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for n in 2..=8 {
+            for _ in 0..30 {
+                let cost: Vec<f64> = (0..n * n).map(|_| rng.random_range(0.0..100.0)).collect();
+                let c = |i: usize, j: usize| cost[i * n + j];
+                let bottleneck = |a: &[usize]| (0..n).map(|i| c(i, a[i])).fold(0.0, f64::max);
+                let mut assign: Vec<usize> = (0..n).collect();
+                let before = bottleneck(&assign);
+                let swaps = refine_bottleneck(&mut assign, c, |_, _| 0.0, 100);
+                let after = bottleneck(&assign);
+                assert!(after <= before);
+                if after < before {
+                    assert!(swaps > 0);
+                }
+                let mut cols = assign.clone();
+                cols.sort_unstable();
+                assert_eq!(cols, (0..n).collect::<Vec<_>>(), "a permutation");
+                // Local optimum: no swap of the latest vehicle lowers its cost below `after`
+                // with both new costs.
+                let b = (0..n)
+                    .max_by(|&x, &y| c(x, assign[x]).total_cmp(&c(y, assign[y])))
+                    .unwrap();
+                for j in (0..n).filter(|&j| j != b) {
+                    let worst = c(b, assign[j]).max(c(j, assign[b]));
+                    assert!(worst >= after, "swap {b}<->{j} would lower {after} to {worst}");
+                }
+                // Never below the exact bottleneck.
+                let exact = bottleneck_assignment(
+                    &(0..n)
+                        .map(|i| (0..n).map(|j| c(i, j)).collect())
+                        .collect::<Vec<_>>(),
+                )
+                .unwrap()
+                .1;
+                assert!(after >= exact);
+            }
+        }
+    }
+
+    #[test]
+    fn bottleneck_refinement_respects_its_bound_and_skips_nan_pairs() {
+        // Vehicle 0 is late at slot 0 (cost 10); the pair (1, 0) is unusable, so it swaps with
+        // vehicle 2 (costs 2 and 3); vehicle 1 (cost 5) is then the latest and swaps with
+        // vehicle 0 (costs 1 and 1); vehicle 2 (cost 3) has no better swap.
+        let cost = [
+            10.0,
+            1.0,
+            2.0, //
+            f64::NAN,
+            5.0,
+            1.0, //
+            3.0,
+            9.0,
+            4.0,
+        ];
+        let c = |i: usize, j: usize| cost[i * 3 + j];
+        let mut assign = vec![0, 1, 2];
+        assert_eq!(refine_bottleneck(&mut assign, c, |_, _| 0.0, 0), 0, "max_swaps 0");
+        assert_eq!(assign, vec![0, 1, 2]);
+        assert_eq!(refine_bottleneck(&mut assign, c, |_, _| 0.0, 1), 1);
+        assert_eq!(assign, vec![2, 1, 0]);
+        let mut assign = vec![0, 1, 2];
+        assert_eq!(refine_bottleneck(&mut assign, c, |_, _| 0.0, 10), 2);
+        assert_eq!(assign, vec![1, 2, 0]);
+        // A lower bound at or above the current bottleneck prunes every pair.
+        let mut assign = vec![0, 1, 2];
+        assert_eq!(refine_bottleneck(&mut assign, c, |_, _| 100.0, 10), 0);
     }
 
     #[test]

@@ -35,9 +35,10 @@
 //! part is minus the separation in resolution steps, the fractional part grows with the total
 //! length.
 
-use crate::arrival::arrival_window_s;
-use crate::assignment::{bottleneck_threshold_row_major, perfect_matching};
+use crate::arrival::{arrival_window_s, constant_speed_window_s};
+use crate::assignment::{capt_assignment, refine_bottleneck};
 use crate::dubins::{self, DubinsPath, WordSet};
+use crate::elongation::{elongate, ElongatedPath, ElongatedTrack, Extension};
 use crate::error::CoreError;
 use crate::optimizer::{Fitness, Objective, SearchSpace};
 use crate::placement_fit::{EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit};
@@ -134,6 +135,8 @@ pub struct Evaluation {
     pub paths: Vec<DubinsPath>,
     /// Whether each vehicle has a path of the chosen word set.
     pub has_path: Vec<bool>,
+    /// The elongation of each vehicle's path, when it flies one ([`crate::elongation`]).
+    pub extensions: Vec<Option<Extension>>,
     /// Arrival window of each vehicle, seconds.
     pub windows_s: Vec<[f64; 2]>,
     /// Forming time T, seconds (exact, not rounded).
@@ -148,14 +151,42 @@ pub struct Evaluation {
     pub fitness: Fitness,
 }
 
-/// Paths of every vehicle (row) to every slot (column), with whether the word set has one,
-/// row after row (vehicle `i` to slot `j` at `i * n + j`).
-type PathMatrix = Vec<(DubinsPath, bool)>;
+/// The placement of a decision vector and the slot poses it gives.
+struct Candidate {
+    /// The full placement vector (pinned values included).
+    placement: Vec<f64>,
+    /// The slot poses, indexed by slot.
+    slots: Vec<Pose>,
+}
 
-/// What [`ReconfigurationObjective::arrivals`] gives: per vehicle its slot, path, whether the
-/// word set has it and its window, and the latest earliest arrival `T`.
+/// Most slot swaps of the bottleneck refinement of the CAPT assignment. Each swap lowers the
+/// earliest arrival of the latest vehicle; on the circle-to-circle swarms of 10 to 200
+/// vehicles a handful suffice, and each costs up to `2 (n - 1)` path queries (fewer after
+/// the straight-line pruning), so 16 bounds the work at a few thousand queries per candidate.
+pub const BOTTLENECK_SWAPS: usize = 16;
+
+/// Most slot swaps of the conflict repair. Each is a full evaluation of the candidate
+/// (timing and an exact separation scan); the repair stops at the first swap that does not
+/// lower the violation, so the bound only matters for long runs of improving swaps, and 8
+/// keeps a repaired candidate within ten evaluations.
+pub const CONFLICT_REPAIR_SWAPS: usize = 8;
+
+/// A forming time this far past the end of a vehicle's window is not a violation, seconds: an
+/// elongated path has the length `T v_min` exactly, and its window `[l / v_max, l / v_min]`
+/// then ends at T up to the rounding of the division (about 1e-14 s). A nanosecond is 20 nm
+/// of flight at 20 m/s.
+pub const WINDOW_TOLERANCE_S: f64 = 1e-9;
+
+impl Evaluation {
+    /// Length of vehicle `i`'s path, its elongation included, metres.
+    pub fn length_m(&self, i: usize) -> f64 {
+        self.paths[i].length() + self.extensions[i].map_or(0.0, |e| e.added_length_m())
+    }
+}
+
+/// What [`ReconfigurationObjective::arrivals`] gives: per vehicle its path, whether the word
+/// set has it and its window, and the latest earliest arrival `T`.
 struct Arrivals {
-    assignment: Vec<usize>,
     paths: Vec<DubinsPath>,
     has_path: Vec<bool>,
     windows_s: Vec<[f64; 2]>,
@@ -172,6 +203,9 @@ pub struct ReconfigurationObjective<'a> {
     /// The separation the candidates must keep: `d_min` plus the margin of
     /// [`ReconfigurationObjective::with_separation_margin_m`].
     d_min_m: f64,
+    /// The slot assignment rule: the problem's, or that of
+    /// [`ReconfigurationObjective::with_assignment`].
+    assignment: SlotAssignment,
 }
 
 impl<'a> ReconfigurationObjective<'a> {
@@ -213,6 +247,7 @@ impl<'a> ReconfigurationObjective<'a> {
             free,
             space,
             d_min_m: problem.options.d_min_m,
+            assignment: problem.options.assignment,
         })
     }
 
@@ -232,6 +267,13 @@ impl<'a> ReconfigurationObjective<'a> {
         }
         self.d_min_m = self.problem.options.d_min_m + margin_m;
         Ok(self)
+    }
+
+    /// The same objective under the slot assignment rule `assignment` instead of the
+    /// problem's (the planner's floor of `optimal` is the search under `fixed`).
+    pub fn with_assignment(mut self, assignment: SlotAssignment) -> Self {
+        self.assignment = assignment;
+        self
     }
 
     /// The search box: free placement variables, then `rho_i` in `[R_min_i, rho_max]`.
@@ -272,64 +314,37 @@ impl<'a> ReconfigurationObjective<'a> {
         }
     }
 
-    /// The assignment for these slots and radii (module docs of [`crate::assignment`]): for
-    /// `optimal`, the bottleneck assignment of the earliest arrivals; among the assignments that
-    /// reach that bottleneck, one where every vehicle's window contains it when one exists.
-    ///
-    /// With `late_cutoff_s`, a (vehicle, slot) pair that provably cannot arrive by then (the
-    /// straight-line distance at `v_max` already takes longer: no path is shorter than the
-    /// distance, no speed above `v_max`) gets no path: its earliest arrival counts as
-    /// infinite. That changes neither the bottleneck nor the assignment when the bottleneck
-    /// is at most the cutoff (such pairs are never used then); when it is later, the
-    /// assignment may use such a pair and the forming time is infinite (the caller only needs
-    /// to know that the candidate is later than the cutoff).
-    fn assign(
-        &self,
-        slots: &[Pose],
-        radii: &[f64],
-        late_cutoff_s: Option<f64>,
-    ) -> (Vec<usize>, Option<PathMatrix>) {
-        let n = self.problem.vehicles.len();
-        match self.problem.options.assignment {
-            SlotAssignment::Fixed => ((0..n).collect(), None),
-            SlotAssignment::Optimal => {
-                // Row-major matrices: vehicle i to slot j at i * n + j.
-                let mut paths: PathMatrix = Vec::with_capacity(n * n);
-                let mut windows: Vec<[f64; 2]> = Vec::with_capacity(n * n);
-                for ij in 0..n * n {
-                    let (i, j) = (ij / n, ij % n);
-                    let vehicle = &self.problem.vehicles[i];
-                    let too_late = late_cutoff_s.is_some_and(|c| {
-                        let reach_m = c * vehicle.v_max_mps;
-                        let (dx, dy) = (slots[j].x - vehicle.start.x, slots[j].y - vehicle.start.y);
-                        dx * dx + dy * dy > reach_m * reach_m
-                    });
-                    if too_late {
-                        paths.push((unreachable_path(vehicle.start, radii[i]), true));
-                        windows.push([f64::INFINITY, f64::INFINITY]);
-                        continue;
-                    }
-                    let (p, ok) = self.path_to(i, slots[j], radii[i]);
-                    windows.push(if ok {
-                        arrival_window_s(self.problem, i, &p)
-                    } else {
-                        [f64::NAN, f64::NAN]
-                    });
-                    paths.push((p, ok));
-                }
-                let cost: Vec<f64> = windows.iter().map(|w| w[0]).collect();
-                let Some(t_star) = bottleneck_threshold_row_major(n, &cost) else {
-                    return ((0..n).collect(), Some(paths));
-                };
-                let assignment = perfect_matching(n, |i, j| {
-                    let w = windows[i * n + j];
-                    w[0] <= t_star && w[1] >= t_star
-                })
-                .or_else(|| perfect_matching(n, |i, j| cost[i * n + j] <= t_star))
-                .unwrap_or_else(|| (0..n).collect());
-                (assignment, Some(paths))
+    /// The optimal assignment for these slots and radii (module docs of
+    /// [`crate::assignment`]): the CAPT assignment (least sum of squared start-to-slot
+    /// distances), then at most [`BOTTLENECK_SWAPS`] pairwise swaps that lower the latest
+    /// earliest arrival ([`refine_bottleneck`]; a pair whose straight-line distance at `v_max`
+    /// already arrives after the latest vehicle gets no path computed).
+    /// Also returns the number of Dubins queries it made.
+    fn optimal_assignment(&self, slots: &[Pose], radii: &[f64]) -> (Vec<usize>, usize) {
+        let vehicles = &self.problem.vehicles;
+        let n = vehicles.len();
+        let starts: Vec<[f64; 2]> = vehicles.iter().map(|v| [v.start.x, v.start.y]).collect();
+        let slot_xy: Vec<[f64; 2]> = slots.iter().map(|p| [p.x, p.y]).collect();
+        let Some(mut assignment) = capt_assignment(&starts, &slot_xy) else {
+            return ((0..n).collect(), 0);
+        };
+        let queries = std::cell::Cell::new(0usize);
+        let earliest_s = |i: usize, j: usize| {
+            queries.set(queries.get() + 1);
+            let (p, ok) = self.path_to(i, slots[j], radii[i]);
+            if ok {
+                arrival_window_s(self.problem, i, &p)[0]
+            } else {
+                f64::NAN
             }
-        }
+        };
+        // No path is shorter than the distance and no speed above v_max.
+        let straight_s = |i: usize, j: usize| {
+            let (dx, dy) = (slot_xy[j][0] - starts[i][0], slot_xy[j][1] - starts[i][1]);
+            dx.hypot(dy) / vehicles[i].v_max_mps
+        };
+        refine_bottleneck(&mut assignment, earliest_s, straight_s, BOTTLENECK_SWAPS);
+        (assignment, queries.get())
     }
 
     /// Radius repair of a vehicle whose path is too short to arrive as late as `t` (its window
@@ -398,33 +413,39 @@ impl<'a> ReconfigurationObjective<'a> {
         None
     }
 
-    /// The timing part of a candidate (no separation yet); the radius repair is skipped when
-    /// the forming time alone loses to a feasible `bound`.
-    fn timing(&self, x: &[f64], bound: Option<&Fitness>) -> Evaluation {
+    /// The placement and slot poses of a decision vector (NaN poses when the formation
+    /// rejects the placement: such a candidate is never feasible).
+    fn candidate_of(&self, x: &[f64]) -> Candidate {
         let n = self.problem.vehicles.len();
-        let k = self.free.len();
         let placement = self.placement_of(x);
-        let radii = &x[k..k + n];
         let slots = match self.problem.target.slots(&placement, n) {
             Ok(s) => s,
             Err(_) => vec![Pose::new(f64::NAN, f64::NAN, 0.0); n],
         };
-        // Against a feasible bound, a forming time above this is later than the bound even
-        // after rounding to T_TIE_RESOLUTION_S (which moves it by at most half a step).
-        let late_cutoff_s = bound
-            .filter(|b| b.is_feasible())
-            .map(|b| b.value + T_TIE_RESOLUTION_S);
+        Candidate { placement, slots }
+    }
+
+    /// The timing part of a candidate under `assignment` (no separation yet); the radius
+    /// repair is skipped when the forming time alone loses to a feasible `bound`.
+    fn timing(
+        &self,
+        c: &Candidate,
+        radii: &[f64],
+        assignment: Vec<usize>,
+        bound: Option<&Fitness>,
+    ) -> Evaluation {
+        let n = self.problem.vehicles.len();
+        let slots = &c.slots;
         // In wind the paths are planned in the air frame to the slots' air-frame targets at T,
         // and T is found with them (docs/model.md (23)-(24)); in calm air the targets are the slots.
         let wind = self.problem.options.wind;
         let (air_targets, arrivals, wind_failed) = if wind.is_calm() {
-            (None, self.arrivals(&slots, radii, late_cutoff_s), false)
+            (None, self.arrivals(slots, radii, &assignment), false)
         } else {
-            self.arrivals_in_wind(&slots, radii, wind)
+            self.arrivals_in_wind(slots, radii, &assignment, wind)
         };
-        let targets = air_targets.as_deref().unwrap_or(&slots);
+        let targets = air_targets.as_deref().unwrap_or(slots);
         let Arrivals {
-            assignment,
             mut paths,
             has_path,
             mut windows_s,
@@ -438,15 +459,37 @@ impl<'a> ReconfigurationObjective<'a> {
         let needs_feasible = bound.is_some_and(Fitness::is_feasible);
         let hopeless =
             needs_feasible && (bound.is_some_and(|b| value > b.value) || has_path.contains(&false));
+        // A fixed-speed vehicle (v_min = v_max: its window is a single time, which the radius
+        // repair cannot hit) flies its path elongated to exactly T v under the constant speed
+        // model (crate::elongation).
+        let constant = self.problem.options.speed_model == SpeedModel::Constant;
+        let mut extensions: Vec<Option<Extension>> = vec![None; n];
         for i in 0..n {
             if hopeless {
                 break;
             }
             if has_path[i] && windows_s[i][1] < t {
-                match self.stretch(i, targets[assignment[i]], radii[i], paths[i].length(), t) {
-                    Some((p, w)) => {
-                        paths[i] = p;
-                        windows_s[i] = w;
+                let vehicle = &self.problem.vehicles[i];
+                let fixed_speed = constant && vehicle.v_min_mps == vehicle.v_max_mps;
+                let stretchable = !fixed_speed;
+                let stretched = if stretchable {
+                    self.stretch(i, targets[assignment[i]], radii[i], paths[i].length(), t)
+                } else {
+                    None
+                };
+                if let Some((p, w)) = stretched {
+                    paths[i] = p;
+                    windows_s[i] = w;
+                    continue;
+                }
+                let elongated = (fixed_speed && t.is_finite())
+                    .then(|| elongate(&paths[i], vehicle.r_min_m, t * vehicle.v_min_mps))
+                    .flatten();
+                match elongated {
+                    Some(e) => {
+                        let length_m = paths[i].length() + e.extension.map_or(0.0, |x| x.added_length_m());
+                        extensions[i] = e.extension;
+                        windows_s[i] = constant_speed_window_s(vehicle, length_m);
                     }
                     None if needs_feasible => break,
                     None => {}
@@ -455,21 +498,28 @@ impl<'a> ReconfigurationObjective<'a> {
         }
         let mut violation = if wind_failed { NO_PATH_VIOLATION } else { 0.0 };
         for (w, ok) in windows_s.iter().zip(&has_path) {
-            violation += (t - w[1]).max(0.0);
+            violation += (t - w[1] - WINDOW_TOLERANCE_S).max(0.0);
             if !ok {
                 violation += NO_PATH_VIOLATION;
             }
         }
-        let speeds_mps = paths
-            .iter()
-            .map(|p| if t > 0.0 { p.length() / t } else { 0.0 })
+        let speeds_mps = (0..n)
+            .map(|i| {
+                let length_m = paths[i].length() + extensions[i].map_or(0.0, |x| x.added_length_m());
+                if t > 0.0 {
+                    length_m / t
+                } else {
+                    0.0
+                }
+            })
             .collect();
         Evaluation {
-            placement,
-            slots,
+            placement: c.placement.clone(),
+            slots: c.slots.clone(),
             assignment,
             paths,
             has_path,
+            extensions,
             windows_s,
             formation_time_s: t,
             speeds_mps,
@@ -483,23 +533,17 @@ impl<'a> ReconfigurationObjective<'a> {
         }
     }
 
-    /// The assignment, paths, windows and latest earliest arrival for the targets `targets`
-    /// (the slots in calm air, their air-frame targets in wind), with the assignment's
-    /// `late_cutoff_s` (see [`Self::assign`]).
-    fn arrivals(&self, targets: &[Pose], radii: &[f64], late_cutoff_s: Option<f64>) -> Arrivals {
+    /// The paths, windows and latest earliest arrival under `assignment` for the targets
+    /// `targets` (the slots in calm air, their air-frame targets in wind).
+    fn arrivals(&self, targets: &[Pose], radii: &[f64], assignment: &[usize]) -> Arrivals {
         let n = self.problem.vehicles.len();
-        let (assignment, matrix) = self.assign(targets, radii, late_cutoff_s);
         let mut paths = Vec::with_capacity(n);
         let mut has_path = Vec::with_capacity(n);
         let mut windows_s = Vec::with_capacity(n);
         for i in 0..n {
-            let (p, ok) = match &matrix {
-                Some(m) => m[i * n + assignment[i]],
-                None => self.path_to(i, targets[assignment[i]], radii[i]),
-            };
-            // A stand-in path (a pair the assignment's cutoff ruled out) arrives never: an
-            // infinite window makes T infinite, where its NaN window would be skipped by the
-            // maximum below.
+            let (p, ok) = self.path_to(i, targets[assignment[i]], radii[i]);
+            // A stand-in path (no usable path) arrives never: an infinite window makes T
+            // infinite, where its NaN window would be skipped by the maximum below.
             windows_s.push(if p.length().is_finite() {
                 arrival_window_s(self.problem, i, &p)
             } else {
@@ -510,7 +554,6 @@ impl<'a> ReconfigurationObjective<'a> {
         }
         let t = windows_s.iter().map(|w| w[0]).fold(0.0, f64::max);
         Arrivals {
-            assignment,
             paths,
             has_path,
             windows_s,
@@ -519,26 +562,26 @@ impl<'a> ReconfigurationObjective<'a> {
     }
 
     /// [`Self::arrivals`] in `wind`: the forming time `T` and the air-frame targets `G - W T`
-    /// found together ([`forming_time_search`], docs/model.md (24)), with `T` the search's answer
-    /// (every vehicle can arrive by it). Without the assignment's cutoff, whose distances would
-    /// be those of intermediate targets. When the search fails, the calm-air arrivals and a flag
-    /// that makes the candidate infeasible.
+    /// found together ([`forming_time_search`], docs/model.md (24)) under the given
+    /// assignment, with `T` the search's answer (every vehicle can arrive by it). When the
+    /// search fails, the calm-air arrivals and a flag that makes the candidate infeasible.
     fn arrivals_in_wind(
         &self,
         slots: &[Pose],
         radii: &[f64],
+        assignment: &[usize],
         wind: Wind,
     ) -> (Option<Vec<Pose>>, Arrivals, bool) {
         let air = |t: f64| -> Vec<Pose> { slots.iter().map(|g| wind.air_target(*g, t)).collect() };
-        let latest = |t: f64| self.arrivals(&air(t), radii, None).t;
+        let latest = |t: f64| self.arrivals(&air(t), radii, assignment).t;
         match forming_time_search(latest, latest(0.0)) {
             Ok((t, _)) => {
                 let targets = air(t);
-                let mut a = self.arrivals(&targets, radii, None);
+                let mut a = self.arrivals(&targets, radii, assignment);
                 a.t = t;
                 (Some(targets), a, false)
             }
-            Err(_) => (None, self.arrivals(slots, radii, None), true),
+            Err(_) => (None, self.arrivals(slots, radii, assignment), true),
         }
     }
 
@@ -551,15 +594,28 @@ impl<'a> ReconfigurationObjective<'a> {
             e.fitness.violation = f64::INFINITY;
             return;
         }
-        let tracks: Vec<PreparedTrack> = e
-            .paths
-            .iter()
-            .zip(&e.speeds_mps)
-            .map(|(path, &speed_mps)| PreparedTrack::new(path, speed_mps))
-            .collect();
-        e.separation = min_separation_until(&tracks, e.formation_time_s, stop_below_m);
+        e.separation = if e.extensions.iter().all(Option::is_none) {
+            let tracks: Vec<PreparedTrack> = e
+                .paths
+                .iter()
+                .zip(&e.speeds_mps)
+                .map(|(path, &speed_mps)| PreparedTrack::new(path, speed_mps))
+                .collect();
+            min_separation_until(&tracks, e.formation_time_s, stop_below_m)
+        } else {
+            let tracks: Vec<ElongatedTrack> = (0..e.paths.len())
+                .map(|i| {
+                    let path = ElongatedPath {
+                        base: e.paths[i],
+                        extension: e.extensions[i],
+                    };
+                    ElongatedTrack::new(&path, e.speeds_mps[i])
+                })
+                .collect();
+            min_separation_until(&tracks, e.formation_time_s, stop_below_m)
+        };
         let d_min = self.d_min_m;
-        let total_length: f64 = e.paths.iter().map(DubinsPath::length).sum();
+        let total_length: f64 = (0..e.paths.len()).map(|i| e.length_m(i)).sum();
         let (shortfall, steps) = match e.separation {
             // Feasible only when the separation is proven: the certified lower bound.
             Some(s) => (
@@ -575,15 +631,136 @@ impl<'a> ReconfigurationObjective<'a> {
         }
     }
 
+    /// Times `assignment` and, unless the timing alone shows that it cannot beat `bound`
+    /// (`None` then), scans its separation; the scan stops early once `bound` is out of reach,
+    /// so the separation of the evaluation is exact only against no bound or an infeasible
+    /// one. The evaluation is returned whether or not it beats `bound`.
+    fn assess(
+        &self,
+        c: &Candidate,
+        radii: &[f64],
+        assignment: Vec<usize>,
+        bound: Option<&Fitness>,
+    ) -> Option<Evaluation> {
+        let mut e = self.timing(c, radii, assignment, bound);
+        let stop_below_m = match bound {
+            None => 0.0,
+            Some(b) if b.is_feasible() => {
+                // Must be feasible and no later than the bound.
+                if e.speed_violation_s > 0.0 || e.fitness.value > b.value {
+                    return None;
+                }
+                if e.fitness.value == b.value {
+                    // As late as the bound: only as many separation steps as the bound's can
+                    // win the tie-break (module docs), so the scan may stop below them.
+                    let bound_steps = -b.tie_break.floor();
+                    self.d_min_m
+                        .max(bound_steps * SEPARATION_TIE_RESOLUTION_M - TIE_STOP_MARGIN_M)
+                } else {
+                    self.d_min_m
+                }
+            }
+            Some(b) => {
+                // The separation shortfall only adds to the violation.
+                if e.speed_violation_s > b.violation {
+                    return None;
+                }
+                0.0
+            }
+        };
+        self.add_separation(&mut e, stop_below_m);
+        Some(e)
+    }
+
+    /// Whether the only violation of `e` is a separation shortfall (what the conflict repair
+    /// can mend).
+    fn separation_conflict(&self, e: &Evaluation) -> bool {
+        e.speed_violation_s == 0.0
+            && e.fitness.violation > 0.0
+            && e.separation.is_some_and(|s| s.distance_m < self.d_min_m)
+    }
+
+    /// The conflict repair: while the only violation is a separation shortfall, swaps the
+    /// slots of the pair at the closest approach and keeps the swap when it lowers the
+    /// violation; at most [`CONFLICT_REPAIR_SWAPS`] swaps, and it stops at the first swap
+    /// that does not lower the violation. Each swap is a full evaluation (exact separation).
+    fn repair_conflicts(&self, c: &Candidate, radii: &[f64], mut e: Evaluation) -> Evaluation {
+        if !self.separation_conflict(&e) {
+            return e;
+        }
+        // The scan may have stopped at the first pair below d_min: the exact minimum and pair.
+        self.add_separation(&mut e, 0.0);
+        for _ in 0..CONFLICT_REPAIR_SWAPS {
+            let Some(s) = e.separation.filter(|_| self.separation_conflict(&e)) else {
+                break;
+            };
+            let mut swapped = e.assignment.clone();
+            swapped.swap(s.pair[0], s.pair[1]);
+            let mut t = self.timing(c, radii, swapped, None);
+            if t.speed_violation_s >= e.fitness.violation {
+                break;
+            }
+            self.add_separation(&mut t, 0.0);
+            if t.fitness.violation < e.fitness.violation {
+                e = t;
+            } else {
+                break;
+            }
+        }
+        e
+    }
+
+    /// The evaluation of decision vector `x` (of the right dimension) under the problem's
+    /// assignment rule, or `None` when it provably does not beat `bound`.
+    ///
+    /// `fixed`: vehicle i takes slot i. `optimal`: the CAPT assignment refined by bottleneck
+    /// swaps ([`ReconfigurationObjective::optimal_assignment`]), then the conflict repair
+    /// ([`ReconfigurationObjective::repair_conflicts`]); the fixed assignment is evaluated
+    /// too, and the better of the two by the feasibility rules is the candidate's (the fixed
+    /// one on a tie only if it is strictly better). So at every point the `optimal`
+    /// candidate is at least as good as the `fixed` one.
+    fn evaluate_with(&self, x: &[f64], bound: Option<&Fitness>) -> Option<Evaluation> {
+        let n = self.problem.vehicles.len();
+        let k = self.free.len();
+        let radii = &x[k..k + n];
+        let c = self.candidate_of(x);
+        let identity: Vec<usize> = (0..n).collect();
+        let beats = |e: &Evaluation, b: Option<&Fitness>| b.is_none_or(|b| e.fitness.better_than(b));
+        match self.assignment {
+            SlotAssignment::Fixed => self
+                .assess(&c, radii, identity, bound)
+                .filter(|e| beats(e, bound)),
+            SlotAssignment::Optimal => {
+                let (optimal, _) = self.optimal_assignment(&c.slots, radii);
+                // Starting from the identity, the repair only keeps improvements over it.
+                let same = optimal == identity;
+                let mut best = self
+                    .assess(&c, radii, optimal, bound)
+                    .map(|e| self.repair_conflicts(&c, radii, e))
+                    .filter(|e| beats(e, bound));
+                if !same {
+                    let against = best.as_ref().map(|e| &e.fitness).or(bound);
+                    if let Some(e) = self
+                        .assess(&c, radii, identity, against)
+                        .filter(|e| beats(e, against))
+                    {
+                        best = Some(e);
+                    }
+                }
+                best
+            }
+        }
+    }
+
     /// The full evaluation of a candidate: timing, paths and the true minimum separation.
     ///
     /// # Errors
     /// [`CoreError::Dimension`] when `x` does not match [`Objective::dimension`].
     pub fn evaluation(&self, x: &[f64]) -> Result<Evaluation, CoreError> {
         self.check_dimension(x)?;
-        let mut e = self.timing(x, None);
-        self.add_separation(&mut e, 0.0);
-        Ok(e)
+        Ok(self
+            .evaluate_with(x, None)
+            .expect("without a bound every candidate is evaluated"))
     }
 
     fn check_dimension(&self, x: &[f64]) -> Result<(), CoreError> {
@@ -733,17 +910,14 @@ impl PlacementFit for ReconfigurationObjective<'_> {
             });
         };
         let radii: Vec<f64> = self.problem.vehicles.iter().map(|v| v.r_min_m).collect();
-        let (assignment, matrix) = self.assign(&slots, &radii, None);
-        let mut queries = if matrix.is_some() { n * n } else { 0 };
+        let (assignment, mut queries) = match self.assignment {
+            SlotAssignment::Fixed => ((0..n).collect::<Vec<usize>>(), 0),
+            SlotAssignment::Optimal => self.optimal_assignment(&slots, &radii),
+        };
         let windows_s: Vec<[f64; 2]> = (0..n)
             .map(|i| {
-                let (p, ok) = match &matrix {
-                    Some(m) => m[i * n + assignment[i]],
-                    None => {
-                        queries += 1;
-                        self.path_to(i, slots[assignment[i]], radii[i])
-                    }
-                };
+                queries += 1;
+                let (p, ok) = self.path_to(i, slots[assignment[i]], radii[i]);
                 if ok && p.length().is_finite() {
                     arrival_window_s(self.problem, i, &p)
                 } else {
@@ -873,51 +1047,27 @@ impl Objective for ReconfigurationObjective<'_> {
     }
 
     fn evaluate(&self, x: &[f64]) -> Fitness {
-        if self.check_dimension(x).is_err() {
-            return Fitness {
+        match self.evaluation(x) {
+            Ok(e) => e.fitness,
+            Err(_) => Fitness {
                 value: f64::NAN,
                 violation: f64::NAN,
                 tie_break: 0.0,
-            };
+            },
         }
-        let mut e = self.timing(x, None);
-        self.add_separation(&mut e, 0.0);
-        e.fitness
     }
 
     /// Skips the separation scan when the timing alone shows the candidate cannot beat
     /// `bound`, and stops the scan as soon as a feasible bound is out of reach.
     fn evaluate_against(&self, x: &[f64], bound: Option<&Fitness>) -> Option<Fitness> {
-        let Some(b) = bound else {
-            return Some(self.evaluate(x));
-        };
         if self.check_dimension(x).is_err() {
-            return None;
+            return bound.is_none().then_some(Fitness {
+                value: f64::NAN,
+                violation: f64::NAN,
+                tie_break: 0.0,
+            });
         }
-        let mut e = self.timing(x, Some(b));
-        let stop_below_m = if b.is_feasible() {
-            // Must be feasible and no later than the bound.
-            if e.speed_violation_s > 0.0 || e.fitness.value > b.value {
-                return None;
-            }
-            let d_min = self.d_min_m;
-            if e.fitness.value == b.value {
-                // As late as the bound: only as many separation steps as the bound's can win
-                // the tie-break (module docs), so the scan may stop below them.
-                let bound_steps = -b.tie_break.floor();
-                d_min.max(bound_steps * SEPARATION_TIE_RESOLUTION_M - TIE_STOP_MARGIN_M)
-            } else {
-                d_min
-            }
-        } else {
-            // The separation shortfall only adds to the violation.
-            if e.speed_violation_s > b.violation {
-                return None;
-            }
-            0.0
-        };
-        self.add_separation(&mut e, stop_below_m);
-        e.fitness.better_than(b).then_some(e.fitness)
+        self.evaluate_with(x, bound).map(|e| e.fitness)
     }
 
     /// The largest forming time a feasible candidate can have: every vehicle's longest path

@@ -38,6 +38,7 @@
 //! separation verdict from the minimum separation's certified lower bound.
 
 use crate::dubins::{DubinsPath, WordSet};
+use crate::elongation::ElongatedPath;
 use crate::formation::PlacementVariable;
 use crate::optimizer::{Fitness, LowerBound, OptimizationResult};
 use crate::path::{Path, Segment};
@@ -180,6 +181,10 @@ impl fmt::Display for Violation {
 pub enum PlannedPath {
     /// A Dubins path: start pose, radius, word and the three segment lengths.
     Dubins(DubinsPath),
+    /// A Dubins path lengthened to an exact length by a trombone or a loiter circle at the
+    /// vehicle's minimum radius ([`crate::elongation`]): `base` (the Dubins path) and
+    /// `extension`.
+    ElongatedDubins(ElongatedPath),
 }
 
 impl PlannedPath {
@@ -187,20 +192,40 @@ impl PlannedPath {
     pub fn as_dubins(&self) -> Option<&DubinsPath> {
         match self {
             PlannedPath::Dubins(p) => Some(p),
+            PlannedPath::ElongatedDubins(_) => None,
+        }
+    }
+
+    /// The Dubins path the path is made of: the path itself, or the base of an elongated path.
+    pub fn base_dubins(&self) -> &DubinsPath {
+        match self {
+            PlannedPath::Dubins(p) => p,
+            PlannedPath::ElongatedDubins(p) => &p.base,
+        }
+    }
+
+    /// The path of `base` with `extension`: an elongated path when there is an extension,
+    /// the Dubins path itself otherwise.
+    pub fn with_extension(base: DubinsPath, extension: Option<crate::elongation::Extension>) -> Self {
+        match extension {
+            None => PlannedPath::Dubins(base),
+            Some(e) => PlannedPath::ElongatedDubins(ElongatedPath {
+                base,
+                extension: Some(e),
+            }),
         }
     }
 
     /// Start pose.
     pub fn start(&self) -> Pose {
-        match self {
-            PlannedPath::Dubins(p) => p.start,
-        }
+        self.base_dubins().start
     }
 
     /// Total length, metres.
     pub fn length(&self) -> f64 {
         match self {
             PlannedPath::Dubins(p) => p.length(),
+            PlannedPath::ElongatedDubins(p) => Path::length(p),
         }
     }
 
@@ -208,6 +233,7 @@ impl PlannedPath {
     pub fn pose_at(&self, s: f64) -> Pose {
         match self {
             PlannedPath::Dubins(p) => p.pose_at(s),
+            PlannedPath::ElongatedDubins(p) => Path::pose_at(p, s),
         }
     }
 
@@ -220,24 +246,30 @@ impl PlannedPath {
     pub fn min_radius_m(&self) -> f64 {
         match self {
             PlannedPath::Dubins(p) => p.radius_m,
+            PlannedPath::ElongatedDubins(p) => p.min_radius_m(),
         }
     }
 
     /// The same path moved by `(dx_m, dy_m)`.
     pub fn translated(&self, dx_m: f64, dy_m: f64) -> Self {
-        match self {
-            PlannedPath::Dubins(p) => {
-                let mut p = *p;
-                p.start = Pose::new(p.start.x + dx_m, p.start.y + dy_m, p.start.heading);
-                PlannedPath::Dubins(p)
-            }
-        }
+        let mut out = *self;
+        let base = match &mut out {
+            PlannedPath::Dubins(p) => p,
+            PlannedPath::ElongatedDubins(p) => &mut p.base,
+        };
+        base.start = Pose::new(base.start.x + dx_m, base.start.y + dy_m, base.start.heading);
+        out
     }
 
-    /// A short name of the path's shape for tables, e.g. `LSR`.
+    /// A short name of the path's shape for tables, e.g. `LSR` (`LSR+trombone` when
+    /// elongated).
     pub fn shape(&self) -> String {
         match self {
             PlannedPath::Dubins(p) => p.word.to_string(),
+            PlannedPath::ElongatedDubins(p) => match p.extension {
+                None => p.base.word.to_string(),
+                Some(e) => format!("{}+{}", p.base.word, e.name()),
+            },
         }
     }
 }
@@ -260,12 +292,14 @@ impl Path for PlannedPath {
     fn curvature_at(&self, s: f64) -> f64 {
         match self {
             PlannedPath::Dubins(p) => Path::curvature_at(p, s),
+            PlannedPath::ElongatedDubins(p) => Path::curvature_at(p, s),
         }
     }
 
     fn segments(&self) -> Vec<Segment> {
         match self {
             PlannedPath::Dubins(p) => Path::segments(p),
+            PlannedPath::ElongatedDubins(p) => Path::segments(p),
         }
     }
 }
@@ -454,6 +488,9 @@ pub struct OptimizerReport {
     pub iterations: usize,
     /// Wall time of the run, seconds.
     pub wall_time_s: f64,
+    /// Whether the run was stopped before its budget (Ctrl-C): the plan is the best so far.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub interrupted: bool,
 }
 
 impl OptimizerReport {
@@ -465,6 +502,7 @@ impl OptimizerReport {
             evaluations: r.evaluations,
             iterations: r.iterations,
             wall_time_s: r.wall_time_s,
+            interrupted: r.interrupted,
         }
     }
 
@@ -476,6 +514,7 @@ impl OptimizerReport {
             evaluations: 0,
             iterations: 0,
             wall_time_s: 0.0,
+            interrupted: false,
         }
     }
 }

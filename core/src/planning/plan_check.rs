@@ -30,8 +30,9 @@
 //! The first failed check is the error ([`CoreError::PlanCheck`]), naming the check, the
 //! vehicle and the field.
 
+use crate::elongation::{ElongatedPath, ElongatedTrack, Extension};
 use crate::error::CoreError;
-use crate::plan::{MinSeparation, Plan, Violation, PLAN_SCHEMA_VERSION};
+use crate::plan::{MinSeparation, Plan, PlannedPath, Violation, PLAN_SCHEMA_VERSION};
 use crate::pose::Pose;
 use crate::problem::SpeedModel;
 use crate::profile_plan::{profile_tracks_separation, ProfileTrack};
@@ -394,15 +395,18 @@ fn check_path(plan: &Plan, k: usize) -> Result<(), CoreError> {
     let vp = &plan.vehicles[k];
     let veh = &plan.problem.vehicles[k];
     let id = vp.id.as_str();
-    let field = |f: &str| format!("vehicles[{k}].{f}");
-    let Some(d) = vp.path.as_dubins() else {
-        return Err(refuse(
-            "path family",
-            Some(id),
-            field("path.family"),
-            "this reform checks Dubins paths only".into(),
-        ));
+    // The Dubins path itself, or the base of an elongated one (whose extension is checked
+    // below; its fields are under `path.base`).
+    let (d, prefix) = match &vp.path {
+        PlannedPath::Dubins(d) => (d, "path"),
+        PlannedPath::ElongatedDubins(e) => {
+            check_extension(e, veh.r_min_m, k, id, plan.problem.speed_model)?;
+            (&e.base, "path.base")
+        }
     };
+    let field = |f: &str| format!("vehicles[{k}].{}", f.replacen("path", prefix, 1));
+    // The end is the path flown's, extension included.
+    let flown_field = format!("vehicles[{k}].path");
     finite_pose(d.start, &field("path.start"), id)?;
     finite_pose(vp.slot_pose, &field("slot_pose"), id)?;
     for (j, &l) in d.segment_lengths_m.iter().enumerate() {
@@ -492,7 +496,7 @@ fn check_path(plan: &Plan, k: usize) -> Result<(), CoreError> {
         return Err(refuse(
             "path end",
             Some(id),
-            field("path"),
+            flown_field.clone(),
             format!(
                 "ends at ({:.3}, {:.3}), {miss_m:.3} m from its slot pose ({}, {}){target}",
                 end.x, end.y, vp.slot_pose.x, vp.slot_pose.y
@@ -504,12 +508,72 @@ fn check_path(plan: &Plan, k: usize) -> Result<(), CoreError> {
         return Err(refuse(
             "path end",
             Some(id),
-            field("path"),
+            flown_field,
             format!(
                 "ends with heading {} rad, the slot's is {} rad",
                 end.heading, slot.heading
             ),
         ));
+    }
+    Ok(())
+}
+
+/// An elongated path's extension (crate::elongation): finite, arcs of at least the vehicle's
+/// `r_min`, a turn in `[0, pi / 2]`, legs of at least 0, a side of +1 or -1, a trombone that
+/// fits on its base's straight, and under the constant speed model only (the speed profiles
+/// are made for Dubins paths).
+fn check_extension(
+    e: &ElongatedPath,
+    r_min_m: f64,
+    k: usize,
+    id: &str,
+    speed_model: SpeedModel,
+) -> Result<(), CoreError> {
+    let field = |f: &str| format!("vehicles[{k}].path.extension.{f}");
+    let bad = |f: &str, message: String| Err(refuse("path extension", Some(id), field(f), message));
+    let Some(x) = e.extension else {
+        return bad("kind", "missing: an elongated path has an extension".into());
+    };
+    if speed_model != SpeedModel::Constant {
+        return bad(
+            "kind",
+            "elongated paths are flown under the constant speed model only".into(),
+        );
+    }
+    let (radius_m, side) = match x {
+        Extension::Trombone { radius_m, side, .. } | Extension::Loiter { radius_m, side } => (radius_m, side),
+    };
+    if !(radius_m.is_finite() && radius_m >= r_min_m && radius_m <= crate::limits::MAX_LENGTH_M) {
+        return bad(
+            "radius_m",
+            format!(
+                "{radius_m} m is not a radius in [r_min {r_min_m}, {}] m",
+                crate::limits::MAX_LENGTH_M
+            ),
+        );
+    }
+    if side != 1.0 && side != -1.0 {
+        return bad("side", format!("{side} is neither 1 (left) nor -1 (right)"));
+    }
+    if let Extension::Trombone { turn_rad, leg_m, .. } = x {
+        if !(turn_rad.is_finite() && (0.0..=std::f64::consts::FRAC_PI_2).contains(&turn_rad)) {
+            return bad("turn_rad", format!("{turn_rad} rad is not in [0, pi / 2]"));
+        }
+        if !(leg_m.is_finite() && (0.0..=crate::limits::MAX_LENGTH_M).contains(&leg_m)) {
+            return bad(
+                "leg_m",
+                format!(
+                    "{leg_m} m is not a length in [0, {}] m",
+                    crate::limits::MAX_LENGTH_M
+                ),
+            );
+        }
+        if !x.fits_on(&e.base) {
+            return bad(
+                "turn_rad",
+                "the trombone spans more than its base path's straight (or the base has none)".into(),
+            );
+        }
     }
     Ok(())
 }
@@ -635,6 +699,21 @@ fn check_separation(plan: &Plan) -> Result<Option<MinSeparation>, CoreError> {
             })
             .collect();
         profile_tracks_separation(&tracks, t)
+    } else if paths.len() < n {
+        // Elongated paths (constant speed only, checked above): the tracks the planner scans
+        // for them (crate::elongation), so that the recomputed separation is the planner's.
+        let tracks: Vec<ElongatedTrack> = plan
+            .vehicles
+            .iter()
+            .map(|vp| {
+                let path = match vp.path {
+                    PlannedPath::ElongatedDubins(e) => e,
+                    _ => ElongatedPath::plain(*vp.path.base_dubins()),
+                };
+                ElongatedTrack::new(&path, vp.speed_mps)
+            })
+            .collect();
+        min_separation(&tracks, t)
     } else if plan.vehicles.iter().all(|v| v.profile.is_none()) {
         let tracks: Vec<PreparedTrack> = plan
             .vehicles

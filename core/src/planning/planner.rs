@@ -11,8 +11,10 @@ use crate::error::CoreError;
 use crate::objective::{Evaluation, ReconfigurationObjective};
 use crate::observer::{NoObserver, Observer};
 use crate::optimizer::{Budget, LowerBound, Minimizer, OptimizationResult};
-use crate::plan::{DecisionVariable, OptimizerReport, Plan, PlanParts, ProblemEcho, VehiclePlan, Violation};
-use crate::problem::{Problem, SpeedModel};
+use crate::plan::{
+    DecisionVariable, OptimizerReport, Plan, PlanParts, PlannedPath, ProblemEcho, VehiclePlan, Violation,
+};
+use crate::problem::{Problem, SlotAssignment, SpeedModel};
 
 /// The default budget: 100 iterations (of a 30-particle swarm, 3030 evaluations), enough for
 /// the paper's cases to converge to within 0.5 % of the brute-force optimum (see the tests).
@@ -32,6 +34,19 @@ pub const PROFILE_SEPARATION_RETRIES: usize = 3;
 /// faster for 10 s is 50 m ahead), so demanding only the shortfall would often fall short
 /// again; 5 m is an eighth of the paper's 40 m `d_min`.
 pub const PROFILE_SEPARATION_STEP_M: f64 = 5.0;
+
+/// Whether plan `a` is strictly better than plan `b` by Deb's rules on the final plans: a
+/// successful plan beats a failed one; of two successful plans the one that forms earlier
+/// (beyond the objective's [`crate::objective::T_TIE_RESOLUTION_S`]); of two failed plans the
+/// one whose search ended with the better fitness.
+fn plan_is_better(a: &Plan, b: &Plan) -> bool {
+    match (a.success(), b.success()) {
+        (true, false) => true,
+        (false, true) => false,
+        (true, true) => a.formation_time_s < b.formation_time_s - crate::objective::T_TIE_RESOLUTION_S,
+        (false, false) => a.optimizer.best.better_than(&b.optimizer.best),
+    }
+}
 
 /// Plans a reconfiguration problem.
 #[derive(Debug)]
@@ -82,6 +97,11 @@ impl Planner {
     /// more, up to [`PROFILE_SEPARATION_RETRIES`] times, and reports the margin it used
     /// (`Plan::separation_margin_m`); if none succeeds, the first plan is the answer.
     ///
+    /// Under `SlotAssignment::Optimal` the planner then searches once more under `Fixed` (same
+    /// optimiser, budget and seed: the plan `fixed` would give) and keeps the better final
+    /// plan (a successful one, then the earlier T), so `optimal` never ends worse than `fixed`;
+    /// the optimiser report then counts the evaluations and wall time of both searches.
+    ///
     /// # Errors
     /// [`CoreError`] when the optimiser rejects its settings or the budget
     /// ([`Minimizer::validate`]).
@@ -109,12 +129,59 @@ impl Planner {
         observer: &mut dyn Observer,
     ) -> Result<Plan, CoreError> {
         optimizer.validate(budget)?;
+        let assignment = self.problem.options.assignment;
+        let plan = self.search(optimizer, budget, seed, observer, assignment)?;
+        if assignment != SlotAssignment::Optimal || plan.optimizer.interrupted {
+            return Ok(plan);
+        }
+        // The floor of `optimal`: the plan `fixed` gives with the same optimiser, budget and
+        // seed. The objective already takes the better of the two assignments at every
+        // point, but two stochastic searches can still end either way round; keeping the
+        // better final plan makes `optimal` never worse than `fixed` (docs/planner.md).
+        let floor = self.search(optimizer, budget, seed, observer, SlotAssignment::Fixed)?;
+        // A bound of the optimal search bounds this problem; the fixed search's bounds only
+        // the fixed assignment's, so it is not kept.
+        let bound = plan.lower_bound;
+        let (best, other) = if plan_is_better(&floor, &plan) {
+            (floor, plan)
+        } else {
+            (plan, floor)
+        };
+        let feasible_t = best.success().then_some(best.formation_time_s);
+        // The report counts both searches.
+        let mut parts = best.into_parts();
+        parts.lower_bound = bound.map(|b| {
+            LowerBound::new(
+                feasible_t.map_or(b.lower_bound_s, |t| b.lower_bound_s.min(t)),
+                b.kind,
+                feasible_t,
+            )
+        });
+        parts.optimizer.evaluations += other.optimizer.evaluations;
+        parts.optimizer.wall_time_s += other.optimizer.wall_time_s;
+        parts.optimizer.interrupted |= other.optimizer.interrupted;
+        Ok(Plan::new(parts))
+    }
+
+    /// One search under the slot assignment rule `assignment`, with the profile retries of
+    /// [`Planner::plan`].
+    fn search<M: Minimizer + ?Sized>(
+        &self,
+        optimizer: &M,
+        budget: Budget,
+        seed: u64,
+        observer: &mut dyn Observer,
+        assignment: SlotAssignment,
+    ) -> Result<Plan, CoreError> {
         let profile = self.problem.options.speed_model == SpeedModel::Profile;
         let d_min = self.problem.options.d_min_m;
         let mut margin_m = 0.0;
         let mut first: Option<Plan> = None;
         for attempt in 0..=PROFILE_SEPARATION_RETRIES {
-            let objective = self.objective()?.with_separation_margin_m(margin_m)?;
+            let objective = self
+                .objective()?
+                .with_separation_margin_m(margin_m)?
+                .with_assignment(assignment);
             let result =
                 optimizer.minimize_observed(&objective, objective.search_space(), budget, seed, observer)?;
             let interrupted = result.interrupted;
@@ -162,7 +229,7 @@ impl Planner {
                 slot_pose: e.slots[e.assignment[i]],
                 speed_mps: e.speeds_mps[i],
                 arrival_window_s: e.windows_s[i],
-                path: e.paths[i].into(),
+                path: PlannedPath::with_extension(e.paths[i], e.extensions[i]),
                 profile: None,
             })
             .collect();
@@ -210,7 +277,7 @@ impl Planner {
                 });
             }
             let w = e.windows_s[i];
-            if e.formation_time_s > w[1] {
+            if e.formation_time_s > w[1] + crate::objective::WINDOW_TOLERANCE_S {
                 out.push(Violation::ArrivalWindow {
                     vehicle: v.id.clone(),
                     earliest_s: w[0],

@@ -49,6 +49,7 @@
 use crate::dubins::DubinsPath;
 use crate::plan::MinSeparation;
 use crate::pose::Pose;
+use crate::separation_broad_phase::{candidate_pairs, closest_pair};
 
 /// No step of the scan skips an approach more than this below the running minimum, metres.
 /// Half a metre is far below any safety distance in use (tens of metres) and far above the
@@ -451,7 +452,7 @@ fn certify_interval<A: Track, B: Track>(
 
 /// What the scan of one pair found.
 #[derive(Debug, Clone, Copy)]
-struct PairScan {
+pub(crate) struct PairScan {
     /// Whether the pair lowered the running minimum.
     improved: bool,
     /// A proven lower bound of the pair's distance over the horizon (0 when the scan stopped
@@ -463,7 +464,7 @@ struct PairScan {
 /// closer, and certifies a lower bound of the pair's distance (module docs). Stops early once
 /// `best` falls below `stop_below_m`. The certificate is refined where it is below
 /// `need_m` (pass infinity for the tightest bound).
-fn scan_pair<A: Track, B: Track>(
+pub(crate) fn scan_pair<A: Track, B: Track>(
     a: &A,
     b: &B,
     horizon_s: f64,
@@ -562,14 +563,11 @@ fn coarse_pass<T: Track>(tracks: &[T], horizon_s: f64) -> (Vec<[f64; 2]>, (f64, 
     for k in 0..=COARSE_INTERVALS {
         let t = coarse_time(horizon_s, k);
         positions.extend(tracks.iter().map(|track| track.state_at(t).0));
-        let at = &positions[k * n..];
-        for i in 0..n {
-            for j in i + 1..n {
-                // Squared distances: one root at the end.
-                let d2 = squared_distance(at[i], at[j]);
-                if d2 < best.0 {
-                    best = (d2, t, [i, j]);
-                }
+        // Squared distances, one root at the end; the closest pair by a sweep, the same as
+        // the scan of all pairs in index order (crate::separation_broad_phase).
+        if let Some((d2, pair)) = closest_pair(&positions[k * n..]) {
+            if d2 < best.0 {
+                best = (d2, t, pair);
             }
         }
     }
@@ -652,22 +650,23 @@ pub fn min_separation_until<T: Track>(
     };
     let mut lower = f64::INFINITY;
     let n = tracks.len();
-    for i in 0..n {
-        for j in i + 1..n {
-            // A pair that never comes below the running minimum cannot lower it: no scan
-            // (and its distance stays above the final minimum, so the certificate holds).
-            let v_sum = tracks[i].speed_bound_mps() + tracks[j].speed_bound_mps();
-            if coarse_lower_bound(&positions, n, i, j, v_sum, horizon_s) >= best.0 {
-                continue;
-            }
-            let scan = scan_pair(&tracks[i], &tracks[j], horizon_s, &mut best, stop_below_m, need_m);
-            if scan.improved {
-                pair = [i, j];
-            }
-            lower = lower.min(scan.lower_m);
-            if best.0 < stop_below_m {
-                return Some(result(best, 0.0, pair));
-            }
+    // Only the pairs that the broad phase cannot keep above the coarse minimum, in index
+    // order (crate::separation_broad_phase); the others stay above the final minimum.
+    let speeds_mps: Vec<f64> = tracks.iter().map(Track::speed_bound_mps).collect();
+    for [i, j] in candidate_pairs(&positions, n, &speeds_mps, horizon_s, COARSE_INTERVALS, best.0) {
+        // A pair that never comes below the running minimum cannot lower it: no scan
+        // (and its distance stays above the final minimum, so the certificate holds).
+        let v_sum = speeds_mps[i] + speeds_mps[j];
+        if coarse_lower_bound(&positions, n, i, j, v_sum, horizon_s) >= best.0 {
+            continue;
+        }
+        let scan = scan_pair(&tracks[i], &tracks[j], horizon_s, &mut best, stop_below_m, need_m);
+        if scan.improved {
+            pair = [i, j];
+        }
+        lower = lower.min(scan.lower_m);
+        if best.0 < stop_below_m {
+            return Some(result(best, 0.0, pair));
         }
     }
     Some(result(best, lower, pair))
