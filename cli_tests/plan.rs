@@ -178,3 +178,26 @@ fn wind_is_planned_for_and_recorded_in_the_plan_file() {
         assert!(err.contains("--wind"), "{bad}: {err}");
     }
 }
+
+#[test]
+fn a_speed_reserve_keeps_the_speeds_inside_the_envelope() {
+    let (code, out, err) = run_reform(&["plan", "--json", "--speed-reserve-mps", "1"], None);
+    assert_eq!(code, 0, "stderr: {err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["problem"]["speed_reserve_mps"], 1.0);
+    for veh in v["vehicles"].as_array().unwrap() {
+        let s = veh["speed_mps"].as_f64().unwrap();
+        assert!(
+            (16.0 - 1e-9..=19.0 + 1e-9).contains(&s),
+            "{s} m/s outside [16, 19]"
+        );
+    }
+    let (_, calm, _) = run_reform(&["plan", "--json"], None);
+    let calm: serde_json::Value = serde_json::from_str(&calm).unwrap();
+    assert!(calm["problem"].get("speed_reserve_mps").is_none());
+    for bad in ["-1", "3", "nan"] {
+        let (code, _, err) = run_reform(&["plan", "--speed-reserve-mps", bad], None);
+        assert_eq!(code, 2, "{bad}: {err}");
+        assert!(err.contains("speed_reserve_mps"), "{bad}: {err}");
+    }
+}

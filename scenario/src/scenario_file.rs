@@ -16,6 +16,8 @@
 //! assignment = "fixed"       # "fixed" (default: vehicle i takes slot i) or "optimal"
 //! rho_max_m = 600.0          # default: none (the planner chooses)
 //! speed_model = "constant"   # "constant" (default) or "profile"
+//! speed_reserve_mps = 1.0    # constant model: airspeed kept at both ends of the envelope
+//!                            # for the time keeping against gusts; default 0
 //! formation_speed_mps = 17.5 # profile model: speed at the slots; default the midpoint of
 //!                            # the speed range common to all vehicles
 //! [optimizer]                # optional; default: none (the planner chooses). typetag:
@@ -96,6 +98,9 @@ pub struct PlannerSection {
     /// Speed at the slots under the profile model, m/s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub formation_speed_mps: Option<f64>,
+    /// Airspeed reserve at both ends of the envelope, m/s (constant speed model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_reserve_mps: Option<f64>,
 }
 
 impl PlannerSection {
@@ -111,6 +116,7 @@ impl PlannerSection {
             speed_model: self.speed_model.unwrap_or(d.speed_model),
             formation_speed_mps: self.formation_speed_mps.or(d.formation_speed_mps),
             wind: d.wind,
+            speed_reserve_mps: self.speed_reserve_mps.unwrap_or(d.speed_reserve_mps),
         }
     }
 }
@@ -554,7 +560,10 @@ fn planner_field(e: CoreError) -> CoreError {
 }
 
 fn is_option(field: &str) -> bool {
-    matches!(field, "d_min_m" | "rho_max_m" | "words" | "formation_speed_mps")
+    matches!(
+        field,
+        "d_min_m" | "rho_max_m" | "words" | "formation_speed_mps" | "speed_reserve_mps"
+    )
 }
 
 /// A validated scenario: the problem, the optimiser and its budget, the seed.

@@ -42,6 +42,11 @@ pub struct PlanArgs {
     /// the ground at T (docs/model.md (23)-(25)).
     #[arg(long, value_name = "SPEED_MPS,FROM_DEG", allow_hyphen_values = true)]
     pub wind: Option<String>,
+    /// Airspeed kept in reserve at both ends of every vehicle's envelope, m/s (overrides the
+    /// scenario's `speed_reserve_mps`; constant speed model): the planned speeds lie in
+    /// `[v_min + R, v_max - R]`, leaving the flight's time keeping room against gusts.
+    #[arg(long, value_name = "R_MPS", allow_hyphen_values = true)]
+    pub speed_reserve_mps: Option<f64>,
 }
 
 /// What to plan: a scenario and a title.
@@ -80,6 +85,9 @@ pub fn run(a: PlanArgs) -> anyhow::Result<ExitCode> {
             anyhow::bail!("--wind: expected SPEED_MPS,FROM_DEG (gusts are not planned for), got {w:?}");
         }
         job.scenario.problem.options.wind = super::simulate::planned_wind(&super::simulate::parse_wind(w)?)?;
+    }
+    if let Some(r) = a.speed_reserve_mps {
+        job.scenario.problem.options.speed_reserve_mps = r;
     }
     match a.speed_model.as_deref() {
         Some("profile") => job.scenario.problem.options.speed_model = SpeedModel::Profile,
@@ -186,6 +194,7 @@ pub fn run_default() -> anyhow::Result<ExitCode> {
         seed: None,
         speed_model: None,
         wind: None,
+        speed_reserve_mps: None,
     })
 }
 

@@ -14,6 +14,25 @@ use reform_scenario::paper_cases;
 use reform_scenario::{InputFile, Scenario};
 use std::process::ExitCode;
 
+/// Sets the airspeed reserve a plan for the gusty `wind` keeps
+/// ([`WindConfig::planning_reserve_mps`]) on a constant-speed `problem` whose own reserve is
+/// smaller (docs/paths.md, gusts).
+fn keep_gust_reserve(problem: &mut reform_core::problem::Problem, wind: &WindConfig) {
+    use reform_core::problem::SpeedModel;
+    if problem.options.speed_model != SpeedModel::Constant {
+        return;
+    }
+    let envelope_mps = problem
+        .vehicles
+        .iter()
+        .map(|v| v.v_max_mps - v.v_min_mps)
+        .fold(f64::INFINITY, f64::min);
+    let reserve = wind.planning_reserve_mps(envelope_mps);
+    if reserve > problem.options.speed_reserve_mps {
+        problem.options.speed_reserve_mps = reserve;
+    }
+}
+
 /// Arguments of `reform simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
@@ -24,8 +43,9 @@ pub struct SimulateArgs {
     /// Wind `SPEED_MPS,FROM_DEG[,GUST_SIGMA_MPS]`: mean speed and the direction it comes from
     /// (degrees counter-clockwise from east), plus seeded gusts of standard deviation
     /// GUST_SIGMA_MPS (default 20 % of the speed; 0 for a steady wind). A scenario (or the
-    /// default case) is planned for this mean wind (docs/model.md (23)-(25)) unless
-    /// `--calm-plan`; a plan file is flown as it is, in this wind.
+    /// default case) is planned for this mean wind (docs/model.md (23)-(25)), with an airspeed
+    /// reserve against the gusts (one standard deviation, at most 1 m/s), unless `--calm-plan`; a
+    /// plan file is flown as it is, in this wind.
     #[arg(long, allow_hyphen_values = true)]
     pub wind: Option<String>,
     /// Plan a scenario (or the default case) for calm air, whatever the wind it is flown in:
@@ -327,6 +347,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
             let mut scenario = Scenario::from_problem(paper_cases::triangle_to_circle());
             if let Some(w) = plan_wind {
                 scenario.problem.options.wind = w;
+                keep_gust_reserve(&mut scenario.problem, &config.wind);
             }
             let (plan, aircraft, d_min_m) = plan_scenario(scenario)?;
             config.thresholds.d_min_m = d_min_m;
@@ -351,7 +372,10 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
         Some(InputFile::Scenario(mut s)) => {
             let scenario_wind = s.problem.options.wind;
             match plan_wind {
-                Some(w) => s.problem.options.wind = w,
+                Some(w) => {
+                    s.problem.options.wind = w;
+                    keep_gust_reserve(&mut s.problem, &config.wind);
+                }
                 None if a.wind.is_none() && !scenario_wind.is_calm() => {
                     // No --wind: flown in the steady wind of the scenario's [wind] table (the
                     // plan is made for it unless --calm-plan).

@@ -16,8 +16,15 @@ use reform_scenario::paper_cases::triangle_to_circle;
 const D_MIN_M: f64 = 40.0;
 
 fn plan_in(wind: Wind) -> (Plan, Vec<AircraftParams>) {
+    plan_with(wind, 0.0)
+}
+
+/// The paper's case planned for `wind` with `reserve_mps` of airspeed in reserve, and its
+/// aircraft.
+fn plan_with(wind: Wind, reserve_mps: f64) -> (Plan, Vec<AircraftParams>) {
     let mut problem = triangle_to_circle();
     problem.options.wind = wind;
+    problem.options.speed_reserve_mps = reserve_mps;
     let aircraft = problem
         .vehicles
         .iter()
@@ -118,18 +125,75 @@ fn planned_and_flown_in_5_and_10_mps_of_wind() {
         for v in &r.vehicles {
             assert!(v.slot_error_at_arrival_m < 5.0, "{what}: {v:?}");
         }
-        // With the default gusts (20 % of the mean, seeded): the issue's goal is a spread
-        // below 2 s; measured 2.19, 1.75, 1.47 and 2.50 s for the four winds (seed 7), so the
-        // goal is met for two of them, and this bound only guards against getting worse.
-        let gusty = SimConfig {
-            wind: WindConfig::gusty(speed, from),
-            ..config
-        };
-        let g = simulate(&plan, &aircraft, &gusty).unwrap().report;
-        let spread = g.arrival_spread_s.unwrap();
-        eprintln!("{what}, gusts: spread {spread:.2} s");
-        assert!(spread < GUSTY_SPREAD_GUARD_S, "{what}, gusts: spread {spread} s");
+        // With the default gusts (20 % of the mean, seeded), the plan above (speeds up to the
+        // envelope's ends) is not asserted: a vehicle planned at v_max cannot make up a head
+        // gust. Planned with the reserve `reform simulate --wind` keeps (one gust standard
+        // deviation, at most 1 m/s), the spread stays below the issue's 2 s for three gust
+        // seeds.
+        let sigma = WindConfig::gusty(speed, from).planning_reserve_mps(5.0);
+        let (reserved, _) = plan_with(wind, sigma);
+        assert!(reserved.success(), "{what}: {:?}", reserved.violations());
+        assert!(
+            reserved.formation_time_s >= plan.formation_time_s - 1e-9,
+            "{what}"
+        );
+        for v in &reserved.vehicles {
+            assert!(
+                v.speed_mps >= 15.0 + sigma - 1e-9 && v.speed_mps <= 20.0 - sigma + 1e-9,
+                "{what}: {} at {} m/s with a reserve of {sigma} m/s",
+                v.id,
+                v.speed_mps
+            );
+        }
+        for seed in GUST_SEEDS {
+            let gusty = SimConfig {
+                wind: WindConfig::gusty(speed, from),
+                seed,
+                ..config
+            };
+            let spread = simulate(&plan, &aircraft, &gusty)
+                .unwrap()
+                .report
+                .arrival_spread_s
+                .unwrap();
+            let g = simulate(&reserved, &aircraft, &gusty).unwrap().report;
+            let reserved_spread = g.arrival_spread_s.unwrap();
+            eprintln!(
+                "{what}, gusts seed {seed}: spread {spread:.2} s without reserve; T {:.2} s, spread \
+                 {reserved_spread:.2} s, cross-track {:.2} m, separation {:.1} m with {sigma} m/s reserve",
+                reserved.formation_time_s,
+                g.max_cross_track_m,
+                g.min_separation.unwrap().distance_m
+            );
+            assert!(
+                reserved_spread < GUSTY_SPREAD_GOAL_S,
+                "{what}, gusts seed {seed}: spread {reserved_spread} s"
+            );
+            assert!(
+                g.min_separation.unwrap().distance_m >= D_MIN_M,
+                "{what}, gusts seed {seed}"
+            );
+        }
     }
+}
+
+#[test]
+fn a_speed_reserve_is_checked_and_named() {
+    for (r, why) in [
+        (-1.0, "must be >= 0"),
+        (f64::NAN, "speed_reserve_mps"),
+        (2.6, "leaves no speed"),
+    ] {
+        let mut problem = triangle_to_circle();
+        problem.options.speed_reserve_mps = r;
+        let e = Planner::new(problem).unwrap_err().to_string();
+        assert!(e.contains("speed_reserve_mps") && e.contains(why), "{r}: {e}");
+    }
+    let mut problem = triangle_to_circle();
+    problem.options.speed_reserve_mps = 1.0;
+    problem.options.speed_model = reform_core::problem::SpeedModel::Profile;
+    let e = Planner::new(problem).unwrap_err().to_string();
+    assert!(e.contains("constant speed model"), "{e}");
 }
 
 #[test]
@@ -149,7 +213,8 @@ fn a_calm_air_plan_flown_in_wind_arrives_spread() {
     );
 }
 
-/// Regression guard of the arrival spread with gusts, seconds: above the 2.50 s measured at
-/// 10 m/s from 300 deg (the issue's goal of 2 s is not met there nor at 5 m/s from 180 deg),
-/// far below the spread of a calm-air plan flown in the same wind.
-const GUSTY_SPREAD_GUARD_S: f64 = 3.0;
+/// The issue's goal for the arrival spread with the gusts on, seconds.
+const GUSTY_SPREAD_GOAL_S: f64 = 2.0;
+
+/// Gust seeds flown: three independent draws of the seeded gusts.
+const GUST_SEEDS: [u64; 3] = [7, 8, 9];

@@ -31,6 +31,18 @@ pub const DEFAULT_GUST_INTENSITY: f64 = 0.2;
 /// altitudes of the paper's flights, flown through at 20 m/s: 10 s.
 pub const DEFAULT_GUST_TIME_CONSTANT_S: f64 = 10.0;
 
+/// Most airspeed a plan for a gusty wind keeps in reserve at each end of the envelope, m/s
+/// ([`WindConfig::planning_reserve_mps`]). Measured on the paper's case
+/// (`tests/tests/wind_flight.rs`): with 1 m/s the arrival spread stays below 2 s in 5 and
+/// 10 m/s winds with the default gusts (standard deviation 1 and 2 m/s), while a 2 m/s reserve
+/// leaves the 10 m/s wind from 300 degrees without a feasible plan (a short path cannot be
+/// stretched to the later T within the narrower speeds).
+pub const GUST_RESERVE_MAX_MPS: f64 = 1.0;
+
+/// Most of a vehicle's speed envelope `v_max - v_min` that the reserve may take at each end: a
+/// quarter keeps half of the envelope to plan with.
+pub const GUST_RESERVE_MAX_ENVELOPE_FRACTION: f64 = 0.25;
+
 /// The wind settings of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WindConfig {
@@ -76,6 +88,23 @@ impl WindConfig {
         WindConfig {
             gust_sigma_mps: DEFAULT_GUST_INTENSITY * speed_mps,
             ..Self::constant(speed_mps, from_rad)
+        }
+    }
+
+    /// The airspeed reserve (`reform_core::problem::PlannerOptions::speed_reserve_mps`) a
+    /// plan for this wind keeps for the time keeping against the gusts, m/s: one gust standard
+    /// deviation, at most [`GUST_RESERVE_MAX_MPS`] and [`GUST_RESERVE_MAX_ENVELOPE_FRACTION`] of
+    /// the narrowest envelope `envelope_mps` (0 without gusts). A vehicle planned at its speed
+    /// limit cannot make up a gust.
+    pub fn planning_reserve_mps(&self, envelope_mps: f64) -> f64 {
+        let r = self
+            .gust_sigma_mps
+            .min(GUST_RESERVE_MAX_MPS)
+            .min(GUST_RESERVE_MAX_ENVELOPE_FRACTION * envelope_mps);
+        if r.is_finite() && r > 0.0 {
+            r
+        } else {
+            0.0
         }
     }
 

@@ -15,14 +15,27 @@ pub fn constant_speed_window_s(vehicle: &Vehicle, length_m: f64) -> [f64; 2] {
     [length_m / vehicle.v_max_mps, length_m / vehicle.v_min_mps]
 }
 
+/// [`constant_speed_window_s`] with `reserve_mps` of airspeed kept at both ends of the
+/// envelope ([`crate::problem::PlannerOptions::speed_reserve_mps`]): `[l / (v_max - r), l /
+/// (v_min + r)]`.
+pub fn constant_speed_window_with_reserve_s(vehicle: &Vehicle, length_m: f64, reserve_mps: f64) -> [f64; 2] {
+    [
+        length_m / (vehicle.v_max_mps - reserve_mps),
+        length_m / (vehicle.v_min_mps + reserve_mps),
+    ]
+}
+
 /// The arrival window of vehicle `i` of `problem` along `path` under the problem's speed model,
-/// seconds. `SpeedModel::Profile`: from the vehicle's current speed to the formation speed
+/// seconds (`SpeedModel::Constant`: within the envelope less the problem's speed reserve).
+/// `SpeedModel::Profile`: from the vehicle's current speed to the formation speed
 /// within its speed, acceleration and bank limits ([`profile_window_s`]; empty, `[l / v_max,
 /// 0]`, when no such profile exists or the vehicles have no common speed).
 pub fn arrival_window_s(problem: &Problem, i: usize, path: &DubinsPath) -> [f64; 2] {
     let vehicle = &problem.vehicles[i];
     match problem.options.speed_model {
-        SpeedModel::Constant => constant_speed_window_s(vehicle, path.length()),
+        SpeedModel::Constant => {
+            constant_speed_window_with_reserve_s(vehicle, path.length(), problem.options.speed_reserve_mps)
+        }
         SpeedModel::Profile => match problem_formation_speed_mps(problem) {
             Ok(v_f) => profile_window_s(vehicle, path, v_f),
             Err(_) => [path.length() / vehicle.v_max_mps, 0.0],

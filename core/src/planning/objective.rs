@@ -385,8 +385,10 @@ impl<'a> ReconfigurationObjective<'a> {
         // The lengths that arrive at t at a constant speed (docs/model.md (4)); under the profile
         // model the window is not a length band and the bisection runs in full.
         let vehicle = &self.problem.vehicles[i];
-        let band_m = (self.problem.options.speed_model == SpeedModel::Constant)
-            .then_some([t * vehicle.v_min_mps, t * vehicle.v_max_mps]);
+        let band_m = (self.problem.options.speed_model == SpeedModel::Constant).then_some({
+            let r = self.problem.options.speed_reserve_mps;
+            [t * (vehicle.v_min_mps + r), t * (vehicle.v_max_mps - r)]
+        });
         let (mut length_lo, mut length_hi) = (length_m, p.length());
         for _ in 0..STRETCH_BISECTIONS {
             if let Some([band_lo, band_hi]) = band_m {

@@ -354,6 +354,11 @@ impl VehiclePlan {
     }
 }
 
+/// Whether `x` is zero (serde's skip of a zero reserve).
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
 /// The problem a plan solves, echoed in the plan file: enough to re-check the plan
 /// ([`crate::plan_check`]) and to fly it with each vehicle's own limits.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -372,6 +377,10 @@ pub struct ProblemEcho {
     /// The formation speed option of the profile model, m/s, when the problem set it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub formation_speed_mps: Option<f64>,
+    /// The airspeed reserve the constant speeds were planned with, m/s
+    /// ([`crate::problem::PlannerOptions::speed_reserve_mps`]; 0, and left out, by default).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub speed_reserve_mps: f64,
     /// Per vehicle the bounds `[r_min, rho_max]` of its turning radius, metres.
     pub radius_bounds_m: Vec<[f64; 2]>,
     /// The steady uniform wind the plan is made for (docs/model.md (23)-(25)): the paths are
@@ -403,6 +412,7 @@ impl ProblemEcho {
             assignment: problem.options.assignment,
             speed_model: problem.options.speed_model,
             formation_speed_mps: problem.options.formation_speed_mps,
+            speed_reserve_mps: problem.options.speed_reserve_mps,
             radius_bounds_m,
             wind: problem.options.wind,
             formation: serde_json::to_value(&problem.target)
@@ -420,6 +430,7 @@ impl ProblemEcho {
             assignment: SlotAssignment::Fixed,
             speed_model: SpeedModel::Constant,
             formation_speed_mps: None,
+            speed_reserve_mps: 0.0,
             radius_bounds_m,
             wind: Wind::CALM,
             formation: serde_json::json!({ "type": "given_slots" }),

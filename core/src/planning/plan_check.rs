@@ -337,6 +337,15 @@ fn check_problem(plan: &Plan) -> Result<(), CoreError> {
             crate::limits::check_magnitude("problem.wind", w.speed_mps(), crate::limits::MAX_SPEED_MPS, "m/s")
         })
         .map_err(|e| refuse("wind", None, "problem.wind".into(), e.to_string()))?;
+    let reserve = p.speed_reserve_mps;
+    if !(reserve.is_finite() && reserve >= 0.0) {
+        return Err(refuse(
+            "speed reserve",
+            None,
+            "problem.speed_reserve_mps".into(),
+            format!("{reserve} is not a speed >= 0 m/s"),
+        ));
+    }
     let mut slots = std::collections::HashSet::new();
     for (k, (veh, vp)) in p.vehicles.iter().zip(&plan.vehicles).enumerate() {
         veh.validate(&format!("problem.vehicles[{k}]"))

@@ -56,6 +56,17 @@ pub struct PlannerOptions {
     /// planned in the air frame, the slots reached over the ground at `T`. Calm by default.
     #[serde(default, skip_serializing_if = "Wind::is_calm")]
     pub wind: Wind,
+    /// Airspeed kept in reserve at both ends of every vehicle's envelope under the constant
+    /// speed model, m/s: the planned speeds lie in `[v_min + r, v_max - r]`, so that the
+    /// flight's time keeping can still speed up or slow down against gusts (a vehicle planned
+    /// at `v_max` cannot make up a head gust). 0 by default (the paper's model).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub speed_reserve_mps: f64,
+}
+
+/// Whether `x` is zero (serde's skip of a zero reserve).
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl Default for PlannerOptions {
@@ -68,6 +79,7 @@ impl Default for PlannerOptions {
             speed_model: SpeedModel::Constant,
             formation_speed_mps: None,
             wind: Wind::CALM,
+            speed_reserve_mps: 0.0,
         }
     }
 }
@@ -131,6 +143,32 @@ impl Problem {
             }
         }
         self.options.wind.validated("wind")?;
+        let reserve = self.options.speed_reserve_mps;
+        CoreError::check_finite("speed_reserve_mps", reserve)?;
+        if reserve < 0.0 {
+            return Err(CoreError::invalid("speed_reserve_mps", reserve, "must be >= 0"));
+        }
+        if reserve > 0.0 {
+            if self.options.speed_model != SpeedModel::Constant {
+                return Err(CoreError::invalid(
+                    "speed_reserve_mps",
+                    reserve,
+                    "applies to the constant speed model only",
+                ));
+            }
+            for (i, v) in self.vehicles.iter().enumerate() {
+                if v.v_min_mps + reserve > v.v_max_mps - reserve {
+                    return Err(CoreError::invalid(
+                        "speed_reserve_mps",
+                        reserve,
+                        format!(
+                            "leaves no speed to plan with for vehicles[{i}] ([{}, {}] m/s)",
+                            v.v_min_mps, v.v_max_mps
+                        ),
+                    ));
+                }
+            }
+        }
         if self.options.words.is_empty() {
             return Err(CoreError::invalid("words", "[]", "the word set is empty"));
         }
