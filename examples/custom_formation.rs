@@ -8,7 +8,7 @@
 //! transform of `SlotOffset`), and adds one variable of its own.
 //!
 //! It prints the formation's variables, then plans the reconfiguration with the planner of
-//! `reform_core::planner` and the scenario's optimiser (the PSO when the file names none,
+//! `reform_core::planner` and the scenario's optimiser (the default hybrid when the file names none,
 //! through `reform_scenario::Scenario::into_run`),
 //! exactly as `reform plan` does for the built-in formations, and prints each vehicle's slot,
 //! path and speed.
@@ -153,7 +153,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ),
         }
     }
-    // The scenario's optimiser and budget, or the defaults (the PSO, the planner's budget).
+    // The scenario's optimiser and budget, or the defaults (the hybrid, the planner's budget).
     let plan = scenario.into_run()?.plan()?;
     println!(
         "planned with {} ({} evaluations, seed {}): decision variables {:?}",
@@ -198,11 +198,37 @@ mod tests {
     //! the plan against the geometry of the V, independently of the formation's code.
     use super::*;
 
+    /// The best forming time known for the embedded scenario, 31.32 s (uav1 and uav2 on
+    /// 626.3 m paths at full speed), rounded up to the 5 ms of its two decimals.
+    const OPTIMUM_S: f64 = 31.325;
+
+    #[test]
+    fn other_seeds_reach_the_same_forming_time() {
+        for seed in [1, 2, 3] {
+            let mut scenario = Scenario::from_toml_str(SCENARIO).expect("the embedded scenario parses");
+            scenario.seed = seed;
+            let plan = scenario.into_run().expect("valid problem").plan().expect("plans");
+            assert!(plan.success(), "seed {seed}: {:?}", plan.violations());
+            assert!(
+                plan.formation_time_s <= OPTIMUM_S,
+                "seed {seed}: {} s, where {OPTIMUM_S} s is feasible",
+                plan.formation_time_s
+            );
+        }
+    }
+
     #[test]
     fn the_embedded_scenario_plans_a_v_whose_angle_is_in_range() {
         let scenario = Scenario::from_toml_str(SCENARIO).expect("the embedded scenario parses");
         let plan = scenario.into_run().expect("valid problem").plan().expect("plans");
         assert!(plan.success(), "{:?}", plan.violations());
+        // The default optimiser reaches the 31.32 s that is feasible here (a PSO seed trapped
+        // at 36.17 s with the angle on its lower bound once).
+        assert!(
+            plan.formation_time_s <= OPTIMUM_S,
+            "{} s, where {OPTIMUM_S} s is feasible",
+            plan.formation_time_s
+        );
         assert!(plan.min_separation_m() >= 40.0, "{}", plan.min_separation_m());
         // The searched angle, within the configured range.
         let angle = plan.decision_variable("angle").expect("the V's angle is named");

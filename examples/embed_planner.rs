@@ -8,7 +8,7 @@ use reform_core::problem::{PlannerOptions, Problem};
 use reform_core::vehicle::Vehicle;
 use reform_core::Pose;
 use reform_formations::{Circle, CircleDirection};
-use reform_optimizers::Pso;
+use reform_optimizers::Hybrid;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     // Three vehicles (start pose: x, y metres, heading radians CCW from east), envelope:
@@ -33,7 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
     };
     let planner = Planner::new(problem)?;
-    let plan = planner.plan(&Pso::default(), DEFAULT_BUDGET, 7)?;
+    let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, 7)?;
     println!(
         "success {}  T = {:.2} s  min separation {:.1} m",
         plan.success(),

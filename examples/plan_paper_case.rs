@@ -7,7 +7,7 @@
 //! Run: `cargo run --release --example plan_paper_case -- [3|10] [repeats]`.
 
 use reform_core::planner::{Planner, DEFAULT_BUDGET, DEFAULT_SEED};
-use reform_optimizers::Pso;
+use reform_optimizers::Hybrid;
 use reform_scenario::paper_cases::{ten_circle_to_circle, triangle_to_circle};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -21,7 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let planner = Planner::new(problem)?;
     for _ in 0..repeats {
-        let plan = planner.plan(&Pso::default(), DEFAULT_BUDGET, DEFAULT_SEED)?;
+        let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, DEFAULT_SEED)?;
         let r = &plan.optimizer;
         // FNV-1a over the debug text of the decision variables: any change shows.
         let decision = format!("{:?}", plan.decision_variables);

@@ -16,6 +16,7 @@ pub mod argmin_cost;
 pub mod argmin_pso;
 pub mod argmin_step;
 pub mod grid_search;
+pub mod hybrid;
 pub mod nelder_mead;
 pub mod observers;
 pub mod placement_search;
@@ -32,6 +33,7 @@ pub mod counted {
 
 pub use argmin_pso::ArgminPso;
 pub use grid_search::GridSearch;
+pub use hybrid::Hybrid;
 pub use nelder_mead::NelderMead;
 pub use placement_search::PlacementSearch;
 pub use pso::{BoundedInit, Pso};

@@ -254,6 +254,9 @@ pub struct Search {
     grid_earliest: Vec<f64>,
     /// The fitted grid cells and their best fitness (polish candidates).
     fitted: Vec<(usize, Fitness)>,
+    /// Every candidate fitted and evaluated (decision vector, fitness): the seeds of the
+    /// hybrid ([`Search::seeds`]).
+    evaluated: Vec<(Vec<f64>, Fitness)>,
     /// How cell bounds are formed, once the screening is done.
     slack: Option<Slack>,
     /// Whether the bound is proven.
@@ -364,6 +367,7 @@ impl Search {
                 break;
             };
             let Some(f) = outcome else { continue };
+            self.evaluated.push((x.clone(), f));
             if self.best.as_ref().is_none_or(|(_, b)| f.better_than(b)) {
                 self.best = Some((x, f));
             }
@@ -448,6 +452,49 @@ impl Search {
         }
     }
 
+    /// Up to `count` of the best feasible candidates evaluated, best first, whose placements
+    /// lie more than one screening cell apart (`unit` maps a decision vector's placement to unit
+    /// coordinates): distinct basins for the swarm of the hybrid.
+    pub fn seeds(&self, count: usize, space: &SearchSpace) -> Vec<Vec<f64>> {
+        let k = self.k;
+        let unit = |x: &[f64]| -> Vec<f64> {
+            (0..k)
+                .map(|j| {
+                    let (lo, hi) = (space.lower[j], space.upper[j]);
+                    if hi > lo {
+                        (x[j] - lo) / (hi - lo)
+                    } else {
+                        0.5
+                    }
+                })
+                .collect()
+        };
+        let mut order: Vec<&(Vec<f64>, Fitness)> =
+            self.evaluated.iter().filter(|(_, f)| f.is_feasible()).collect();
+        order.sort_by(|a, b| a.1.compare(&b.1));
+        let spacing = 1.0 / self.m.max(1) as f64;
+        let mut chosen: Vec<(Vec<f64>, Vec<f64>)> = vec![];
+        for (x, _) in order {
+            if chosen.len() >= count {
+                break;
+            }
+            let u = unit(x);
+            let distinct = chosen.iter().all(|(_, c)| {
+                (0..k).any(|j| {
+                    let mut d = (u[j] - c[j]).abs();
+                    if space.periodic[j] {
+                        d = d.min(1.0 - d);
+                    }
+                    d > spacing
+                })
+            });
+            if distinct || (k == 0 && chosen.is_empty()) {
+                chosen.push((x.clone(), u));
+            }
+        }
+        chosen.into_iter().map(|(x, _)| x).collect()
+    }
+
     /// The lower bound over the whole box: the lowest cell bound, refreshed (`None` before
     /// the screening is done).
     fn bound(&self) -> Option<(f64, BoundKind)> {
@@ -472,6 +519,47 @@ impl PlacementSearch {
             Budget::Evaluations(e) => e,
             Budget::Iterations(q) => DEFAULT_PARTICLES.saturating_mul(q.saturating_add(1)),
         }
+    }
+
+    /// The starting state of a search that takes `cap` evaluations (its phases' shares are
+    /// of `cap`): [`Solver::init`] with the budget's cap, or a share of a larger run (the
+    /// hybrid of [`crate::hybrid`]).
+    ///
+    /// # Errors
+    /// [`CoreError`] naming a bad setting, an objective without a placement view
+    /// (`optimizer.type`), or a space of the wrong dimension.
+    pub fn init_with_cap(&self, run: &Run<'_>, cap: usize) -> Result<Search, CoreError> {
+        self.check()?;
+        let Some(fit) = run.objective().placement_fit() else {
+            return Err(CoreError::invalid(
+                "optimizer.type",
+                NAME,
+                "needs an objective over a placement and one radius per vehicle (the planner's)",
+            ));
+        };
+        let (k, n) = (fit.placement_dimension(), fit.vehicle_count());
+        if run.dimension() != k + n {
+            return Err(CoreError::Dimension {
+                field: "search_space".into(),
+                expected: k + n,
+                got: run.dimension(),
+            });
+        }
+        Ok(Search {
+            k,
+            m: 1,
+            cap,
+            best: None,
+            cells: vec![],
+            by_lo: BTreeMap::new(),
+            grid_earliest: vec![],
+            fitted: vec![],
+            evaluated: vec![],
+            slack: None,
+            kind: BoundKind::Heuristic,
+            exhausted: false,
+            phase: Phase::Screen,
+        })
     }
 
     /// The screening grid (phase 1).
@@ -778,36 +866,7 @@ impl Solver for PlacementSearch {
     }
 
     fn init(&self, run: &Run<'_>) -> Result<Search, CoreError> {
-        self.check()?;
-        let Some(fit) = run.objective().placement_fit() else {
-            return Err(CoreError::invalid(
-                "optimizer.type",
-                NAME,
-                "needs an objective over a placement and one radius per vehicle (the planner's)",
-            ));
-        };
-        let (k, n) = (fit.placement_dimension(), fit.vehicle_count());
-        if run.dimension() != k + n {
-            return Err(CoreError::Dimension {
-                field: "search_space".into(),
-                expected: k + n,
-                got: run.dimension(),
-            });
-        }
-        Ok(Search {
-            k,
-            m: 1,
-            cap: Self::cap(run.budget()),
-            best: None,
-            cells: vec![],
-            by_lo: BTreeMap::new(),
-            grid_earliest: vec![],
-            fitted: vec![],
-            slack: None,
-            kind: BoundKind::Heuristic,
-            exhausted: false,
-            phase: Phase::Screen,
-        })
+        self.init_with_cap(run, Self::cap(run.budget()))
     }
 
     fn next_iter(&self, run: &Run<'_>, s: &mut Search) -> Result<Step, CoreError> {

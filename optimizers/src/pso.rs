@@ -169,6 +169,61 @@ impl Pso {
         }
     }
 
+    /// The initial swarm of a run of `q_max` iterations with `seeds` (decision vectors, at most
+    /// one per particle) in place of some initial particles, every particle evaluated: how
+    /// another solver hands its best points to the swarm (the hybrid of
+    /// [`crate::hybrid`]).
+    ///
+    /// # Errors
+    /// [`CoreError`] naming a setting that is invalid, or [`CoreError::Dimension`] when a seed
+    /// does not have the space's dimension.
+    pub fn init_seeded(&self, run: &Run<'_>, seeds: &[Vec<f64>], q_max: usize) -> Result<Swarm, CoreError> {
+        self.check()?;
+        if let Some(s) = seeds.iter().find(|s| s.len() != run.dimension()) {
+            return Err(CoreError::Dimension {
+                field: "seeds".into(),
+                expected: run.dimension(),
+                got: s.len(),
+            });
+        }
+        Ok(self.swarm(run, seeds, q_max))
+    }
+
+    fn swarm(&self, run: &Run<'_>, seeds: &[Vec<f64>], q_max: usize) -> Swarm {
+        let space = run.space();
+        // A zero-width variable (lower = upper) never moves.
+        let clamp: Vec<f64> = (0..space.dimension())
+            .map(|d| self.velocity_clamp * (space.upper[d] - space.lower[d]))
+            .collect();
+        let mut particles: Vec<Particle> = (0..self.particles)
+            .map(|k| self.initial(k, space, &clamp, run.seed()))
+            .collect();
+        // Seeds replace particles spread over the swarm, so that the others keep their
+        // sectors of the periodic variables.
+        let seeds = &seeds[..seeds.len().min(self.particles)];
+        for (i, seed) in seeds.iter().enumerate() {
+            let p = &mut particles[i * self.particles / seeds.len()];
+            p.x.clone_from(seed);
+            space.project(&mut p.x);
+            p.best_x.clone_from(&p.x);
+        }
+        particles.par_iter_mut().for_each(|p| {
+            p.best = run.evaluate(&p.x).unwrap_or(EXHAUSTED);
+        });
+        let g = global_best(&particles);
+        Swarm {
+            g_x: particles[g].best_x.clone(),
+            g_f: particles[g].best,
+            particles,
+            clamp,
+            q: 0,
+            q_max,
+            // A tenth into the run, so that a swarm that finds its way out of an infeasible
+            // start on its own is left alone.
+            restart_at: (q_max / RESTART_FRACTION).max(1),
+        }
+    }
+
     /// One move of a particle, (14) with inertia `w`, then clamping and wrapping.
     fn step(&self, p: &mut Particle, g: &[f64], w: f64, space: &SearchSpace, clamp: &[f64]) {
         for d in 0..p.x.len() {
@@ -259,30 +314,8 @@ impl Solver for Pso {
     /// The initial swarm, every particle evaluated (iteration 0 of (15)).
     fn init(&self, run: &Run<'_>) -> Result<Swarm, CoreError> {
         self.check()?;
-        let space = run.space();
         let q_max = self.iterations(run.budget())?;
-        // A zero-width variable (lower = upper) never moves.
-        let clamp: Vec<f64> = (0..space.dimension())
-            .map(|d| self.velocity_clamp * (space.upper[d] - space.lower[d]))
-            .collect();
-        let mut particles: Vec<Particle> = (0..self.particles)
-            .map(|k| self.initial(k, space, &clamp, run.seed()))
-            .collect();
-        particles.par_iter_mut().for_each(|p| {
-            p.best = run.evaluate(&p.x).unwrap_or(EXHAUSTED);
-        });
-        let g = global_best(&particles);
-        Ok(Swarm {
-            g_x: particles[g].best_x.clone(),
-            g_f: particles[g].best,
-            particles,
-            clamp,
-            q: 0,
-            q_max,
-            // A tenth into the run, so that a swarm that finds its way out of an infeasible
-            // start on its own is left alone.
-            restart_at: (q_max / RESTART_FRACTION).max(1),
-        })
+        Ok(self.swarm(run, &[], q_max))
     }
 
     /// One synchronous iteration: every particle moves by (14) against the global best of the

@@ -1,5 +1,5 @@
 //! A scenario as a planner run with the defaults filled in: the one place where they are
-//! chosen (the PSO when the file names no optimiser, [`DEFAULT_BUDGET`] when it names no
+//! chosen (the hybrid of the placement search and the PSO when the file names no optimiser, [`DEFAULT_BUDGET`] when it names no
 //! budget).
 
 use crate::error::ScenarioError;
@@ -9,11 +9,13 @@ use reform_core::plan::Plan;
 use reform_core::planner::{Planner, DEFAULT_BUDGET};
 use reform_core::problem::Problem;
 use reform_core::CoreError;
-use reform_optimizers::Pso;
+use reform_optimizers::Hybrid;
 use std::sync::LazyLock;
 
-/// The optimiser of a scenario that names none: the paper's PSO with its default settings.
-static DEFAULT_OPTIMIZER: LazyLock<Pso> = LazyLock::new(Pso::default);
+/// The optimiser of a scenario that names none: the hybrid with its default settings (the
+/// placement search, then the paper's PSO seeded with its best placements: the winner of
+/// `reform bench`, docs/bench.md). `type = "pso"` selects the paper's PSO alone.
+static DEFAULT_OPTIMIZER: LazyLock<Hybrid> = LazyLock::new(Hybrid::default);
 
 /// A validated scenario ready to plan: the planner (its problem checked), the optimiser and the
 /// budget with the defaults filled in, the seed and the simulation thresholds.
@@ -21,7 +23,7 @@ static DEFAULT_OPTIMIZER: LazyLock<Pso> = LazyLock::new(Pso::default);
 pub struct PlanRun {
     /// The planner of the scenario's problem.
     pub planner: Planner,
-    /// The scenario's optimiser, or the PSO with its default settings.
+    /// The scenario's optimiser, or the hybrid with its default settings.
     pub optimizer: Box<dyn Optimizer>,
     /// The scenario's budget, or [`DEFAULT_BUDGET`].
     pub budget: Budget,
@@ -44,7 +46,7 @@ impl PlanRun {
 
 impl Scenario {
     /// A problem built in code as a scenario with every default: no optimiser or budget named
-    /// (the PSO and [`DEFAULT_BUDGET`] in [`Scenario::into_run`]), [`crate::DEFAULT_SEED`], the
+    /// (the hybrid and [`DEFAULT_BUDGET`] in [`Scenario::into_run`]), [`crate::DEFAULT_SEED`], the
     /// simulator's thresholds. The problem is validated by [`Scenario::into_run`].
     pub fn from_problem(problem: Problem) -> Scenario {
         Scenario {
@@ -56,8 +58,8 @@ impl Scenario {
         }
     }
 
-    /// The optimiser and the budget a run of this scenario uses: the file's, or the PSO with
-    /// its default settings and [`DEFAULT_BUDGET`].
+    /// The optimiser and the budget a run of this scenario uses: the file's, or the hybrid
+    /// with its default settings and [`DEFAULT_BUDGET`].
     pub fn optimizer_and_budget(&self) -> (&dyn Optimizer, Budget) {
         (
             self.optimizer.as_deref().unwrap_or(&*DEFAULT_OPTIMIZER),
@@ -65,15 +67,15 @@ impl Scenario {
         )
     }
 
-    /// The planner run of this scenario, with the defaults filled in: the PSO with its default
-    /// settings when the file names no optimiser, [`DEFAULT_BUDGET`] when it names no budget.
+    /// The planner run of this scenario, with the defaults filled in: the hybrid with its
+    /// default settings when the file names no optimiser, [`DEFAULT_BUDGET`] when it names no budget.
     ///
     /// # Errors
     /// [`ScenarioError::Invalid`] when the planner refuses the problem.
     pub fn into_run(self) -> Result<PlanRun, ScenarioError> {
         Ok(PlanRun {
             planner: Planner::new(self.problem)?,
-            optimizer: self.optimizer.unwrap_or_else(|| Box::new(Pso::default())),
+            optimizer: self.optimizer.unwrap_or_else(|| Box::new(Hybrid::default())),
             budget: self.budget.unwrap_or(DEFAULT_BUDGET),
             seed: self.seed,
             simulation: self.simulation,

@@ -18,7 +18,7 @@ use std::sync::Arc;
 
 /// The methods compared by default, by name.
 pub const DEFAULT_METHODS: &str =
-    "placement,pso,structured,argmin_pso,nelder_mead,simulated_annealing,random_search,grid_search,reference";
+    "hybrid,placement,pso,structured,argmin_pso,nelder_mead,simulated_annealing,random_search,grid_search,reference";
 
 /// Default evaluation budget per run: the planner's default PSO run (30 particles, 100
 /// iterations) spends about this many.

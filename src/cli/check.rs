@@ -181,7 +181,10 @@ fn describe(name: &str, s: &Scenario) -> anyhow::Result<String> {
     )?;
     match &s.optimizer {
         Some(opt) => writeln!(out, "optimizer {}: {}", opt.name(), serde_json::to_string(opt)?)?,
-        None => writeln!(out, "optimizer none given: `reform plan` uses the PSO")?,
+        None => writeln!(
+            out,
+            "optimizer none given: `reform plan` uses the default hybrid (placement search, then PSO)"
+        )?,
     }
     match s.budget {
         Some(Budget::Iterations(n)) => writeln!(out, "budget {n} iterations")?,

@@ -76,7 +76,7 @@ pub struct ExportArgs {
 
 /// Reads a plan from `path`: a JSON [`Plan`] (`reform plan --json` output), re-checked by
 /// [`reform_core::plan_check::check_plan`], or a scenario (`.toml`, or a `.json` with a
-/// `formation`), which is planned here with its optimiser, budget and seed (PSO and the
+/// `formation`), which is planned here with its optimiser, budget and seed (the default hybrid and the
 /// planner's defaults when it names none).
 ///
 /// # Errors
@@ -138,7 +138,7 @@ pub fn input_kind(path: &Path) -> &'static str {
 }
 
 /// As [`load_plan_with_vehicles`] for `Some(path)`; with `None`, the paper's triangle-to-circle
-/// case planned as `reform plan` plans it with no scenario (PSO, the default budget and seed).
+/// case planned as `reform plan` plans it with no scenario (the default hybrid, the default budget and seed).
 ///
 /// # Errors
 /// As [`load_plan`].

@@ -138,7 +138,6 @@ pub fn check_plan(plan: &Plan) -> Result<PlanCheckReport, CoreError> {
             format!("{t} is not a finite time >= 0 s"),
         ));
     }
-    check_lower_bound(plan)?;
     let profiled = plan.problem.speed_model == SpeedModel::Profile;
     for (k, vp) in plan.vehicles.iter().enumerate() {
         let veh = &plan.problem.vehicles[k];
@@ -240,6 +239,8 @@ pub fn check_plan(plan: &Plan) -> Result<PlanCheckReport, CoreError> {
         }
     }
     let min_separation = check_separation(plan)?;
+    // Last: a bound is checked against a forming time that the paths confirmed.
+    check_lower_bound(plan)?;
     Ok(PlanCheckReport { min_separation })
 }
 
@@ -280,7 +281,7 @@ fn check_lower_bound(plan: &Plan) -> Result<(), CoreError> {
         (g, e) => bad(
             "gap",
             format!(
-                "{} where the plan's T = {t} s (success: {}) gives {}",
+                "{} where formation_time_s = {t} s (success: {}) gives {}",
                 g.map_or("none".into(), |g| g.to_string()),
                 plan.success(),
                 e.map_or("none".into(), |e| e.to_string())
