@@ -31,9 +31,10 @@
 //! counts every evaluation and every charged query, and the bound goes into the result
 //! through [`Solver::lower_bound`].
 //!
-//! **The bound.** Where the formation declares how its slots move ([`SlotDrift`]: a circle's
-//! slots slide forward along the circle, `R_o` metres per radian, and the circle is no
-//! tighter than any vehicle's `R_min`), the triangle inequality of the Dubins distance gives
+//! **The bound.** Where the formation declares how its slots move
+//! ([`SlotDrift`](reform_core::placement_fit::SlotDrift): a circle's slots slide forward
+//! along the circle, `R_o` metres per radian, and the circle is no tighter than any vehicle's
+//! `R_min`), the triangle inequality of the Dubins distance gives
 //! `T(p) >= T(p') - R_o |p' - p| / v_max` for a centre `p'` ahead of `p`: a **proven** bound
 //! over each cell from its own centre (the half behind it) and the next centre ahead (the
 //! half in front). The bound is of `T(p)`, the relaxation without separation and without the
