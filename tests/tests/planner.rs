@@ -4,6 +4,10 @@
 //! with optimal assignment, and determinism across seeds and thread counts.
 
 use reform_core::dubins;
+#[path = "common/dense_scan.rs"]
+mod dense_scan;
+use dense_scan::dense_min_separation;
+
 use reform_core::optimizer::Budget;
 use reform_core::path::Path as _;
 use reform_core::plan::{Plan, PlannedPath, Violation};
@@ -14,32 +18,11 @@ use reform_optimizers::Pso;
 use reform_scenario::paper_cases::{ten_circle_to_circle, triangle_to_circle};
 use std::f64::consts::{FRAC_PI_2, TAU};
 
-/// Sampling step of the independent separation check, seconds (at most 40 m/s of closing
-/// speed, so the sampled minimum is within 0.2 m of the true one).
-const DENSE_DT_S: f64 = 0.01;
-
 fn plan(problem: Problem, budget: Budget, seed: u64) -> Plan {
     Planner::new(problem)
         .unwrap()
         .plan(&Pso::default(), budget, seed)
         .unwrap()
-}
-
-/// Minimum pairwise distance by sampling every `DENSE_DT_S` over `[0, T]`.
-fn dense_min_separation(plan: &Plan) -> f64 {
-    let t_end = plan.formation_time_s;
-    let steps = (t_end / DENSE_DT_S).ceil() as usize;
-    let mut best = f64::INFINITY;
-    for k in 0..=steps {
-        let t = (k as f64 * DENSE_DT_S).min(t_end);
-        let poses: Vec<Pose> = plan.vehicles.iter().map(|v| v.pose_at_time(t)).collect();
-        for i in 0..poses.len() {
-            for j in i + 1..poses.len() {
-                best = best.min(poses[i].distance_to(&poses[j]));
-            }
-        }
-    }
-    best
 }
 
 /// The checks every successful plan must pass, independently of the planner's code.

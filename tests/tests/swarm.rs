@@ -5,33 +5,15 @@
 
 use reform_bench::generator::{random_problem, ProblemSpec, TargetKind};
 use reform_bench::swarm::{circle_to_circle, SwarmSpec};
+#[path = "common/dense_scan.rs"]
+mod dense_scan;
+use dense_scan::dense_min_separation;
+
 use reform_core::optimizer::Budget;
 use reform_core::plan::Plan;
 use reform_core::planner::Planner;
 use reform_core::problem::SlotAssignment;
-use reform_core::Pose;
 use reform_optimizers::Pso;
-
-/// Sampling step of the independent separation check, seconds: at most 40 m/s of closing
-/// speed, so the sampled minimum is within 0.2 m of the true one.
-const DENSE_DT_S: f64 = 0.01;
-
-/// Minimum pairwise distance by sampling every `DENSE_DT_S` over `[0, T]`, all pairs.
-fn dense_min_separation(plan: &Plan) -> f64 {
-    let t_end = plan.formation_time_s;
-    let steps = (t_end / DENSE_DT_S).ceil() as usize;
-    let mut best = f64::INFINITY;
-    for k in 0..=steps {
-        let t = (k as f64 * DENSE_DT_S).min(t_end);
-        let poses: Vec<Pose> = plan.vehicles.iter().map(|v| v.pose_at_time(t)).collect();
-        for i in 0..poses.len() {
-            for j in i + 1..poses.len() {
-                best = best.min(poses[i].distance_to(&poses[j]));
-            }
-        }
-    }
-    best
-}
 
 #[test]
 fn thirty_vehicles_succeed_under_the_optimal_assignment() {
