@@ -2,6 +2,10 @@
 //! -> plan -> JSON -> simulator -> mission files, each step checked against what the step
 //! before it promised.
 
+#[path = "common/dense_scan.rs"]
+mod dense_scan;
+use dense_scan::{dense_min_separation, DENSE_DT_S};
+
 use reform_adapters::geodesy::GeoPoint;
 use reform_adapters::mission::{plan_missions, wpl, MissionOptions};
 use reform_adapters::sim::{simulate, AircraftParams, SimConfig};
@@ -13,33 +17,9 @@ use std::path::PathBuf;
 /// path of a few kilometres (about 1e-12 m) and far below any error that would matter.
 const END_TOLERANCE_M: f64 = 1e-6;
 
-/// Time step of the dense separation scan, seconds: two vehicles close at most at twice the
-/// fastest v_max (40 m/s for the shipped scenarios), so the closest sample is at most
-/// 40 * 0.01 / 2 = 0.2 m above the true minimum.
-const SCAN_STEP_S: f64 = 0.01;
-
 /// How far above the true minimum the planner may report the separation, metres: its scan's
 /// guard (`docs/planner.md`, the separation check).
 const SEPARATION_REPORT_TOLERANCE_M: f64 = 0.5;
-
-/// The smallest distance between any two vehicles at the sampled times `0, SCAN_STEP_S, ..,
-/// T`, positions from the plan's own paths and speeds (`pose_at_time`), pairs compared
-/// directly: no use of the planner's separation code.
-fn dense_min_separation_m(plan: &Plan) -> f64 {
-    let t_end = plan.formation_time_s;
-    let steps = (t_end / SCAN_STEP_S).ceil() as usize;
-    let mut min = f64::INFINITY;
-    for k in 0..=steps {
-        let t = (k as f64 * SCAN_STEP_S).min(t_end);
-        let poses: Vec<_> = plan.vehicles.iter().map(|v| v.pose_at_time(t)).collect();
-        for i in 0..poses.len() {
-            for j in i + 1..poses.len() {
-                min = min.min(poses[i].distance_to(&poses[j]));
-            }
-        }
-    }
-    min
-}
 
 fn scenarios_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
@@ -96,10 +76,10 @@ fn every_shipped_scenario_plans_to_a_plan_that_checks_out() {
         // over [0, T] (T itself included) never come closer than d_min, and the closest
         // sample agrees with the reported minimum within the scan's and the planner's
         // resolutions.
-        let scanned = dense_min_separation_m(&plan);
+        let scanned = dense_min_separation(&plan);
         assert!(scanned >= problem.options.d_min_m, "{name}: sampled {scanned} m");
         let v_rel = 2.0 * problem.vehicles.iter().map(|v| v.v_max_mps).fold(0.0, f64::max);
-        let resolution_m = SEPARATION_REPORT_TOLERANCE_M + v_rel * SCAN_STEP_S / 2.0;
+        let resolution_m = SEPARATION_REPORT_TOLERANCE_M + v_rel * DENSE_DT_S / 2.0;
         assert!(
             (scanned - plan.min_separation_m()).abs() <= resolution_m,
             "{name}: sampled {scanned} m, reported {} m",
