@@ -1,4 +1,4 @@
-//! `reform dubins`: one query from the command line, or a CSV batch (issue 2).
+//! `reform dubins`: one query from the command line, or a CSV batch.
 
 use crate::run_reform;
 use reform_core::dubins::shortest;

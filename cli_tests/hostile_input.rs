@@ -1,4 +1,4 @@
-//! Hostile input against the binary (issue 15): limits refused by `check` and `plan` alike,
+//! Hostile input against the binary: limits refused by `check` and `plan` alike,
 //! the errors of the right kind, negative numbers read as values, every command through a
 //! closed pipe and a full disk, export values an autopilot can use, one file per vehicle.
 

@@ -1,5 +1,5 @@
 //! `reform plan --speed-model profile`: per-vehicle speed profiles in the JSON and a
-//! speed-over-time chart in the SVG (issue 6).
+//! speed-over-time chart in the SVG.
 
 use crate::run_reform;
 

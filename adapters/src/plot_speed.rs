@@ -1,4 +1,4 @@
-//! The speed-over-time chart of a plan flown along speed profiles (issue 6): one line per
+//! The speed-over-time chart of a plan flown along speed profiles: one line per
 //! vehicle from its current speed to the formation speed, drawn below the map by
 //! [`crate::plot_plan::plan_svg`].
 

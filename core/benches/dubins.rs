@@ -1,4 +1,4 @@
-//! Criterion benchmark of Dubins shortest-path queries (issue 2): the same 10,000 seeded random
+//! Criterion benchmark of Dubins shortest-path queries: the same 10,000 seeded random
 //! queries answered by reform (`shortest`, and the length-only fast path `shortest_length`) and
 //! by the `dubins_paths` crate, in one run. Each iteration answers all 10,000 queries; the
 //! throughput is reported in queries per second, so the time per query is the iteration time

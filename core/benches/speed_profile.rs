@@ -1,6 +1,6 @@
 //! Criterion benchmarks of the speed-profile code (core/src/speed/speed_envelope.rs,
 //! core/src/speed/speed_qp.rs): the exact arrival window, and one smooth on-time profile on a grid of
-//! 200 nodes (goal of issue 6: under 2 ms), built from scratch and re-solved on a built problem.
+//! 200 nodes (goal: under 2 ms), built from scratch and re-solved on a built problem.
 //!
 //! Run: `cargo bench -p reform-core --bench speed_profile -- --warm-up-time 1 --measurement-time 3`
 

@@ -1,8 +1,8 @@
 //! Property and closed-form tests of the Dubins primitive (`reform_core::dubins`), docs/model.md
 //! (10)-(12): end pose checked by independent numerical integration, optimality against every
 //! word and against the `dubins_paths` crate, invariances (translation, rotation, mirror,
-//! reversal), closed forms, the robustness cases of issue 2, and the branch-free selection against
-//! the word-by-word one. Proptest runs with a fixed seed.
+//! reversal), closed forms, the robustness cases (needless loops, near-degenerate words), and
+//! the branch-free selection against the word-by-word one. Proptest runs with a fixed seed.
 
 use dubins_paths::f64::{DubinsPath as Their, PosRot};
 use proptest::prelude::*;
@@ -19,7 +19,7 @@ use reform_core::steering::Steering;
 use reform_core::Pose;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-/// Accuracy demanded of end poses and lengths, relative to the path's scale (issue 2).
+/// Accuracy demanded of end poses and lengths, relative to the path's scale.
 const REL_TOL: f64 = 1e-9;
 
 /// Simpson intervals per radian turned. In the turn angle the integrand `cos(psi0 + u)` has
@@ -315,7 +315,7 @@ fn closed_forms() {
     }
 }
 
-/// The cases where `dubins_paths` and pydubins add a needless loop (issue 2), many times each.
+/// The cases where `dubins_paths` and pydubins add a needless loop, many times each.
 #[test]
 fn robustness_cases_never_add_a_loop() {
     let mut rng = ChaCha8Rng::seed_from_u64(2);

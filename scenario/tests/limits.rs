@@ -1,5 +1,5 @@
 //! The limits of `reform_core::limits` and the optimiser checks, applied when a scenario is
-//! read: each hostile value of issue 15 is refused with its field, its value and the limit,
+//! read: each hostile value is refused with its field, its value and the limit,
 //! by the same function `reform check` and `reform plan` call (`Scenario::from_toml_str`).
 
 use reform_core::limits::{MAX_PARTICLES, MAX_VEHICLES};

@@ -1,4 +1,4 @@
-//! The planner under `speed_model = "profile"` (issue 6) on the paper's triangle -> circle
+//! The planner under `speed_model = "profile"` on the paper's triangle -> circle
 //! case: windows from the speed envelope, one on-time profile per vehicle, and the separation
 //! of the vehicles flying their profiles checked against a brute-force scan.
 

@@ -1,4 +1,4 @@
-//! Swarm-scale planning (issue 13) at CI size: a 30-vehicle circle-to-circle swarm succeeds
+//! Swarm-scale planning at CI size: a 30-vehicle circle-to-circle swarm succeeds
 //! under the optimal assignment, checked by an independent dense-sampled separation scan; the
 //! optimal assignment is never worse than the fixed one on a seeded sweep; the shipped swarm
 //! scenarios are the generator's cases.

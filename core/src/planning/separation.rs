@@ -1,7 +1,7 @@
 //! The minimum pairwise separation of vehicles flying known tracks, docs/model.md (5): the value, the
 //! pair and the time of the closest approach over `[0, T]`.
 //!
-//! Exact stepping (the scheme of issue 4, after the conflict-free intervals of Chen et al.
+//! Exact stepping (after the conflict-free intervals of Chen et al.
 //! 2018's separation test): two vehicles close in on each other at most at `v_i + v_j`, so from
 //! a distance `d` their distance cannot fall below a target `d*` for `(d - d*) / (v_i + v_j)`
 //! seconds. A second bound uses the accelerations: the distance `r(t) = |p_i - p_j|` satisfies

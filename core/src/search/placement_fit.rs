@@ -1,7 +1,7 @@
 //! The reduced problem seen from the placement alone (docs/model.md (13)): for a placement of
 //! the target formation, each vehicle's earliest arrival, and the turning radii that let every
-//! vehicle arrive at one forming time T. Optimisers that search the placement only (issue 14's
-//! "search whose dimension does not grow with N") reach it through
+//! vehicle arrive at one forming time T. Optimisers that search the placement only (a
+//! search whose dimension does not grow with N) reach it through
 //! [`crate::optimizer::Objective::placement_fit`].
 //!
 //! For a fixed placement the slots are fixed, and the shortest Dubins path of vehicle `i` to

@@ -1,4 +1,4 @@
-//! The speed-profile model of the planner (`speed_model = "profile"`, issue 6): arrival windows
+//! The speed-profile model of the planner (`speed_model = "profile"`): arrival windows
 //! from the exact speed envelope, one smooth on-time profile per vehicle, and the separation of
 //! vehicles flying their profiles.
 //!
