@@ -10,7 +10,7 @@
 //!   path in the file and the bad value, with the line and column for syntax and type errors.
 //! - [`InputFile::from_path`] reads what `simulate`, `export` and `mavlink` take: a plan or a
 //!   scenario, told apart by the scenario's `formation` key.
-//! - [`Scenario::into_run`] fills in the defaults (the PSO, the planner's budget) and builds
+//! - [`Scenario::into_run`] fills in the defaults (the `hybrid` optimiser, the planner's budget) and builds
 //!   the [`PlanRun`]: the one place where a scenario becomes a planner run, used by every
 //!   command of `reform` and the examples.
 //!
