@@ -7,7 +7,10 @@ measured in a sweep of its own (`--budget 6000`) and compared here with the refe
 other methods of a sweep at the default budget, problem by problem (the same base seed gives
 the same problems).
 
-Usage: gap_to_reference.py REFERENCE_DIR [OTHER_DIR ...]
+Usage: gap_to_reference.py [--best-known] REFERENCE_DIR [OTHER_DIR ...]
+With --best-known, each problem's reference is the best T known for it: the reference's or any
+run's of any of the directories, whichever is lower (a method that beats the reference then
+moves the mark for every other method).
 Methods of an OTHER_DIR are named `method [OTHER_DIR's name]`. Each DIR holds one `runs.csv` per sub-directory `out-N` (N = vehicles), as written by
 `reform bench --out DIR/out-N`. Prints, per method and per vehicle count, the problems the
 reference solved, the 95th percentile and the largest gap to the reference, the problems missed
@@ -35,6 +38,8 @@ def quantile(values, p):
 
 
 def main(argv):
+    best_known = "--best-known" in argv
+    argv = [a for a in argv if a != "--best-known"]
     if len(argv) < 2:
         print(__doc__)
         return 2
@@ -51,6 +56,11 @@ def main(argv):
         for n, row in runs(d):
             row["optimizer"] = f'{row["optimizer"]} [{Path(d).name}]'
             rows.append((n, row))
+    if best_known:
+        for n, row in rows:
+            key = (n, row["problem"])
+            if key in reference and row["success"] == "true":
+                reference[key] = min(reference[key], float(row["t_s"]))
     gaps = defaultdict(list)
     walls = defaultdict(list)
     for n, row in rows:

@@ -13,6 +13,7 @@ use reform_core::problem::Problem;
 use reform_core::CoreError;
 use reform_optimizers::counted::CountedObjective;
 use reform_optimizers::placement_search::{PlacementSearch, DEFAULT_SCREEN_POINTS};
+use reform_optimizers::pso::BoundedInit;
 use reform_optimizers::structured::StructuredSearch;
 use reform_optimizers::Pso;
 use std::sync::Arc;
@@ -114,16 +115,32 @@ impl Method for StructuredMethod {
 /// How much denser the reference's placement grid is than the default placement search's.
 pub const REFERENCE_GRID_FACTOR: usize = 32;
 
-/// The reference's budget as a multiple of the sweep's, for each of its two searches.
+/// The reference's budget as a multiple of the sweep's, for each of its searches.
 pub const REFERENCE_BUDGET_FACTOR: usize = 10;
 
-/// The reference of the gaps (`gap to reference` in the tables): the better of two searches
-/// on the planner's objective, each with [`REFERENCE_BUDGET_FACTOR`] times the sweep's
-/// budget: the placement search with a [`REFERENCE_GRID_FACTOR`] times denser grid and eight
-/// polished starts (a dense, deterministic scan of the placement with exact radius fits), and
-/// the paper's PSO (a swarm over placement and radii together, the radii searched freely).
-/// Two methods of different kinds, so that a blind spot of one (the placement search fits the
-/// radii along a few aims only) is covered by the other.
+/// Independent seeds of each of the reference's swarms: a basin that one seed of a swarm
+/// misses is found by another often enough that three rarely all miss it.
+pub const REFERENCE_SEEDS: u64 = 3;
+
+/// Particles of the reference's large swarm: three times the default 30, fewer iterations
+/// each, a swarm that spreads wider and converges later.
+pub const REFERENCE_LARGE_SWARM: usize = 90;
+
+/// The reference of the gaps (`gap to reference` in the tables): the best of eight searches
+/// on the planner's objective, each with [`REFERENCE_BUDGET_FACTOR`] times the sweep's budget:
+/// - the placement search with a [`REFERENCE_GRID_FACTOR`] times denser grid and eight
+///   polished starts (a dense, deterministic scan of the placement with exact radius fits);
+/// - [`REFERENCE_SEEDS`] runs of the paper's PSO (a swarm over placement and radii together,
+///   the radii searched freely from their minimum), seeds `seed`, `seed + 1`, ...;
+/// - [`REFERENCE_SEEDS`] runs of the same PSO with the radii started uniformly in their box
+///   ([`BoundedInit::Uniform`]);
+/// - one PSO of [`REFERENCE_LARGE_SWARM`] particles.
+///
+/// Methods of different kinds and independent seeds, so that a blind spot of one (the
+/// placement search fits the radii along a few aims only, a swarm's basin depends on its
+/// seed and start) is covered by the others. None of them is the default optimiser (so that
+/// the reference does not move with it). It is not exhaustive: a gap to it of 0 means "as
+/// good as the best of a search eighty times larger", not "optimal".
 pub struct ReferenceMethod {
     /// How a problem becomes an objective.
     pub formulation: Arc<Formulation>,
@@ -135,6 +152,38 @@ impl std::fmt::Debug for ReferenceMethod {
     }
 }
 
+impl ReferenceMethod {
+    /// The reference's searches, each with the seed it runs with.
+    fn searches(&self, seed: u64) -> Vec<(Box<dyn Optimizer>, u64)> {
+        let mut searches: Vec<(Box<dyn Optimizer>, u64)> = vec![(
+            Box::new(PlacementSearch {
+                screen_points: DEFAULT_SCREEN_POINTS * REFERENCE_GRID_FACTOR,
+                polish_starts: 8,
+            }),
+            seed,
+        )];
+        for k in 0..REFERENCE_SEEDS {
+            let s = seed.wrapping_add(k);
+            searches.push((Box::new(Pso::default()), s));
+            searches.push((
+                Box::new(Pso {
+                    bounded_init: BoundedInit::Uniform,
+                    ..Pso::default()
+                }),
+                s,
+            ));
+        }
+        searches.push((
+            Box::new(Pso {
+                particles: REFERENCE_LARGE_SWARM,
+                ..Pso::default()
+            }),
+            seed,
+        ));
+        searches
+    }
+}
+
 impl Method for ReferenceMethod {
     fn name(&self) -> String {
         crate::record::REFERENCE.into()
@@ -142,27 +191,24 @@ impl Method for ReferenceMethod {
 
     fn solve(&self, problem: &Problem, budget: usize, seed: u64) -> Result<OptimizationResult, BenchError> {
         let big = budget.saturating_mul(REFERENCE_BUDGET_FACTOR);
-        let dense = OptimizerMethod {
-            optimizer: Box::new(PlacementSearch {
-                screen_points: DEFAULT_SCREEN_POINTS * REFERENCE_GRID_FACTOR,
-                polish_starts: 8,
-            }),
-            formulation: Arc::clone(&self.formulation),
-        };
-        let swarm = OptimizerMethod {
-            optimizer: Box::new(Pso::default()),
-            formulation: Arc::clone(&self.formulation),
-        };
-        let a = dense.solve(problem, big, seed)?;
-        let b = swarm.solve(problem, big, seed)?;
-        let (mut best, other) = if b.best.better_than(&a.best) {
-            (b, a)
-        } else {
-            (a, b)
-        };
+        let mut best: Option<OptimizationResult> = None;
+        let (mut evaluations, mut wall_time_s) = (0, 0.0);
+        for (optimizer, s) in self.searches(seed) {
+            let method = OptimizerMethod {
+                optimizer,
+                formulation: Arc::clone(&self.formulation),
+            };
+            let r = method.solve(problem, big, s)?;
+            evaluations += r.evaluations;
+            wall_time_s += r.wall_time_s;
+            if best.as_ref().is_none_or(|b| r.best.better_than(&b.best)) {
+                best = Some(r);
+            }
+        }
+        let mut best = best.ok_or_else(|| BenchError::invalid("reference", "none", "has no search"))?;
         best.optimizer = crate::record::REFERENCE.into();
-        best.evaluations += other.evaluations;
-        best.wall_time_s += other.wall_time_s;
+        best.evaluations = evaluations;
+        best.wall_time_s = wall_time_s;
         Ok(best)
     }
 }

@@ -1,66 +1,94 @@
-//! The default optimiser (typetag name `hybrid`): the placement search first, then the paper's
-//! particle swarm seeded with its best placements.
+//! The default optimiser (typetag name `hybrid`): the placement search, then several
+//! independent runs of the paper's particle swarm, then one swarm seeded with the best of
+//! them all.
 //!
 //! 1. [`PlacementSearch`] with [`PLACEMENT_SHARE`] of the budget: a deterministic global search
 //!    over the placement only (Lipschitz branch and bound with the trisection of DIRECT, Jones,
 //!    Perttunen and Stuckman 1993), each vehicle's radius fitted exactly inside; it ends on
 //!    its own when every cell's lower bound is within [`crate::placement_search::BOUND_TOLERANCE`]
-//!    of its best plan, and the swarm gets what it leaves.
-//! 2. [`Pso`] (Chen et al. 2018, docs/model.md (14), (15)) with the rest of the budget, its
-//!    initial swarm holding the [`SEEDS`] best candidates of step 1 whose placements lie in
-//!    distinct screening cells (their fitted radii included), the other particles started as
-//!    the paper's (slot angles spread, radii at `R_min`). This is the multi-start idea of
-//!    seeding a swarm from a global sampling of the placement: the swarm starts in every basin
-//!    that step 1 found good, and searches the radii freely there, which the placement search
-//!    does only along a few fit aims.
+//!    of its best plan.
+//! 2. A multi-start of [`FREE_SWARMS`] independent runs of [`Pso`] (Chen et al. 2018,
+//!    docs/model.md (14), (15)), unseeded, each with its own random streams and an equal part
+//!    of [`FREE_SHARE`] of the budget. The placement search's fits reach the radii along a few
+//!    aims only, and one swarm settles in the first good basin it finds, which depends on its
+//!    seed; independent restarts are the classical remedy for both (the multi-start of
+//!    global optimisation; Marti, "Multi-start methods", Handbook of Metaheuristics, 2003).
+//!    **Adaptive**: when step 1 has proven its plan within [`PROVEN_ENOUGH`] of the optimum
+//!    (its bound is proven and that close), step 2 is skipped and its budget not spent.
+//! 3. [`Pso`] with the rest of the budget, its initial swarm holding the [`SEEDS`] best
+//!    candidates of step 1 whose placements lie in distinct screening cells and the
+//!    [`FREE_SEEDS`] best distinct personal bests of step 2 (radii included), the other
+//!    particles started as the paper's from streams of their own. It refines the radii freely
+//!    in every basin that steps 1 and 2 found good.
 //!
-//! The result is the best candidate of either step (the executor keeps it), and the lower
-//! bound of T is step 1's (proven for a circle target under constant speeds with every word
-//! and the fixed assignment, heuristic otherwise: [`reform_core::optimizer::BoundKind`]).
+//! The result is the best candidate of any step (the executor keeps it), and the lower bound
+//! of T is step 1's (proven for a circle target under constant speeds with every word and the
+//! fixed assignment, heuristic otherwise: [`reform_core::optimizer::BoundKind`]).
 //!
-//! **Where it can still fail.** A basin that neither the placement search's cells nor the
-//! swarm's particles enter (a feasible band of the placement narrower than the cells the
-//! budget allows, whose fitted radii are infeasible, and which no particle flies into) is
-//! missed; the swarm is seeded, not exhaustive, so runs of the same problem with different
-//! seeds can still differ in the swarm's part. A formation with two or three free placement
-//! variables gets a coarse grid (8 to 22 cells per variable) and only a heuristic bound.
+//! **Where it can still fail.** It is a seeded stochastic search, not an exhaustive one: a
+//! basin that the placement search's fits do not reach (its feasible radii are not on the fit
+//! aims) and that none of the swarms enters is missed. On problems whose feasible set is a
+//! narrow region of placement and radii (a free formation whose optimum needs one vehicle
+//! stretched by a loop while the others keep their separation, docs/bench.md "Measured: the
+//! wide population"), a few seeds in ten find it, and runs with different seeds can differ
+//! by tens of percent. A formation with two or three free placement variables gets a coarse
+//! grid (8 to 22 cells per variable) and only a heuristic bound.
 //!
 //! Budget: `Budget::Evaluations(e)` caps the whole run at `e` counted evaluations (the
-//! placement search's Dubins queries charged as [`reform_core::counted`] says), half of them
-//! for each step; `Budget::Iterations(q)` gives the swarm what the paper's PSO gets for `q`
-//! iterations, `30 (q + 1)` evaluations, and the placement search as much again before it:
-//! `60 (q + 1)` in all. The planner's default budget (100 iterations) is thus 6,060
-//! evaluations, and the run takes about the wall time of the PSO's 3,030, because most of the
-//! placement search's evaluations are cut short by their forming time (docs/bench.md).
+//! placement search's Dubins queries charged as [`reform_core::counted`] says);
+//! `Budget::Iterations(q)` gives [`CAP_FACTOR`] times what the paper's PSO gets for `q`
+//! iterations, `CAP_FACTOR * 30 (q + 1)` evaluations. The planner's default budget (100
+//! iterations) is thus 9,090 evaluations.
 
 use crate::placement_search::{PlacementSearch, Search};
 use crate::pso::{Pso, Swarm};
 use reform_core::executor::{Run, Solver, Step};
-use reform_core::optimizer::{BoundKind, Budget, Optimizer};
+use reform_core::optimizer::{BoundKind, Budget, Fitness, Optimizer};
 use reform_core::CoreError;
 use serde::{Deserialize, Serialize};
 
 /// The optimiser's typetag name.
 pub const NAME: &str = "hybrid";
 
-/// Share of the budget the placement search may take before the swarm starts: half, so that
-/// the swarm keeps the 50 iterations of its 30 particles that the paper's cases need to
-/// converge from a seeded start, while the placement search at 1,500 evaluations still
-/// screens 512 placements, fits 128 of them uniformly and refines the best.
-pub const PLACEMENT_SHARE: f64 = 0.5;
+/// The run's budget under `Budget::Iterations(q)`, in units of the paper's PSO run of `q`
+/// iterations (`30 (q + 1)` evaluations): three, for the placement search and the swarms.
+pub const CAP_FACTOR: usize = 3;
 
-/// Candidates of the placement search seeded into the swarm: a third of the default 30
-/// particles, so that two thirds still start as the paper's swarm does (its stratified slot
-/// angles are what finds a basin the placement search missed).
-pub const SEEDS: usize = 10;
+/// Share of the budget the placement search may take (step 1).
+pub const PLACEMENT_SHARE: f64 = 0.1;
 
-/// The hybrid's settings: those of its two parts.
+/// Share of the budget of the independent swarms (step 2), split equally among them.
+pub const FREE_SHARE: f64 = 0.6;
+
+/// Independent swarms of step 2.
+pub const FREE_SWARMS: usize = 3;
+
+/// Candidates of the placement search seeded into the final swarm.
+pub const SEEDS: usize = 5;
+
+/// Personal bests of the independent swarms seeded into the final swarm (the best ones,
+/// distinct points).
+pub const FREE_SEEDS: usize = 6;
+
+/// Step 2 is skipped when step 1's plan is within this fraction of its proven bound (so of
+/// the optimum): a tenth of a percent, a fifth of the bench's goal.
+pub const PROVEN_ENOUGH: f64 = 1e-3;
+
+/// Offset between the random streams of the independent swarms (swarm `k` of a run seeded
+/// with `s` uses `s + k * STREAM_STRIDE`; the first is the paper's PSO with the run's seed).
+pub const STREAM_STRIDE: u64 = 1000;
+
+/// Offset of the final swarm's random streams from the run's seed, so that its unseeded
+/// particles start elsewhere than the first independent swarm's.
+pub const FINAL_STREAM: u64 = 0x9e37_79b9;
+
+/// The hybrid's settings: those of its parts.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Hybrid {
     /// The placement search of step 1.
     pub placement: PlacementSearch,
-    /// The swarm of step 2.
+    /// The swarms of steps 2 and 3.
     pub pso: Pso,
 }
 
@@ -74,14 +102,25 @@ pub enum HybridState {
         /// Its share of the run's evaluations.
         share: usize,
     },
-    /// Step 2, with step 1's lower bound.
+    /// Step 2: one of the independent swarms.
+    Free {
+        /// Step 1's state (for the seeds and the bound).
+        search: Box<Search>,
+        /// The running swarm.
+        swarm: Swarm,
+        /// Swarms finished before this one.
+        done: usize,
+        /// Personal bests of the finished swarms.
+        bests: Vec<(Vec<f64>, Fitness)>,
+    },
+    /// Step 3, with step 1's lower bound.
     Swarm {
         /// The swarm.
         swarm: Swarm,
         /// Step 1's lower bound of T.
         bound: Option<(f64, BoundKind)>,
     },
-    /// Finished (the budget left no room for the swarm), with step 1's bound.
+    /// Finished (the budget left no room for a swarm), with step 1's bound.
     Finished(Option<(f64, BoundKind)>),
 }
 
@@ -90,23 +129,95 @@ impl Hybrid {
     fn cap(&self, budget: Budget) -> usize {
         match budget {
             Budget::Evaluations(e) => e,
-            Budget::Iterations(q) => 2 * self.pso.particles.saturating_mul(q.saturating_add(1)),
+            Budget::Iterations(q) => {
+                CAP_FACTOR.saturating_mul(self.pso.particles.saturating_mul(q.saturating_add(1)))
+            }
         }
     }
 
-    /// Step 2 from step 1's `search`: the swarm seeded with its best distinct candidates, with
-    /// the iterations the rest of the budget allows.
-    fn start_swarm(&self, run: &Run<'_>, search: &Search) -> Result<HybridState, CoreError> {
+    /// Evaluations of each independent swarm of a run with `budget`.
+    fn free_evaluations(&self, budget: Budget) -> usize {
+        (self.cap(budget) as f64 * FREE_SHARE) as usize / FREE_SWARMS.max(1)
+    }
+
+    /// Whether step 1 has proven its plan close enough to the optimum to skip step 2.
+    fn proven_enough(&self, search: &Search) -> bool {
+        match (self.placement.lower_bound(search), search.best_feasible_s()) {
+            (Some((bound, BoundKind::Proven)), Some(t)) => t <= bound * (1.0 + PROVEN_ENOUGH),
+            _ => false,
+        }
+    }
+
+    /// Independent swarm `k` of step 2 (`None`: its budget is too small for two iterations).
+    fn free_swarm(&self, run: &Run<'_>, k: usize) -> Result<Option<Swarm>, CoreError> {
+        let particles = self.pso.particles.max(1);
+        let evaluations = self.free_evaluations(run.budget());
+        if evaluations < 2 * particles {
+            return Ok(None);
+        }
+        let seed = run.seed().wrapping_add(STREAM_STRIDE.wrapping_mul(k as u64));
+        self.pso
+            .init_seeded_with(run, &[], evaluations / particles - 1, seed)
+            .map(Some)
+    }
+
+    /// After step 1: step 2, or step 3 when step 2 is skipped or has no budget.
+    fn after_placement(&self, run: &Run<'_>, search: Box<Search>) -> Result<HybridState, CoreError> {
+        if self.proven_enough(&search) {
+            // The free swarms' budget is not spent.
+            let skipped = self.free_evaluations(run.budget()) * FREE_SWARMS;
+            return self.start_swarm(run, &search, &[], skipped);
+        }
+        match self.free_swarm(run, 0)? {
+            Some(swarm) => Ok(HybridState::Free {
+                search,
+                swarm,
+                done: 0,
+                bests: vec![],
+            }),
+            None => self.start_swarm(run, &search, &[], 0),
+        }
+    }
+
+    /// Step 3 from step 1's `search` and step 2's personal bests `free_bests`: the swarm
+    /// seeded with their best distinct candidates, with the iterations the rest of the budget
+    /// (less `unspent` evaluations) allows.
+    fn start_swarm(
+        &self,
+        run: &Run<'_>,
+        search: &Search,
+        free_bests: &[(Vec<f64>, Fitness)],
+        unspent: usize,
+    ) -> Result<HybridState, CoreError> {
         let bound = self.placement.lower_bound(search);
-        let left = self.cap(run.budget()).saturating_sub(run.evaluations());
+        let left = self
+            .cap(run.budget())
+            .saturating_sub(run.evaluations())
+            .saturating_sub(unspent);
         let particles = self.pso.particles.max(1);
         if left < 2 * particles {
             return Ok(HybridState::Finished(bound));
         }
         // Feasible candidates only: an infeasible seed would be the swarm's first global
         // best and pull it into an infeasible basin that the swarm's own start avoids.
-        let seeds = search.seeds(SEEDS.min(particles), run.space());
-        let swarm = self.pso.init_seeded(run, &seeds, left / particles - 1)?;
+        let mut seeds = search.seeds(SEEDS.min(particles), run.space());
+        let mut bests: Vec<&(Vec<f64>, Fitness)> =
+            free_bests.iter().filter(|(_, f)| f.is_feasible()).collect();
+        bests.sort_by(|a, b| a.1.compare(&b.1));
+        let mut taken = 0;
+        for (x, _) in bests {
+            if taken >= FREE_SEEDS || seeds.len() >= particles {
+                break;
+            }
+            if seeds.iter().all(|s| s != x) {
+                seeds.push(x.clone());
+                taken += 1;
+            }
+        }
+        let seed = run.seed().wrapping_add(FINAL_STREAM);
+        let swarm = self
+            .pso
+            .init_seeded_with(run, &seeds, left / particles - 1, seed)?;
         Ok(HybridState::Swarm { swarm, bound })
     }
 }
@@ -121,12 +232,12 @@ impl Solver for Hybrid {
         NAME.into()
     }
 
-    /// `Budget::Iterations(q)` is `60 (q + 1)` evaluations, half for each step (module docs).
+    /// `Budget::Iterations(q)` is `CAP_FACTOR * 30 (q + 1)` evaluations (module docs).
     fn evaluation_cap(&self, budget: Budget) -> Option<usize> {
         Some(self.cap(budget))
     }
 
-    /// The hybrid ends itself (the swarm's iterations follow from what step 1 left).
+    /// The hybrid ends itself (the swarms' iterations follow from the budget).
     fn iteration_limit(&self, _budget: Budget) -> Option<usize> {
         None
     }
@@ -155,22 +266,70 @@ impl Solver for Hybrid {
     }
 
     fn next_iter(&self, run: &Run<'_>, state: &mut HybridState) -> Result<Step, CoreError> {
-        match state {
-            HybridState::Placement { search, share } => {
-                let step = self.placement.next_iter(run, search)?;
-                if step == Step::Done || run.evaluations() >= *share {
-                    *state = self.start_swarm(run, search)?;
+        // The state is taken, stepped and put back (a step may move to the next one).
+        let current = std::mem::replace(state, HybridState::Finished(None));
+        let (next, step) = match current {
+            HybridState::Placement { mut search, share } => {
+                let step = self.placement.next_iter(run, &mut search)?;
+                if step == Step::Done || run.evaluations() >= share {
+                    (self.after_placement(run, search)?, Step::Continue)
+                } else {
+                    (HybridState::Placement { search, share }, Step::Continue)
                 }
-                Ok(Step::Continue)
             }
-            HybridState::Swarm { swarm, .. } => self.pso.next_iter(run, swarm),
-            HybridState::Finished(_) => Ok(Step::Done),
-        }
+            HybridState::Free {
+                search,
+                mut swarm,
+                done,
+                mut bests,
+            } => {
+                if self.pso.next_iter(run, &mut swarm)? == Step::Done {
+                    bests.extend(swarm.personal_bests());
+                    let done = done + 1;
+                    let next = if done < FREE_SWARMS {
+                        self.free_swarm(run, done)?
+                    } else {
+                        None
+                    };
+                    match next {
+                        Some(swarm) => (
+                            HybridState::Free {
+                                search,
+                                swarm,
+                                done,
+                                bests,
+                            },
+                            Step::Continue,
+                        ),
+                        None => (self.start_swarm(run, &search, &bests, 0)?, Step::Continue),
+                    }
+                } else {
+                    (
+                        HybridState::Free {
+                            search,
+                            swarm,
+                            done,
+                            bests,
+                        },
+                        Step::Continue,
+                    )
+                }
+            }
+            HybridState::Swarm { mut swarm, bound } => {
+                let step = self.pso.next_iter(run, &mut swarm)?;
+                (HybridState::Swarm { swarm, bound }, step)
+            }
+            HybridState::Finished(bound) => (HybridState::Finished(bound), Step::Done),
+        };
+        *state = next;
+        Ok(step)
     }
 
     fn lower_bound(&self, state: &HybridState) -> Option<(f64, BoundKind)> {
         match state {
-            HybridState::Placement { search, .. } => self.placement.lower_bound(search),
+            HybridState::Placement { search, .. } | HybridState::Free { search, .. } => {
+                self.placement.lower_bound(search)
+            }
             HybridState::Swarm { bound, .. } | HybridState::Finished(bound) => *bound,
         }
     }

@@ -300,7 +300,8 @@ impl Search {
         p
     }
 
-    fn best_feasible_s(&self) -> Option<f64> {
+    /// The forming time of the best feasible plan found so far, seconds.
+    pub fn best_feasible_s(&self) -> Option<f64> {
         self.best
             .as_ref()
             .filter(|(_, f)| f.is_feasible())

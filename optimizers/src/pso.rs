@@ -178,6 +178,21 @@ impl Pso {
     /// [`CoreError`] naming a setting that is invalid, or [`CoreError::Dimension`] when a seed
     /// does not have the space's dimension.
     pub fn init_seeded(&self, run: &Run<'_>, seeds: &[Vec<f64>], q_max: usize) -> Result<Swarm, CoreError> {
+        self.init_seeded_with(run, seeds, q_max, run.seed())
+    }
+
+    /// [`Pso::init_seeded`] with the particles' random streams derived from `seed` instead of
+    /// the run's: a second swarm of the same run that starts elsewhere.
+    ///
+    /// # Errors
+    /// As [`Pso::init_seeded`].
+    pub fn init_seeded_with(
+        &self,
+        run: &Run<'_>,
+        seeds: &[Vec<f64>],
+        q_max: usize,
+        seed: u64,
+    ) -> Result<Swarm, CoreError> {
         self.check()?;
         if let Some(s) = seeds.iter().find(|s| s.len() != run.dimension()) {
             return Err(CoreError::Dimension {
@@ -186,17 +201,17 @@ impl Pso {
                 got: s.len(),
             });
         }
-        Ok(self.swarm(run, seeds, q_max))
+        Ok(self.swarm(run, seeds, q_max, seed))
     }
 
-    fn swarm(&self, run: &Run<'_>, seeds: &[Vec<f64>], q_max: usize) -> Swarm {
+    fn swarm(&self, run: &Run<'_>, seeds: &[Vec<f64>], q_max: usize, seed: u64) -> Swarm {
         let space = run.space();
         // A zero-width variable (lower = upper) never moves.
         let clamp: Vec<f64> = (0..space.dimension())
             .map(|d| self.velocity_clamp * (space.upper[d] - space.lower[d]))
             .collect();
         let mut particles: Vec<Particle> = (0..self.particles)
-            .map(|k| self.initial(k, space, &clamp, run.seed()))
+            .map(|k| self.initial(k, space, &clamp, seed))
             .collect();
         // Seeds replace particles spread over the swarm, so that the others keep their
         // sectors of the periodic variables.
@@ -284,6 +299,21 @@ pub struct Swarm {
     restart_at: usize,
 }
 
+impl Swarm {
+    /// The particles' personal bests (decision vector, fitness), in particle order.
+    pub fn personal_bests(&self) -> Vec<(Vec<f64>, Fitness)> {
+        self.particles
+            .iter()
+            .map(|p| (p.best_x.clone(), p.best))
+            .collect()
+    }
+
+    /// Iterations done and the iterations the swarm runs for.
+    pub fn progress(&self) -> (usize, usize) {
+        (self.q, self.q_max)
+    }
+}
+
 impl std::fmt::Debug for Swarm {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Swarm")
@@ -315,7 +345,7 @@ impl Solver for Pso {
     fn init(&self, run: &Run<'_>) -> Result<Swarm, CoreError> {
         self.check()?;
         let q_max = self.iterations(run.budget())?;
-        Ok(self.swarm(run, &[], q_max))
+        Ok(self.swarm(run, &[], q_max, run.seed()))
     }
 
     /// One synchronous iteration: every particle moves by (14) against the global best of the

@@ -13,8 +13,8 @@ use reform_optimizers::Hybrid;
 use std::sync::LazyLock;
 
 /// The optimiser of a scenario that names none: the hybrid with its default settings (the
-/// placement search, then the paper's PSO seeded with its best placements: the winner of
-/// `reform bench`, docs/bench.md). `type = "pso"` selects the paper's PSO alone.
+/// placement search, three independent runs of the paper's PSO, then a PSO seeded with the
+/// best of them all: the winner of `reform bench`, docs/bench.md). `type = "pso"` selects the paper's PSO alone.
 static DEFAULT_OPTIMIZER: LazyLock<Hybrid> = LazyLock::new(Hybrid::default);
 
 /// A validated scenario ready to plan: the planner (its problem checked), the optimiser and the

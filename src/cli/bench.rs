@@ -4,7 +4,7 @@
 
 use anyhow::Context;
 use clap::{Args, Subcommand};
-use reform_bench::generator::{random_problem, ProblemSpec, TargetKind};
+use reform_bench::generator::{random_problem, ProblemSpec, Spread, TargetKind};
 use reform_bench::method::{Method, OptimizerMethod, ReferenceMethod, StructuredMethod};
 use reform_bench::output::{merge, summary_markdown, write_sweep};
 use reform_bench::paper_cases::paper_cases;
@@ -84,9 +84,14 @@ pub struct SweepArgs {
     /// Side of the square start region, metres.
     #[arg(long, default_value_t = 400.0, allow_negative_numbers = true)]
     pub region_m: f64,
-    /// Target formations: circle, triangle or mixed.
+    /// Target formations: circle, triangle, line, mixed (circle or triangle) or all (circle,
+    /// triangle or line).
     #[arg(long, default_value = "circle")]
     pub target: String,
+    /// Draw each problem's limits: R_min 50-200 m, v_max 16-30 m/s, v_min 0.5-0.9 v_max,
+    /// d_min 10-60 m (instead of --v-min-mps, --v-max-mps, --r-min-m and --d-min-m).
+    #[arg(long)]
+    pub wide: bool,
     /// Minimum speed, m/s.
     #[arg(long, default_value_t = 15.0, allow_negative_numbers = true)]
     pub v_min_mps: f64,
@@ -169,6 +174,7 @@ fn cases_of(a: &SweepArgs) -> anyhow::Result<Vec<Case>> {
         v_max_mps: a.v_max_mps,
         r_min_m: a.r_min_m,
         d_min_m: a.d_min_m,
+        spread: a.wide.then(Spread::wide),
         ..ProblemSpec::default()
     };
     let mut cases = if a.no_paper { vec![] } else { paper_cases() };
@@ -234,8 +240,13 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
     })?;
     bar.finish_and_clear();
     let mut notes = format!(
-        "Budget {} evaluations per run; base seed {}; shard {}; {} vehicles per random problem, target {}.\n",
-        a.budget, a.seed, a.shard, a.vehicles[0], a.target
+        "Budget {} evaluations per run; base seed {}; shard {}; {} vehicles per random problem, target {}{}.\n",
+        a.budget,
+        a.seed,
+        a.shard,
+        a.vehicles[0],
+        a.target,
+        if a.wide { ", wide limits" } else { "" }
     );
     if sweep.cancelled {
         notes.push_str("Interrupted: only the problems finished before Ctrl-C are counted.\n");

@@ -183,7 +183,7 @@ fn describe(name: &str, s: &Scenario) -> anyhow::Result<String> {
         Some(opt) => writeln!(out, "optimizer {}: {}", opt.name(), serde_json::to_string(opt)?)?,
         None => writeln!(
             out,
-            "optimizer none given: `reform plan` uses the default hybrid (placement search, then PSO)"
+            "optimizer none given: `reform plan` uses the default hybrid (placement search, PSO multi-start, seeded PSO)"
         )?,
     }
     match s.budget {

@@ -348,11 +348,11 @@ fn the_default_reports_the_placement_bound() {
     let bound = plan.lower_bound.expect("the default reports a bound");
     assert_eq!(bound.kind, BoundKind::Proven);
     assert!(bound.lower_bound_s <= plan.formation_time_s);
-    // The planner's default budget of 100 iterations is 60 (q + 1) evaluations for the hybrid
+    // The planner's default budget of 100 iterations is 90 (q + 1) evaluations for the hybrid
     // (optimizers/src/hybrid.rs), counted by the executor.
     assert_eq!(DEFAULT_BUDGET, reform_core::optimizer::Budget::Iterations(100));
     assert!(
-        plan.optimizer.evaluations <= 60 * 101,
+        plan.optimizer.evaluations <= 90 * 101,
         "{}",
         plan.optimizer.evaluations
     );

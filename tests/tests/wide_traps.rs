@@ -1,0 +1,102 @@
+//! The basin traps of the wide population (`reform bench --wide --target all`: line and
+//! triangle targets whose leader is searched in a 200 m box, R_min, speed range and d_min drawn
+//! per problem): problems on which the previous default (the placement search, then one
+//! swarm seeded with its candidates) stopped 34-107 % above a plan that the paper's PSO finds
+//! with another seed (the bench's run of each at 6,000 evaluations). The default must now come
+//! within [`TRAP_LEFT`] of an independent search run here: the best of the paper's PSO with
+//! [`INDEPENDENT_SEEDS`] seeds, each with ten times the planner's default PSO budget, over the
+//! same objective. That search is not exhaustive (a feasible T, so an upper bound of the
+//! optimum): the check is that the default has left the trap, not that it is optimal. The
+//! issue's goal of 2 % is not met on all of them (one line stays 6 % above, docs/bench.md).
+
+use reform_bench::generator::{random_problem, ProblemSpec, Spread, TargetKind};
+use reform_core::objective::ReconfigurationObjective;
+use reform_core::optimizer::{Budget, Minimizer};
+use reform_core::planner::{Planner, DEFAULT_BUDGET};
+use reform_core::problem::Problem;
+use reform_optimizers::{Hybrid, Pso};
+
+/// Within 10 % of the independent search: out of the traps (the previous default was 34-107 %
+/// above), not yet at the 2 % (one of the three is 6 % above).
+const TRAP_LEFT: f64 = 0.10;
+
+/// Seeds of the independent search.
+const INDEPENDENT_SEEDS: [u64; 4] = [1, 2, 3, 4];
+
+/// Evaluations of each independent run: ten times the paper's PSO under the planner's default
+/// budget (30 particles, 101 evaluations each).
+const INDEPENDENT_EVALUATIONS: usize = 30_300;
+
+/// The trapped problems: (base seed of the wide three-vehicle sweep + index, the previous
+/// default's T with that seed, seconds).
+const TRAPPED: [(u64, f64); 3] = [(8004, 51.102), (8024, 111.342), (8039, 104.617)];
+
+fn wide_spec() -> ProblemSpec {
+    ProblemSpec {
+        vehicles: 3,
+        target: TargetKind::All,
+        spread: Some(Spread::wide()),
+        ..ProblemSpec::default()
+    }
+}
+
+fn clone_problem(problem: &Problem) -> Problem {
+    serde_json::from_value(serde_json::to_value(problem).unwrap()).unwrap()
+}
+
+/// The independent search's best feasible T, seconds (infinite when none is feasible).
+fn independent(problem: &Problem) -> f64 {
+    let objective = ReconfigurationObjective::new(problem).unwrap();
+    let space = objective.search_space().clone();
+    INDEPENDENT_SEEDS
+        .iter()
+        .map(|&s| {
+            let r = Pso::default()
+                .minimize(
+                    &objective,
+                    &space,
+                    Budget::Evaluations(INDEPENDENT_EVALUATIONS),
+                    s,
+                )
+                .unwrap();
+            if r.best.is_feasible() {
+                r.best.value
+            } else {
+                f64::INFINITY
+            }
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn the_default_leaves_the_basin_traps_of_the_wide_population() {
+    for (seed, previous_s) in TRAPPED {
+        let problem = random_problem(&wide_spec(), seed, 0).unwrap();
+        let target = serde_json::to_value(&problem.target).unwrap()["type"].clone();
+        let reference = independent(&problem);
+        assert!(
+            reference.is_finite(),
+            "problem {seed}: the independent search found no plan"
+        );
+        // The trap is real: the independent search is well below the previous default.
+        assert!(
+            reference < 0.9 * previous_s,
+            "problem {seed}: {reference} vs {previous_s}"
+        );
+        let planner = Planner::new(clone_problem(&problem)).unwrap();
+        let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, seed).unwrap();
+        assert!(plan.success(), "problem {seed}: {:?}", plan.violations());
+        let gap = (plan.formation_time_s - reference) / reference;
+        println!(
+            "problem {seed} ({target}): default {:.3} s, independent {reference:.3} s, gap {:.2} %, previous default {previous_s} s",
+            plan.formation_time_s,
+            100.0 * gap
+        );
+        assert!(
+            gap <= TRAP_LEFT,
+            "problem {seed} ({target}): the default's {:.3} s is {:.2} % above the independent {reference:.3} s",
+            plan.formation_time_s,
+            100.0 * gap
+        );
+    }
+}
