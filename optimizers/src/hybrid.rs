@@ -30,8 +30,8 @@
 //! aims) and that none of the swarms enters is missed. On problems whose feasible set is a
 //! narrow region of placement and radii (a free formation whose optimum needs one vehicle
 //! stretched by a loop while the others keep their separation, docs/bench.md "Measured: the
-//! wide population"), a few seeds in ten find it, and runs with different seeds can differ
-//! by tens of percent. A formation with two or three free placement variables gets a coarse
+//! wide population"), one of the bench reference's eight searches may be the only one to find
+//! it, and runs with different seeds can differ by tens of percent. A formation with two or three free placement variables gets a coarse
 //! grid (8 to 22 cells per variable) and only a heuristic bound.
 //!
 //! Budget: `Budget::Evaluations(e)` caps the whole run at `e` counted evaluations (the
