@@ -42,8 +42,9 @@
 
 use crate::placement_search::{PlacementSearch, Search};
 use crate::pso::{Pso, Swarm};
+use crate::swarm_search::{SwarmSearch, SwarmState, SWARM_MIN_VEHICLES};
 use reform_core::executor::{Run, Solver, Step};
-use reform_core::optimizer::{BoundKind, Budget, Fitness, Optimizer};
+use reform_core::optimizer::{BoundKind, Budget, Fitness, Objective, Optimizer};
 use reform_core::CoreError;
 use serde::{Deserialize, Serialize};
 
@@ -122,6 +123,9 @@ pub enum HybridState {
     },
     /// Finished (the budget left no room for a swarm), with step 1's bound.
     Finished(Option<(f64, BoundKind)>),
+    /// A swarm of [`SWARM_MIN_VEHICLES`] or more: the swarm search instead of step 1, with the
+    /// whole budget; the PSO follows only when it found no feasible plan.
+    SwarmSearch(Box<SwarmState>),
 }
 
 impl Hybrid {
@@ -258,6 +262,11 @@ impl Solver for Hybrid {
 
     fn init(&self, run: &Run<'_>) -> Result<HybridState, CoreError> {
         Solver::validate(self, run.budget())?;
+        let vehicles = run.objective().placement_fit().map_or(0, |p| p.vehicle_count());
+        if vehicles >= SWARM_MIN_VEHICLES {
+            let search = SwarmSearch::default().init_with_cap(run, self.cap(run.budget()))?;
+            return Ok(HybridState::SwarmSearch(Box::new(search)));
+        }
         let share = (self.cap(run.budget()) as f64 * PLACEMENT_SHARE) as usize;
         Ok(HybridState::Placement {
             search: Box::new(self.placement.init_with_cap(run, share.max(1))?),
@@ -320,6 +329,24 @@ impl Solver for Hybrid {
                 (HybridState::Swarm { swarm, bound }, step)
             }
             HybridState::Finished(bound) => (HybridState::Finished(bound), Step::Done),
+            HybridState::SwarmSearch(mut search) => {
+                if SwarmSearch::default().next_iter(run, &mut search)? == Step::Continue {
+                    (HybridState::SwarmSearch(search), Step::Continue)
+                } else if search.found_feasible() {
+                    (HybridState::Finished(None), Step::Done)
+                } else {
+                    // No feasible plan: the PSO with what is left, seeded with the search's best.
+                    let left = self.cap(run.budget()).saturating_sub(run.evaluations());
+                    let particles = self.pso.particles.max(1);
+                    if left < 2 * particles {
+                        (HybridState::Finished(None), Step::Done)
+                    } else {
+                        let seeds: Vec<Vec<f64>> = search.best_x().into_iter().collect();
+                        let swarm = self.pso.init_seeded(run, &seeds, left / particles - 1)?;
+                        (HybridState::Swarm { swarm, bound: None }, Step::Continue)
+                    }
+                }
+            }
         };
         *state = next;
         Ok(step)
@@ -331,6 +358,7 @@ impl Solver for Hybrid {
                 self.placement.lower_bound(search)
             }
             HybridState::Swarm { bound, .. } | HybridState::Finished(bound) => *bound,
+            HybridState::SwarmSearch(_) => None,
         }
     }
 

@@ -25,6 +25,7 @@ pub mod random_search;
 pub mod run;
 pub mod simulated_annealing;
 pub mod structured;
+pub mod swarm_search;
 
 /// The evaluation counter of reform-core's executor, re-exported for the crates that wrap objectives in it.
 pub mod counted {
@@ -39,3 +40,4 @@ pub use placement_search::PlacementSearch;
 pub use pso::{BoundedInit, Pso};
 pub use random_search::RandomSearch;
 pub use simulated_annealing::SimulatedAnnealing;
+pub use swarm_search::SwarmSearch;

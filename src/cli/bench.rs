@@ -78,7 +78,7 @@ pub struct SweepArgs {
     /// Run the swarm sweep even for a single vehicle count.
     #[arg(long)]
     pub swarm: bool,
-    /// PSO iterations per swarm plan (the swarm sweep's budget; the scenarios' 200).
+    /// Budget of each swarm plan in iterations (`Budget::Iterations`; the scenarios' 200).
     #[arg(long, default_value_t = 200)]
     pub iterations: usize,
     /// Side of the square start region, metres.
@@ -268,7 +268,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// The swarm sweep: for each vehicle count, the circle-to-circle swarm planned by the default
-/// PSO with `--iterations` iterations under the fixed and then the optimal assignment (seed
+/// optimiser (`hybrid`, which runs the swarm search from ten vehicles) with a budget of
+/// `--iterations` iterations under the fixed and then the optimal assignment (seed
 /// `--seed`, speeds `--v-min-mps`..`--v-max-mps`, `--r-min-m`, `--d-min-m`); a markdown table
 /// on stdout, one row per count and assignment, printed as each finishes.
 fn run_swarm_sweep(a: &SweepArgs) -> anyhow::Result<ExitCode> {
@@ -282,10 +283,10 @@ fn run_swarm_sweep(a: &SweepArgs) -> anyhow::Result<ExitCode> {
         .num_threads(a.threads)
         .build_global()
         .context("--threads: the thread pool cannot be built")?;
-    let optimizer = reform_optimizers::Pso::default();
+    let optimizer = reform_optimizers::Hybrid::default();
     let budget = reform_core::optimizer::Budget::Iterations(a.iterations);
     println!(
-        "Swarm sweep: circle to circle, v in [{}, {}] m/s, R_min {} m, d_min {} m, PSO {} iterations, seed {}, {} thread(s).\n",
+        "Swarm sweep: circle to circle, v in [{}, {}] m/s, R_min {} m, d_min {} m, default optimiser (hybrid), budget {} iterations, seed {}, {} thread(s).\n",
         a.v_min_mps, a.v_max_mps, a.r_min_m, a.d_min_m, a.iterations, a.seed, a.threads
     );
     let mut runs = Vec::new();

@@ -26,11 +26,19 @@ pub const CAPT_COST_UNIT_M2: f64 = 0.01;
 /// default unit).
 const CAPT_MAX_TOTAL_UNITS: f64 = 1e17;
 
+/// Most vehicles whose CAPT assignment is solved by `pathfinding`'s Kuhn-Munkres on a cost
+/// matrix; larger problems use [`min_cost_assignment`] with costs computed on the fly (no
+/// `n^2` matrix: at 1,000 vehicles the Hungarian method took seconds per placement, and its
+/// matrix 8 MB). Both are exact; on ties they may pick different optimal permutations, so the
+/// small problems keep the solver they were tuned with.
+pub const CAPT_MATRIX_MAX_VEHICLES: usize = 64;
+
 /// The CAPT assignment: the slot of each vehicle minimising the sum over vehicles of the
 /// squared distance from its start position to its slot position (Turpin, Michael and Kumar
-/// 2014), by Kuhn-Munkres, O(n^3). `starts` and `slots` are `(x, y)` in metres, one per
-/// vehicle and one per slot. Returns `None` when the counts differ or a coordinate is not
-/// finite. Deterministic.
+/// 2014): by Kuhn-Munkres up to [`CAPT_MATRIX_MAX_VEHICLES`] vehicles, by the shortest
+/// augmenting paths of [`min_cost_assignment`] above, both exact on the same integer costs.
+/// `starts` and `slots` are `(x, y)` in metres, one per vehicle and one per slot. Returns
+/// `None` when the counts differ or a coordinate is not finite. Deterministic.
 pub fn capt_assignment(starts: &[[f64; 2]], slots: &[[f64; 2]]) -> Option<Vec<usize>> {
     let n = starts.len();
     if slots.len() != n || starts.iter().chain(slots).flatten().any(|c| !c.is_finite()) {
@@ -39,22 +47,151 @@ pub fn capt_assignment(starts: &[[f64; 2]], slots: &[[f64; 2]]) -> Option<Vec<us
     if n == 0 {
         return Some(Vec::new());
     }
-    let squared: Vec<f64> = starts
-        .iter()
-        .flat_map(|a| {
-            slots.iter().map(move |b| {
-                let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-                dx * dx + dy * dy
-            })
-        })
-        .collect();
-    let largest = squared.iter().copied().fold(0.0, f64::max);
+    // The optimum does not change when the slots are translated (the cross term of the
+    // translation sums to the same value for every permutation): the large problems take the
+    // slots with their centroid moved onto the starts', which keeps the costs small and makes
+    // each slot's nearest start a good first guess of the solver.
+    let centroid = |set: &[[f64; 2]]| {
+        let (sx, sy) = set.iter().fold((0.0, 0.0), |(x, y), p| (x + p[0], y + p[1]));
+        [sx / n as f64, sy / n as f64]
+    };
+    let shift = if n > CAPT_MATRIX_MAX_VEHICLES {
+        let (a, b) = (centroid(starts), centroid(slots));
+        [a[0] - b[0], a[1] - b[1]]
+    } else {
+        [0.0, 0.0]
+    };
+    let squared = |a: &[f64; 2], b: &[f64; 2]| {
+        let (dx, dy) = (b[0] + shift[0] - a[0], b[1] + shift[1] - a[1]);
+        dx * dx + dy * dy
+    };
+    // The largest squared distance is at most the squared sum of the two sets' extents.
+    let extent = |set: &[[f64; 2]], offset: [f64; 2]| {
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in set {
+            for d in 0..2 {
+                lo[d] = lo[d].min(p[d] + offset[d]);
+                hi[d] = hi[d].max(p[d] + offset[d]);
+            }
+        }
+        (lo, hi)
+    };
+    let ((lo_a, hi_a), (lo_b, hi_b)) = (extent(starts, [0.0; 2]), extent(slots, shift));
+    let span = |d: usize| hi_a[d].max(hi_b[d]) - lo_a[d].min(lo_b[d]);
+    let largest = span(0) * span(0) + span(1) * span(1);
     let unit = CAPT_COST_UNIT_M2.max(largest * n as f64 / CAPT_MAX_TOTAL_UNITS);
-    // Rounded to whole units: exact integers below 2^53, so the cast is exact.
-    let costs: Vec<i64> = squared.iter().map(|d2| (d2 / unit).round() as i64).collect();
+    let per_unit = 1.0 / unit;
+    // Rounded half up to whole units (non-negative, below 2^53: the cast is exact).
+    let cost = |i: usize, j: usize| (squared(&starts[i], &slots[j]) * per_unit + 0.5) as i64;
+    if n > CAPT_MATRIX_MAX_VEHICLES {
+        return min_cost_assignment(n, cost);
+    }
+    let costs: Vec<i64> = (0..n).flat_map(|i| (0..n).map(move |j| cost(i, j))).collect();
     let matrix = Matrix::from_vec(n, n, costs).ok()?;
     let (_, assignment) = kuhn_munkres_min(&matrix);
     Some(assignment)
+}
+
+/// The column of each row minimising the total of the integer costs `cost(row, col)` of an
+/// `n x n` linear assignment problem, exactly: successive shortest augmenting paths with dual
+/// potentials (the Jonker-Volgenant scheme as Crouse 2016 states it, "On implementing 2D
+/// rectangular assignment algorithms", IEEE Trans. Aerosp. Electron. Syst. 52(4)), O(n^3) in
+/// the worst case and O(n) memory: `cost` is called as needed, no matrix is stored. `None`
+/// when a sum of costs and potentials would overflow (costs must stay below about
+/// `i64::MAX / (4 n)`). Deterministic: ties go to the lower column index in the scan order.
+pub fn min_cost_assignment(n: usize, cost: impl Fn(usize, usize) -> i64) -> Option<Vec<usize>> {
+    const NONE: usize = usize::MAX;
+    let mut u = vec![0i64; n];
+    let mut v = vec![0i64; n];
+    let mut col_of_row = vec![NONE; n];
+    let mut row_of_col = vec![NONE; n];
+    let mut shortest = vec![i64::MAX; n];
+    let mut path = vec![NONE; n];
+    let mut row_seen = vec![false; n];
+    let mut col_seen = vec![false; n];
+    let mut remaining: Vec<usize> = Vec::with_capacity(n);
+    // Column reduction (Jonker and Volgenant 1987): each column's potential is its least cost,
+    // and a column goes to its cheapest row when that row is still free. The potentials are
+    // feasible (no reduced cost below zero) and the matched pairs tight, which is all the
+    // augmentation below needs; on a translated formation most rows are matched here.
+    for j in 0..n {
+        let (mut best, mut row) = (i64::MAX, 0);
+        for i in 0..n {
+            let c = cost(i, j);
+            if c < best {
+                (best, row) = (c, i);
+            }
+        }
+        v[j] = best;
+        if col_of_row[row] == NONE {
+            col_of_row[row] = j;
+            row_of_col[j] = row;
+        }
+    }
+    for current in 0..n {
+        if col_of_row[current] != NONE {
+            continue;
+        }
+        shortest.fill(i64::MAX);
+        path.fill(NONE);
+        row_seen.fill(false);
+        col_seen.fill(false);
+        remaining.clear();
+        remaining.extend((0..n).rev());
+        let mut min_val: i64 = 0;
+        let mut i = current;
+        let sink = loop {
+            row_seen[i] = true;
+            let mut lowest = i64::MAX;
+            let mut index = NONE;
+            for (it, &j) in remaining.iter().enumerate() {
+                let r = min_val
+                    .checked_add(cost(i, j))?
+                    .checked_sub(u[i])?
+                    .checked_sub(v[j])?;
+                if r < shortest[j] {
+                    path[j] = i;
+                    shortest[j] = r;
+                }
+                if shortest[j] < lowest || (shortest[j] == lowest && row_of_col[j] == NONE) {
+                    lowest = shortest[j];
+                    index = it;
+                }
+            }
+            if index == NONE {
+                return None;
+            }
+            min_val = lowest;
+            let j = remaining.swap_remove(index);
+            col_seen[j] = true;
+            if row_of_col[j] == NONE {
+                break j;
+            }
+            i = row_of_col[j];
+        };
+        // Dual update, then augment along the path.
+        u[current] = u[current].checked_add(min_val)?;
+        for r in 0..n {
+            if row_seen[r] && r != current {
+                u[r] = u[r].checked_add(min_val - shortest[col_of_row[r]])?;
+            }
+        }
+        for c in 0..n {
+            if col_seen[c] {
+                v[c] = v[c].checked_sub(min_val - shortest[c])?;
+            }
+        }
+        let mut j = sink;
+        loop {
+            let r = path[j];
+            row_of_col[j] = r;
+            std::mem::swap(&mut col_of_row[r], &mut j);
+            if r == current {
+                break;
+            }
+        }
+    }
+    Some(col_of_row)
 }
 
 /// Lowers the bottleneck of `assignment` (slot of each vehicle) by pairwise swaps: the vehicle
@@ -374,6 +511,83 @@ pub fn bottleneck_threshold_row_major(n: usize, cost: &[f64]) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn capt_of_large_swarms_reaches_the_kuhn_munkres_optimum() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for case in 0..6 {
+            let n = CAPT_MATRIX_MAX_VEHICLES + 1 + 20 * case;
+            let mut pt =
+                |span: f64, off: f64| [rng.random_range(0.0..span) + off, rng.random_range(0.0..span)];
+            let starts: Vec<[f64; 2]> = (0..n).map(|_| pt(3000.0, 0.0)).collect();
+            let slots: Vec<[f64; 2]> = (0..n).map(|_| pt(2000.0, 5000.0)).collect();
+            let total = |a: &[usize]| -> f64 {
+                (0..n)
+                    .map(|i| {
+                        let (dx, dy) = (slots[a[i]][0] - starts[i][0], slots[a[i]][1] - starts[i][1]);
+                        dx * dx + dy * dy
+                    })
+                    .sum()
+            };
+            let a = capt_assignment(&starts, &slots).unwrap();
+            // The reference: Kuhn-Munkres on the matrix of the untranslated costs.
+            let costs: Vec<i64> = (0..n)
+                .flat_map(|i| {
+                    let (starts, slots) = (&starts, &slots);
+                    (0..n).map(move |j| {
+                        let (dx, dy) = (slots[j][0] - starts[i][0], slots[j][1] - starts[i][1]);
+                        ((dx * dx + dy * dy) / CAPT_COST_UNIT_M2).round() as i64
+                    })
+                })
+                .collect();
+            let (_, reference) = kuhn_munkres_min(&Matrix::from_vec(n, n, costs).unwrap());
+            // Equal up to the rounding of each cost to the unit.
+            let tolerance = n as f64 * CAPT_COST_UNIT_M2;
+            assert!(
+                (total(&a) - total(&reference)).abs() <= tolerance,
+                "n = {n}: {} vs {}",
+                total(&a),
+                total(&reference)
+            );
+        }
+    }
+
+    #[test]
+    fn shortest_augmenting_paths_reach_the_kuhn_munkres_optimum() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for case in 0..60 {
+            let n = 1 + case % 40;
+            // Small integer costs (many ties) on even cases, squared distances on odd ones.
+            let costs: Vec<i64> = if case % 2 == 0 {
+                (0..n * n).map(|_| rng.random_range(0..6)).collect()
+            } else {
+                let pts: Vec<[f64; 4]> = (0..n)
+                    .map(|_| std::array::from_fn(|_| rng.random_range(-1000.0..1000.0)))
+                    .collect();
+                (0..n)
+                    .flat_map(|i| {
+                        let pts = &pts;
+                        (0..n).map(move |j| {
+                            let (dx, dy) = (pts[i][0] - pts[j][2], pts[i][1] - pts[j][3]);
+                            (dx * dx + dy * dy).round() as i64
+                        })
+                    })
+                    .collect()
+            };
+            let a = min_cost_assignment(n, |i, j| costs[i * n + j]).unwrap();
+            let mut seen = vec![false; n];
+            for &c in &a {
+                assert!(!seen[c], "case {case}: a permutation");
+                seen[c] = true;
+            }
+            let total: i64 = (0..n).map(|i| costs[i * n + a[i]]).sum();
+            let matrix = Matrix::from_vec(n, n, costs.clone()).unwrap();
+            let (reference, _) = kuhn_munkres_min(&matrix);
+            assert_eq!(total, reference, "case {case}, n = {n}");
+        }
+    }
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 

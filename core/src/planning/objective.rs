@@ -47,6 +47,7 @@ use crate::pose::Pose;
 use crate::problem::{Problem, SlotAssignment, SpeedModel};
 use crate::separation::{min_separation_until, PreparedTrack};
 use crate::wind::{forming_time_search, Wind};
+use std::sync::Mutex;
 
 /// Forming times closer than this are ties, seconds. A millisecond is 2 cm of flight at
 /// 20 m/s: two orders of magnitude below the path-following error of the paper's flight test
@@ -206,6 +207,23 @@ pub struct ReconfigurationObjective<'a> {
     /// The slot assignment rule: the problem's, or that of
     /// [`ReconfigurationObjective::with_assignment`].
     assignment: SlotAssignment,
+    /// The optimal assignments of the last placements seen ([`ASSIGNMENT_CACHE_ENTRIES`]):
+    /// a pure function of the placement, so the cache changes no result.
+    assignment_cache: Mutex<AssignmentCache>,
+}
+
+/// Placements whose optimal assignment the objective keeps: a placement search fits and then
+/// evaluates each placement, a few times over, after screening a few dozen others; 64 keeps
+/// them all between the two (at 1,000 vehicles 64 x 8 kB, half a megabyte).
+pub const ASSIGNMENT_CACHE_ENTRIES: usize = 64;
+
+/// The optimal assignments of recent placements, first in first out.
+#[derive(Debug, Default)]
+struct AssignmentCache {
+    /// (placement bits, assignment, Dubins queries its computation took).
+    entries: Vec<(Vec<u64>, Vec<usize>, usize)>,
+    /// The entry replaced next once the cache is full.
+    next: usize,
 }
 
 impl<'a> ReconfigurationObjective<'a> {
@@ -248,6 +266,7 @@ impl<'a> ReconfigurationObjective<'a> {
             space,
             d_min_m: problem.options.d_min_m,
             assignment: problem.options.assignment,
+            assignment_cache: Mutex::new(AssignmentCache::default()),
         })
     }
 
@@ -345,6 +364,38 @@ impl<'a> ReconfigurationObjective<'a> {
         };
         refine_bottleneck(&mut assignment, earliest_s, straight_s, BOTTLENECK_SWAPS);
         (assignment, queries.get())
+    }
+
+    /// The optimal assignment of the placement `placement` (the full vector) whose slots are
+    /// `slots`: [`Self::optimal_assignment`] with every vehicle at its `R_min`, so that the
+    /// bottleneck refinement works on the earliest arrivals. It depends on the placement
+    /// alone, not on the candidate's radii: the placement-level reduction
+    /// ([`crate::placement_fit`]) fits the radii to this assignment, and the evaluation of the
+    /// fitted candidate uses the same one. Kept for the last [`ASSIGNMENT_CACHE_ENTRIES`]
+    /// placements; the Dubins queries returned are those of its computation, hit or miss, so
+    /// that the evaluation counts do not depend on which thread computed it first.
+    fn placement_assignment(&self, placement: &[f64], slots: &[Pose]) -> (Vec<usize>, usize) {
+        let key: Vec<u64> = placement.iter().map(|v| v.to_bits()).collect();
+        {
+            let cache = self.assignment_cache.lock().unwrap_or_else(|e| e.into_inner());
+            if let Some((_, a, q)) = cache.entries.iter().find(|(k, _, _)| *k == key) {
+                return (a.clone(), *q);
+            }
+        }
+        let radii: Vec<f64> = self.problem.vehicles.iter().map(|v| v.r_min_m).collect();
+        let (assignment, queries) = self.optimal_assignment(slots, &radii);
+        let mut cache = self.assignment_cache.lock().unwrap_or_else(|e| e.into_inner());
+        if !cache.entries.iter().any(|(k, _, _)| *k == key) {
+            let entry = (key, assignment.clone(), queries);
+            if cache.entries.len() < ASSIGNMENT_CACHE_ENTRIES {
+                cache.entries.push(entry);
+            } else {
+                let next = cache.next;
+                cache.entries[next] = entry;
+                cache.next = (next + 1) % ASSIGNMENT_CACHE_ENTRIES;
+            }
+        }
+        (assignment, queries)
     }
 
     /// Radius repair of a vehicle whose path is too short to arrive as late as `t` (its window
@@ -733,7 +784,7 @@ impl<'a> ReconfigurationObjective<'a> {
                 .assess(&c, radii, identity, bound)
                 .filter(|e| beats(e, bound)),
             SlotAssignment::Optimal => {
-                let (optimal, _) = self.optimal_assignment(&c.slots, radii);
+                let (optimal, _) = self.placement_assignment(&c.placement, &c.slots);
                 // Starting from the identity, the repair only keeps improvements over it.
                 let same = optimal == identity;
                 let mut best = self
@@ -914,7 +965,7 @@ impl PlacementFit for ReconfigurationObjective<'_> {
         let radii: Vec<f64> = self.problem.vehicles.iter().map(|v| v.r_min_m).collect();
         let (assignment, mut queries) = match self.assignment {
             SlotAssignment::Fixed => ((0..n).collect::<Vec<usize>>(), 0),
-            SlotAssignment::Optimal => self.optimal_assignment(&slots, &radii),
+            SlotAssignment::Optimal => self.placement_assignment(&full, &slots),
         };
         let windows_s: Vec<[f64; 2]> = (0..n)
             .map(|i| {
@@ -967,7 +1018,15 @@ impl PlacementFit for ReconfigurationObjective<'_> {
                 let r_min = self.problem.vehicles[i].r_min_m;
                 // The latest vehicle sets T when T is later than every earliest arrival.
                 let sets_t = i == critical && t > earliest.latest_s + 0.5 * T_TIE_RESOLUTION_S;
-                let fit = if !sets_t && w[0] <= t && w[1] >= t && aim.window_fraction <= 0.0 {
+                // A fixed-speed vehicle keeps R_min: its window is the single time l / v, which
+                // no radius hits exactly, and the evaluation elongates its path to exactly
+                // T v (crate::elongation) whenever it can arrive by T.
+                let vehicle = &self.problem.vehicles[i];
+                let fixed_speed = self.problem.options.speed_model == SpeedModel::Constant
+                    && vehicle.v_min_mps == vehicle.v_max_mps;
+                let fit = if fixed_speed && w[0] <= t + 0.5 * T_TIE_RESOLUTION_S {
+                    VehicleFit::Radius(r_min)
+                } else if !sets_t && w[0] <= t && w[1] >= t && aim.window_fraction <= 0.0 {
                     VehicleFit::Radius(r_min)
                 } else {
                     self.fit_vehicle(i, slot, t, aim.window_fraction, sets_t, &mut queries)
