@@ -21,10 +21,11 @@
 //! 3. check: the descended placements and then the grid cells in increasing `T(p)`, each
 //!    fitted with the aims of [`ATTEMPTS`] (the earliest T with the stretched vehicles at
 //!    different points of their windows, then T later by 0.5 % to 10 %) until one passes the
-//!    separation test; a placement, or an aim, whose `T` cannot beat the best plan found is
-//!    skipped before any fit or scan, and the objective stops its scan (and skips its
-//!    conflict repair) once a candidate cannot beat the best; the check ends at the first
-//!    placement whose `T(p)` cannot beat the best plan.
+//!    separation test; a placement, or an aim, whose `T` cannot form earlier than the best
+//!    plan found (by more than the objective's tie resolution: a tie could win only on
+//!    separation) is skipped before any fit or scan, and the objective stops its scan (and
+//!    skips its conflict repair) once a candidate cannot beat the best; the check ends when no
+//!    placement left can form earlier than the best plan.
 //!
 //! Runs are deterministic (the seed is not used) and identical for any thread count: the
 //! parallel work is placement-level and pure, gathered in index order, and it runs in
@@ -164,12 +165,16 @@ impl SwarmState {
             .map(|(_, f)| f.value)
     }
 
-    /// Whether a candidate of forming time at least `t` could still beat the best plan.
+    /// Whether a candidate of forming time at least `t` could still form earlier than the best
+    /// plan (by more than the objective's tie resolution). A candidate that could at best tie
+    /// the best T is not checked: only its separation could win the tie-break, and on a swarm
+    /// each such check is a whole exact scan (a circle's `T(p)` under the optimal assignment
+    /// has the same minimum in every slot spacing, so every descent ties).
     fn could_beat(&self, t: f64) -> bool {
         t.is_finite()
             && self
                 .best_feasible_s()
-                .is_none_or(|b| t <= b + 0.5 * T_TIE_RESOLUTION_S)
+                .is_none_or(|b| t < b - 0.5 * T_TIE_RESOLUTION_S)
     }
 }
 

@@ -148,11 +148,14 @@ fn every_optimizer_gives_the_answer_it_gave_with_its_own_loop() {
     assert_eq!(
         // The plan holds the decision variables after the repair, not the optimiser's point:
         // T and the evaluations pin the answer. Re-recorded for the CAPT assignment with its
-        // fixed floor: the optimal search now ends at T = 108.13614 s (the
+        // fixed floor: the optimal search ended at T = 108.13614 s (the
         // bottleneck assignment gave 0x405b08ea6995bc83, 108.13931 s, in 930 evaluations), and
         // the planner's floor search under `fixed` (108.13945 s) adds its 930 evaluations.
+        // Re-recorded again when the assignment became a function of the placement alone (the
+        // bottleneck refinement at R_min, not at the particle's radii; 0x405b08b6841fd538,
+        // 108.13614 s before): 108.13621 s.
         (plan.formation_time_s.to_bits(), plan.optimizer.evaluations),
-        (0x405b08b6841fd538, 1860),
+        (0x405b08b7bec03546, 1860),
         "ten vehicles: T = {} s",
         plan.formation_time_s
     );

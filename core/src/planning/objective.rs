@@ -767,7 +767,8 @@ impl<'a> ReconfigurationObjective<'a> {
     /// assignment rule, or `None` when it provably does not beat `bound`.
     ///
     /// `fixed`: vehicle i takes slot i. `optimal`: the CAPT assignment refined by bottleneck
-    /// swaps ([`ReconfigurationObjective::optimal_assignment`]), then the conflict repair
+    /// swaps at `R_min`, a function of the placement alone
+    /// ([`ReconfigurationObjective::placement_assignment`]), then the conflict repair
     /// ([`ReconfigurationObjective::repair_conflicts`]); the fixed assignment is evaluated
     /// too, and the better of the two by the feasibility rules is the candidate's (the fixed
     /// one on a tie only if it is strictly better). So at every point the `optimal`

@@ -126,7 +126,7 @@ pub trait PlacementFit: Sync {
     /// Whether [`EarliestArrivals::latest_s`] is a proven lower bound of the forming time of
     /// every candidate of its placement: under constant speeds, with every Dubins word (the
     /// length is then monotone in the radius, module docs) and the fixed assignment (the
-    /// optimal one reassigns per radius).
+    /// optimal one also tries the identity and the conflict repair's swaps).
     fn earliest_is_bound(&self) -> bool;
 
     /// The drift bound of the earliest forming time between placements: `Some` only when
