@@ -21,6 +21,12 @@
 //!    particles started as the paper's from streams of their own. It refines the radii freely
 //!    in every basin that steps 1 and 2 found good.
 //!
+//! **Swarms.** From [`SWARM_MIN_VEHICLES`] vehicles on, the hybrid runs the swarm search
+//! ([`crate::swarm_search`], over the placement only, its work per placement linear in the
+//! vehicles) with the whole budget instead of the three steps, and a PSO only when that found
+//! no feasible plan (with what is left, seeded with the search's best candidate); no bound is
+//! reported then.
+//!
 //! The result is the best candidate of any step (the executor keeps it), and the lower bound
 //! of T is step 1's (proven for a circle target under constant speeds with every word and the
 //! fixed assignment, heuristic otherwise: [`reform_core::optimizer::BoundKind`]).

@@ -1025,9 +1025,9 @@ impl PlacementFit for ReconfigurationObjective<'_> {
                 let vehicle = &self.problem.vehicles[i];
                 let fixed_speed = self.problem.options.speed_model == SpeedModel::Constant
                     && vehicle.v_min_mps == vehicle.v_max_mps;
-                let fit = if fixed_speed && w[0] <= t + 0.5 * T_TIE_RESOLUTION_S {
-                    VehicleFit::Radius(r_min)
-                } else if !sets_t && w[0] <= t && w[1] >= t && aim.window_fraction <= 0.0 {
+                let keeps_r_min = (fixed_speed && w[0] <= t + 0.5 * T_TIE_RESOLUTION_S)
+                    || (!sets_t && w[0] <= t && w[1] >= t && aim.window_fraction <= 0.0);
+                let fit = if keeps_r_min {
                     VehicleFit::Radius(r_min)
                 } else {
                     self.fit_vehicle(i, slot, t, aim.window_fraction, sets_t, &mut queries)
