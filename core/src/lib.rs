@@ -36,7 +36,7 @@ pub mod speed;
 use geometry::trig;
 pub use geometry::{angle, cc_steer, dubins, elongation, fresnel, math, path, pose, steering, wind};
 pub use planning::{
-    arrival, assignment, formation, objective, plan, plan_check, planner, problem, separation,
+    arrival, assignment, formation, objective, path_family, plan, plan_check, planner, problem, separation,
     separation_broad_phase, vehicle,
 };
 pub use search::{counted, executor, observer, optimizer, placement_fit};

@@ -4,6 +4,7 @@ pub mod arrival;
 pub mod assignment;
 pub mod formation;
 pub mod objective;
+pub mod path_family;
 pub mod plan;
 pub mod plan_check;
 pub mod planner;

@@ -8,6 +8,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use reform_core::dubins::{self, DubinsPath};
 use reform_core::plan::MinSeparation;
+use reform_core::plan::PlannedPath;
 use reform_core::profile_plan::{profile_tracks_separation, ProfileTrack};
 use reform_core::separation::{min_separation, PreparedTrack, Track, SEPARATION_CERTIFICATE_TOL_M};
 use reform_core::speed_profile::SpeedProfile;
@@ -112,7 +113,10 @@ fn random_profile(rng: &mut ChaCha8Rng, length_m: f64) -> SpeedProfile {
 fn profile_pairs_are_certified_against_brute_force() {
     let mut rng = ChaCha8Rng::seed_from_u64(77);
     for case in 0..30 {
-        let (p, q) = (random_path(&mut rng), random_path(&mut rng));
+        let (p, q) = (
+            PlannedPath::Dubins(random_path(&mut rng)),
+            PlannedPath::Dubins(random_path(&mut rng)),
+        );
         let (fp, fq) = (
             random_profile(&mut rng, p.length()),
             random_profile(&mut rng, q.length()),
@@ -147,9 +151,13 @@ fn a_profile_that_arrives_before_the_horizon_keeps_the_bound_over_the_tail() {
     // before T (the solver's tolerance) and waiting there; b from (2001, 0) west at 20 m/s to
     // its slot at 1001 m at T. In the last 0.1 ms b keeps closing in on the waiting a: the
     // minimum, 1 m, is at T, 2 mm below the distance at a's arrival.
-    let a_path = dubins::shortest(Pose::new(0.0, 0.0, 0.0), Pose::new(1000.0, 0.0, 0.0), 100.0).unwrap();
+    let a_path = PlannedPath::Dubins(
+        dubins::shortest(Pose::new(0.0, 0.0, 0.0), Pose::new(1000.0, 0.0, 0.0), 100.0).unwrap(),
+    );
     let west = std::f64::consts::PI;
-    let b_path = dubins::shortest(Pose::new(2001.0, 0.0, west), Pose::new(1001.0, 0.0, west), 100.0).unwrap();
+    let b_path = PlannedPath::Dubins(
+        dubins::shortest(Pose::new(2001.0, 0.0, west), Pose::new(1001.0, 0.0, west), 100.0).unwrap(),
+    );
     let t_end = 50.0;
     let a_profile = SpeedProfile::constant(1000.0, 1000.0 / (t_end - 1e-4));
     let b_profile = SpeedProfile::constant(1000.0, 1000.0 / t_end);

@@ -20,6 +20,10 @@
 //!                            # for the time keeping against gusts; default 0
 //! formation_speed_mps = 17.5 # profile model: speed at the slots; default the midpoint of
 //!                            # the speed range common to all vehicles
+//! path = "dubins"            # path family: "dubins" (default) or "clothoid" (continuous
+//!                            # curvature, docs/paths.md)
+//! roll_rate_deg_s = 10.0     # clothoid only: roll-rate limit; default 10 deg/s
+//!                            # (path_family::DEFAULT_ROLL_RATE_DEG_S)
 //! [optimizer]                # optional; default: none (the planner chooses). typetag:
 //! type = "pso"               # `type` names the optimiser, the other keys are its settings
 //! [budget]                   # optional; default: none (the planner chooses)
@@ -65,6 +69,7 @@ use reform_core::limits::{
     MIN_ACCEL_MPS2, MIN_SPEED_MPS, MIN_TURN_RADIUS_M,
 };
 use reform_core::optimizer::{Budget, Optimizer};
+use reform_core::path_family::{PathFamily, DEFAULT_ROLL_RATE_DEG_S};
 use reform_core::planner::Planner;
 use reform_core::problem::{PlannerOptions, Problem, SlotAssignment, SpeedModel};
 use reform_core::vehicle::{Vehicle, DEFAULT_ACCEL_MAX_MPS2};
@@ -101,6 +106,23 @@ pub struct PlannerSection {
     /// Airspeed reserve at both ends of the envelope, m/s (constant speed model).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed_reserve_mps: Option<f64>,
+    /// Path family: `"dubins"` (default) or `"clothoid"` ([`reform_core::path_family`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub path: Option<PathName>,
+    /// Roll-rate limit of the clothoid family, degrees per second (default
+    /// [`DEFAULT_ROLL_RATE_DEG_S`]); only with `path = "clothoid"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roll_rate_deg_s: Option<f64>,
+}
+
+/// The names of the path families in a scenario's `[planner] path`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PathName {
+    /// Dubins paths (the default).
+    Dubins,
+    /// Continuous-curvature paths within the roll-rate limit `roll_rate_deg_s`.
+    Clothoid,
 }
 
 impl PlannerSection {
@@ -117,7 +139,29 @@ impl PlannerSection {
             formation_speed_mps: self.formation_speed_mps.or(d.formation_speed_mps),
             wind: d.wind,
             speed_reserve_mps: self.speed_reserve_mps.unwrap_or(d.speed_reserve_mps),
+            path_family: match self.path {
+                None | Some(PathName::Dubins) => d.path_family,
+                Some(PathName::Clothoid) => PathFamily::Clothoid {
+                    roll_rate_deg_s: self.roll_rate_deg_s.unwrap_or(DEFAULT_ROLL_RATE_DEG_S),
+                },
+            },
         }
+    }
+
+    /// Checks the keys that only make sense together: `roll_rate_deg_s` needs
+    /// `path = "clothoid"`.
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidParameter`] naming `planner.roll_rate_deg_s` and its value.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        if let (Some(rate), false) = (self.roll_rate_deg_s, self.path == Some(PathName::Clothoid)) {
+            return Err(CoreError::invalid(
+                "planner.roll_rate_deg_s",
+                rate,
+                "applies to path = \"clothoid\" only (the Dubins family has no roll-rate limit)",
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -513,6 +557,7 @@ impl ScenarioFile {
             .enumerate()
             .map(|(i, v)| v.to_vehicle(&format!("vehicles[{i}]")))
             .collect::<Result<Vec<_>, _>>()?;
+        self.planner.validate()?;
         let mut options = self.planner.to_options();
         if let Some(w) = &self.wind {
             options.wind = w.to_wind()?;
@@ -562,7 +607,13 @@ fn planner_field(e: CoreError) -> CoreError {
 fn is_option(field: &str) -> bool {
     matches!(
         field,
-        "d_min_m" | "rho_max_m" | "words" | "formation_speed_mps" | "speed_reserve_mps"
+        "d_min_m"
+            | "rho_max_m"
+            | "words"
+            | "formation_speed_mps"
+            | "speed_reserve_mps"
+            | "roll_rate_deg_s"
+            | "path"
     )
 }
 

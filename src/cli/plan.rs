@@ -5,6 +5,7 @@ use anyhow::Context;
 use clap::Args;
 use reform_core::observer::{Observer, Progress, StopFlag};
 use reform_core::path::Path as _;
+use reform_core::path_family::PathFamily;
 use reform_core::plan::Plan;
 use reform_core::problem::{Problem, SpeedModel};
 use reform_scenario::paper_cases;
@@ -47,6 +48,15 @@ pub struct PlanArgs {
     /// `[v_min + R, v_max - R]`, leaving the flight's time keeping room against gusts.
     #[arg(long, value_name = "R_MPS", allow_hyphen_values = true)]
     pub speed_reserve_mps: Option<f64>,
+    /// Path family (overrides the scenario's `planner.path`): `dubins`, arcs and straights (the
+    /// paper), or `clothoid`, continuous-curvature paths whose bank angle changes within the
+    /// roll-rate limit (docs/paths.md).
+    #[arg(long, value_name = "FAMILY", value_parser = ["dubins", "clothoid"])]
+    pub path: Option<String>,
+    /// Roll-rate limit of the clothoid family, deg/s (overrides the scenario's
+    /// `planner.roll_rate_deg_s`; default 10 deg/s); only with the clothoid family.
+    #[arg(long, value_name = "DEG_S", allow_hyphen_values = true)]
+    pub roll_rate_deg_s: Option<f64>,
 }
 
 /// What to plan: a scenario and a title.
@@ -93,6 +103,20 @@ pub fn run(a: PlanArgs) -> anyhow::Result<ExitCode> {
         Some("profile") => job.scenario.problem.options.speed_model = SpeedModel::Profile,
         Some("constant") => job.scenario.problem.options.speed_model = SpeedModel::Constant,
         _ => {}
+    }
+    let options = &mut job.scenario.problem.options;
+    match a.path.as_deref() {
+        Some("dubins") => options.path_family = PathFamily::Dubins,
+        Some("clothoid") if options.path_family.is_dubins() => options.path_family = PathFamily::CLOTHOID,
+        _ => {}
+    }
+    if let Some(rate) = a.roll_rate_deg_s {
+        if options.path_family.is_dubins() {
+            anyhow::bail!("--roll-rate-deg-s {rate}: applies to the clothoid family only (--path clothoid)");
+        }
+        options.path_family = PathFamily::Clothoid {
+            roll_rate_deg_s: rate,
+        };
     }
     let started = Instant::now();
     let run = job.scenario.into_run()?;
@@ -195,6 +219,8 @@ pub fn run_default() -> anyhow::Result<ExitCode> {
         speed_model: None,
         wind: None,
         speed_reserve_mps: None,
+        path: None,
+        roll_rate_deg_s: None,
     })
 }
 
@@ -205,6 +231,11 @@ fn print_table(title: &str, plan: &Plan, problem: &Problem, planning_s: f64) -> 
             "wind {:.1} m/s from {:.0} deg: paths in the air frame, speeds are airspeeds, slots reached over the ground at T",
             plan.wind().speed_mps(),
             plan.wind().from_rad().to_degrees()
+        )?;
+    }
+    if let Some(rate) = plan.problem.path_family.roll_rate_deg_s() {
+        outln!(
+            "path family clothoid: continuous curvature, roll rate within {rate} deg/s at each vehicle's v_max"
         )?;
     }
     outln!()?;

@@ -26,7 +26,6 @@
 use crate::dubins::DubinsPath;
 use crate::path::{Path, Segment};
 use crate::pose::Pose;
-use crate::separation::Track;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, TAU};
 
@@ -335,71 +334,11 @@ impl Path for ElongatedPath {
     }
 }
 
-/// An elongated path flown at one constant speed from time 0: a [`Track`] of the separation
-/// scan, for plans in which some vehicle flies an extension.
-#[derive(Debug, Clone)]
-pub struct ElongatedTrack {
-    /// The segments of the path.
-    pieces: Vec<Segment>,
-    /// Arc length at the end of each segment, metres.
-    ends_m: Vec<f64>,
-    /// Speed, m/s.
-    speed_mps: f64,
-    /// Largest curvature magnitude of the segments, 1/m.
-    max_curvature: f64,
-}
-
-impl ElongatedTrack {
-    /// The track of `path` flown at `speed_mps`.
-    pub fn new(path: &ElongatedPath, speed_mps: f64) -> Self {
-        let pieces = path.pieces();
-        let mut ends_m = Vec::with_capacity(pieces.len());
-        let mut total = 0.0;
-        for p in &pieces {
-            total += p.length_m;
-            ends_m.push(total);
-        }
-        let max_curvature = pieces.iter().map(|p| p.curvature_start.abs()).fold(0.0, f64::max);
-        ElongatedTrack {
-            pieces,
-            ends_m,
-            speed_mps,
-            max_curvature,
-        }
-    }
-}
-
-impl Track for ElongatedTrack {
-    fn state_at(&self, t: f64) -> ([f64; 2], [f64; 2]) {
-        let s = self.speed_mps * t.max(0.0);
-        let k = self
-            .ends_m
-            .partition_point(|&end| end < s)
-            .min(self.pieces.len().saturating_sub(1));
-        let Some(piece) = self.pieces.get(k) else {
-            return ([f64::NAN; 2], [0.0; 2]);
-        };
-        let begin = if k == 0 { 0.0 } else { self.ends_m[k - 1] };
-        let local = (s - begin).max(0.0).min(piece.length_m);
-        let p = advance(piece.start, piece.curvature_start, local);
-        let (sin_h, cos_h) = p.heading.sin_cos();
-        ([p.x, p.y], [self.speed_mps * cos_h, self.speed_mps * sin_h])
-    }
-
-    fn speed_bound_mps(&self) -> f64 {
-        self.speed_mps
-    }
-
-    /// Centripetal acceleration on the tightest arc, `v^2 kappa_max`.
-    fn accel_bound_mps2(&self) -> f64 {
-        self.speed_mps * self.speed_mps * self.max_curvature
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::dubins;
+    use crate::separation::{SegmentTrack, Track};
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -522,9 +461,9 @@ mod tests {
                 })
                 .collect();
             let horizon = paths.iter().map(Path::length).fold(0.0, f64::max) / 20.0;
-            let tracks: Vec<ElongatedTrack> = paths
+            let tracks: Vec<SegmentTrack> = paths
                 .iter()
-                .map(|p| ElongatedTrack::new(p, p.length() / horizon))
+                .map(|p| SegmentTrack::new(p, p.length() / horizon))
                 .collect();
             for (p, tr) in paths.iter().zip(&tracks) {
                 for k in 0..=50 {

@@ -4,7 +4,7 @@
 //! Kept as one function per speed model so that the objective and the planner do not depend on
 //! which one is in use.
 
-use crate::dubins::DubinsPath;
+use crate::path::Path;
 use crate::problem::{Problem, SpeedModel};
 use crate::profile_plan::{problem_formation_speed_mps, profile_window_s};
 use crate::vehicle::Vehicle;
@@ -30,7 +30,8 @@ pub fn constant_speed_window_with_reserve_s(vehicle: &Vehicle, length_m: f64, re
 /// `SpeedModel::Profile`: from the vehicle's current speed to the formation speed
 /// within its speed, acceleration and bank limits ([`profile_window_s`]; empty, `[l / v_max,
 /// 0]`, when no such profile exists or the vehicles have no common speed).
-pub fn arrival_window_s(problem: &Problem, i: usize, path: &DubinsPath) -> [f64; 2] {
+#[inline]
+pub fn arrival_window_s<P: Path + ?Sized>(problem: &Problem, i: usize, path: &P) -> [f64; 2] {
     let vehicle = &problem.vehicles[i];
     match problem.options.speed_model {
         SpeedModel::Constant => {

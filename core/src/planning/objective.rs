@@ -38,14 +38,14 @@
 use crate::arrival::{arrival_window_s, constant_speed_window_s};
 use crate::assignment::{capt_assignment, refine_bottleneck};
 use crate::dubins::{self, DubinsPath, WordSet};
-use crate::elongation::{elongate, ElongatedPath, ElongatedTrack, Extension};
+use crate::elongation::{elongate, Extension};
 use crate::error::CoreError;
 use crate::optimizer::{Fitness, Objective, SearchSpace};
 use crate::placement_fit::{EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit};
-use crate::plan::MinSeparation;
+use crate::plan::{MinSeparation, PlannedPath};
 use crate::pose::Pose;
 use crate::problem::{Problem, SlotAssignment, SpeedModel};
-use crate::separation::{min_separation_until, PreparedTrack};
+use crate::separation::{min_separation_until, PreparedTrack, SegmentTrack};
 use crate::wind::{forming_time_search, Wind};
 use std::sync::Mutex;
 
@@ -133,7 +133,7 @@ pub struct Evaluation {
     pub assignment: Vec<usize>,
     /// The path of each vehicle (with the chosen word set; when no word of the set joins the
     /// poses, the shortest path of the full set, and the candidate is infeasible).
-    pub paths: Vec<DubinsPath>,
+    pub paths: Vec<PlannedPath>,
     /// Whether each vehicle has a path of the chosen word set.
     pub has_path: Vec<bool>,
     /// The elongation of each vehicle's path, when it flies one ([`crate::elongation`]).
@@ -188,7 +188,7 @@ impl Evaluation {
 /// What [`ReconfigurationObjective::arrivals`] gives: per vehicle its path, whether the word
 /// set has it and its window, and the latest earliest arrival `T`.
 struct Arrivals {
-    paths: Vec<DubinsPath>,
+    paths: Vec<PlannedPath>,
     has_path: Vec<bool>,
     windows_s: Vec<[f64; 2]>,
     t: f64,
@@ -320,11 +320,13 @@ impl<'a> ReconfigurationObjective<'a> {
 
     /// Shortest path of vehicle `i` to `slot` with radius `rho`, and whether the word set has
     /// one.
-    fn path_to(&self, i: usize, slot: Pose, rho: f64) -> (DubinsPath, bool) {
-        let start = self.problem.vehicles[i].start;
-        match dubins::shortest_in(start, slot, rho, self.problem.options.words) {
+    fn path_to(&self, i: usize, slot: Pose, rho: f64) -> (PlannedPath, bool) {
+        let vehicle = &self.problem.vehicles[i];
+        let start = vehicle.start;
+        let family = &self.problem.options.path_family;
+        match family.shortest_in(vehicle, start, slot, rho, self.problem.options.words) {
             Ok(p) => (p, true),
-            Err(_) => match dubins::shortest_in(start, slot, rho, WordSet::ALL) {
+            Err(_) => match family.shortest_in(vehicle, start, slot, rho, WordSet::ALL) {
                 Ok(p) => (p, false),
                 // Unreachable for validated, finite inputs; a degenerate stand-in keeps the
                 // evaluation total (and the candidate infeasible).
@@ -415,7 +417,7 @@ impl<'a> ReconfigurationObjective<'a> {
         rho: f64,
         length_m: f64,
         t: f64,
-    ) -> Option<(DubinsPath, [f64; 2])> {
+    ) -> Option<(PlannedPath, [f64; 2])> {
         let k = self.free.len();
         let try_radius = |r: f64| {
             let (p, ok) = self.path_to(i, slot, r);
@@ -535,9 +537,12 @@ impl<'a> ReconfigurationObjective<'a> {
                     windows_s[i] = w;
                     continue;
                 }
+                // Only Dubins paths are elongated (the clothoid family refuses fixed-speed
+                // vehicles, crate::path_family).
                 let elongated = (fixed_speed && t.is_finite())
-                    .then(|| elongate(&paths[i], vehicle.r_min_m, t * vehicle.v_min_mps))
-                    .flatten();
+                    .then(|| paths[i].as_dubins())
+                    .flatten()
+                    .and_then(|base| elongate(base, vehicle.r_min_m, t * vehicle.v_min_mps));
                 match elongated {
                     Some(e) => {
                         let length_m = paths[i].length() + e.extension.map_or(0.0, |x| x.added_length_m());
@@ -647,22 +652,24 @@ impl<'a> ReconfigurationObjective<'a> {
             e.fitness.violation = f64::INFINITY;
             return;
         }
-        e.separation = if e.extensions.iter().all(Option::is_none) {
-            let tracks: Vec<PreparedTrack> = e
-                .paths
-                .iter()
+        let dubins: Option<Vec<&DubinsPath>> = if e.extensions.iter().all(Option::is_none) {
+            e.paths.iter().map(PlannedPath::as_dubins).collect()
+        } else {
+            None
+        };
+        e.separation = if let Some(dubins) = dubins {
+            let tracks: Vec<PreparedTrack> = dubins
+                .into_iter()
                 .zip(&e.speeds_mps)
                 .map(|(path, &speed_mps)| PreparedTrack::new(path, speed_mps))
                 .collect();
             min_separation_until(&tracks, e.formation_time_s, stop_below_m)
         } else {
-            let tracks: Vec<ElongatedTrack> = (0..e.paths.len())
+            // Elongated or clothoid paths: their segments.
+            let tracks: Vec<SegmentTrack> = (0..e.paths.len())
                 .map(|i| {
-                    let path = ElongatedPath {
-                        base: e.paths[i],
-                        extension: e.extensions[i],
-                    };
-                    ElongatedTrack::new(&path, e.speeds_mps[i])
+                    let path = e.paths[i].clone().with_extension(e.extensions[i]);
+                    SegmentTrack::new(&path, e.speeds_mps[i])
                 })
                 .collect();
             min_separation_until(&tracks, e.formation_time_s, stop_below_m)
@@ -1085,13 +1092,13 @@ impl PlacementFit for ReconfigurationObjective<'_> {
 
 /// A degenerate stand-in path (NaN segment lengths) for a vehicle that has no usable path:
 /// keeps the evaluation total, and any candidate that uses it infeasible or infinitely late.
-fn unreachable_path(start: Pose, radius_m: f64) -> DubinsPath {
-    DubinsPath {
+fn unreachable_path(start: Pose, radius_m: f64) -> PlannedPath {
+    PlannedPath::Dubins(DubinsPath {
         start,
         radius_m,
         word: dubins::DubinsWord::Lsl,
         segment_lengths_m: [f64::NAN; 3],
-    }
+    })
 }
 
 /// The radius bound of vehicle `i`: the problem's `rho_max_m`, or [`DEFAULT_RHO_MAX_FACTOR`]

@@ -37,11 +37,13 @@
 //! Every plan is made by [`Plan::new`], which derives `success` from the violations and the
 //! separation verdict from the minimum separation's certified lower bound.
 
+use crate::cc_steer::CcPath;
 use crate::dubins::{DubinsPath, WordSet};
 use crate::elongation::ElongatedPath;
 use crate::formation::PlacementVariable;
 use crate::optimizer::{Fitness, LowerBound, OptimizationResult};
 use crate::path::{Path, Segment};
+use crate::path_family::PathFamily;
 use crate::pose::Pose;
 use crate::problem::{Problem, SlotAssignment, SpeedModel};
 use crate::speed_profile::SpeedProfile;
@@ -173,9 +175,11 @@ impl fmt::Display for Violation {
     }
 }
 
-/// A vehicle's planned path, tagged by its family (`"family": "dubins"`), so that other path
-/// families can join the plan file without changing the layout of the existing one.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// A vehicle's planned path, tagged by its family (`"family": "dubins"`): the one path type of
+/// every path family ([`crate::path_family`]) that the objective, the separation, the arrival
+/// windows, the speed profiles, the plan file, its check, the simulator and the mission export
+/// work with.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "family", rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum PlannedPath {
@@ -185,6 +189,10 @@ pub enum PlannedPath {
     /// vehicle's minimum radius ([`crate::elongation`]): `base` (the Dubins path) and
     /// `extension`.
     ElongatedDubins(ElongatedPath),
+    /// A continuous-curvature path ([`crate::cc_steer`]): start pose, radius, the largest
+    /// sharpness `sharpness_max_per_m2` it was planned with, word, and its segments (straights,
+    /// arcs and clothoid transitions, each with its start pose and end curvatures).
+    Clothoid(CcPath),
 }
 
 impl PlannedPath {
@@ -192,40 +200,57 @@ impl PlannedPath {
     pub fn as_dubins(&self) -> Option<&DubinsPath> {
         match self {
             PlannedPath::Dubins(p) => Some(p),
-            PlannedPath::ElongatedDubins(_) => None,
+            _ => None,
         }
     }
 
-    /// The Dubins path the path is made of: the path itself, or the base of an elongated path.
-    pub fn base_dubins(&self) -> &DubinsPath {
+    /// The Dubins path the path is made of: the path itself, or the base of an elongated path
+    /// (`None` for other families).
+    pub fn base_dubins(&self) -> Option<&DubinsPath> {
         match self {
-            PlannedPath::Dubins(p) => p,
-            PlannedPath::ElongatedDubins(p) => &p.base,
+            PlannedPath::Dubins(p) => Some(p),
+            PlannedPath::ElongatedDubins(p) => Some(&p.base),
+            PlannedPath::Clothoid(_) => None,
         }
     }
 
-    /// The path of `base` with `extension`: an elongated path when there is an extension,
-    /// the Dubins path itself otherwise.
-    pub fn with_extension(base: DubinsPath, extension: Option<crate::elongation::Extension>) -> Self {
-        match extension {
-            None => PlannedPath::Dubins(base),
-            Some(e) => PlannedPath::ElongatedDubins(ElongatedPath {
+    /// The path with `extension`: an elongated path when there is an extension and the path is
+    /// a Dubins path, the path itself otherwise (only Dubins paths are elongated).
+    pub fn with_extension(self, extension: Option<crate::elongation::Extension>) -> Self {
+        match (self, extension) {
+            (PlannedPath::Dubins(base), Some(e)) => PlannedPath::ElongatedDubins(ElongatedPath {
                 base,
                 extension: Some(e),
             }),
+            (p, _) => p,
+        }
+    }
+
+    /// The family's name, as the plan file tags it (`dubins`, `elongated_dubins`, `clothoid`).
+    pub fn family_name(&self) -> &'static str {
+        match self {
+            PlannedPath::Dubins(_) => "dubins",
+            PlannedPath::ElongatedDubins(_) => "elongated_dubins",
+            PlannedPath::Clothoid(_) => "clothoid",
         }
     }
 
     /// Start pose.
     pub fn start(&self) -> Pose {
-        self.base_dubins().start
+        match self {
+            PlannedPath::Dubins(p) => p.start,
+            PlannedPath::ElongatedDubins(p) => p.base.start,
+            PlannedPath::Clothoid(p) => p.start,
+        }
     }
 
     /// Total length, metres.
+    #[inline]
     pub fn length(&self) -> f64 {
         match self {
             PlannedPath::Dubins(p) => p.length(),
             PlannedPath::ElongatedDubins(p) => Path::length(p),
+            PlannedPath::Clothoid(p) => p.length(),
         }
     }
 
@@ -234,6 +259,7 @@ impl PlannedPath {
         match self {
             PlannedPath::Dubins(p) => p.pose_at(s),
             PlannedPath::ElongatedDubins(p) => Path::pose_at(p, s),
+            PlannedPath::Clothoid(p) => Path::pose_at(p, s),
         }
     }
 
@@ -242,27 +268,52 @@ impl PlannedPath {
         self.pose_at(self.length())
     }
 
+    /// The turning radius the path was planned with (its decision variable), metres: the
+    /// Dubins radius, the base's radius of an elongated path, the clothoid path's radius (its
+    /// largest curvature is the inverse).
+    pub fn radius_m(&self) -> f64 {
+        match self {
+            PlannedPath::Dubins(p) => p.radius_m,
+            PlannedPath::ElongatedDubins(p) => p.base.radius_m,
+            PlannedPath::Clothoid(p) => p.radius_m,
+        }
+    }
+
     /// The smallest turning radius along the path, metres (infinite for a path of straights).
     pub fn min_radius_m(&self) -> f64 {
         match self {
             PlannedPath::Dubins(p) => p.radius_m,
             PlannedPath::ElongatedDubins(p) => p.min_radius_m(),
+            PlannedPath::Clothoid(p) => p.radius_m,
         }
+    }
+
+    /// An upper bound of the curvature magnitude along the path, 1/m: the inverse of
+    /// [`PlannedPath::min_radius_m`] (for a clothoid path, the inverse of its radius, which its
+    /// transitions reach at most).
+    pub fn max_curvature_per_m(&self) -> f64 {
+        1.0 / self.min_radius_m()
     }
 
     /// The same path moved by `(dx_m, dy_m)`.
     pub fn translated(&self, dx_m: f64, dy_m: f64) -> Self {
-        let mut out = *self;
-        let base = match &mut out {
-            PlannedPath::Dubins(p) => p,
-            PlannedPath::ElongatedDubins(p) => &mut p.base,
-        };
-        base.start = Pose::new(base.start.x + dx_m, base.start.y + dy_m, base.start.heading);
+        let mut out = self.clone();
+        let shift = |p: &mut Pose| *p = Pose::new(p.x + dx_m, p.y + dy_m, p.heading);
+        match &mut out {
+            PlannedPath::Dubins(p) => shift(&mut p.start),
+            PlannedPath::ElongatedDubins(p) => shift(&mut p.base.start),
+            PlannedPath::Clothoid(p) => {
+                shift(&mut p.start);
+                for seg in &mut p.segments {
+                    shift(&mut seg.start);
+                }
+            }
+        }
         out
     }
 
     /// A short name of the path's shape for tables, e.g. `LSR` (`LSR+trombone` when
-    /// elongated).
+    /// elongated, `LSR~cc` for a continuous-curvature path).
     pub fn shape(&self) -> String {
         match self {
             PlannedPath::Dubins(p) => p.word.to_string(),
@@ -270,6 +321,7 @@ impl PlannedPath {
                 None => p.base.word.to_string(),
                 Some(e) => format!("{}+{}", p.base.word, e.name()),
             },
+            PlannedPath::Clothoid(p) => format!("{}~cc", p.word),
         }
     }
 }
@@ -277,6 +329,12 @@ impl PlannedPath {
 impl From<DubinsPath> for PlannedPath {
     fn from(p: DubinsPath) -> Self {
         PlannedPath::Dubins(p)
+    }
+}
+
+impl From<CcPath> for PlannedPath {
+    fn from(p: CcPath) -> Self {
+        PlannedPath::Clothoid(p)
     }
 }
 
@@ -293,6 +351,7 @@ impl Path for PlannedPath {
         match self {
             PlannedPath::Dubins(p) => Path::curvature_at(p, s),
             PlannedPath::ElongatedDubins(p) => Path::curvature_at(p, s),
+            PlannedPath::Clothoid(p) => Path::curvature_at(p, s),
         }
     }
 
@@ -300,6 +359,7 @@ impl Path for PlannedPath {
         match self {
             PlannedPath::Dubins(p) => Path::segments(p),
             PlannedPath::ElongatedDubins(p) => Path::segments(p),
+            PlannedPath::Clothoid(p) => Path::segments(p),
         }
     }
 }
@@ -389,6 +449,11 @@ pub struct ProblemEcho {
     /// file) for a calm-air plan.
     #[serde(default, skip_serializing_if = "Wind::is_calm")]
     pub wind: Wind,
+    /// The path family the plan is made with, and its parameters (the roll-rate limit of the
+    /// clothoid family, `{"family": "clothoid", "roll_rate_deg_s": 10.0}`); Dubins (and left out
+    /// of the file) by default.
+    #[serde(default, skip_serializing_if = "PathFamily::is_dubins")]
+    pub path_family: PathFamily,
     /// The target formation as a scenario names it (`type` and its parameters); a plan made
     /// from given slots without a formation holds `{"type": "given_slots"}`.
     pub formation: serde_json::Value,
@@ -415,6 +480,7 @@ impl ProblemEcho {
             speed_reserve_mps: problem.options.speed_reserve_mps,
             radius_bounds_m,
             wind: problem.options.wind,
+            path_family: problem.options.path_family,
             formation: serde_json::to_value(&problem.target)
                 .unwrap_or_else(|e| serde_json::json!({ "type": "unknown", "error": e.to_string() })),
         }
@@ -433,6 +499,7 @@ impl ProblemEcho {
             speed_reserve_mps: 0.0,
             radius_bounds_m,
             wind: Wind::CALM,
+            path_family: PathFamily::Dubins,
             formation: serde_json::json!({ "type": "given_slots" }),
         }
     }

@@ -8,10 +8,14 @@
 //!   vehicle limits, a valid `d_min`, one radius bound per vehicle, distinct slots;
 //! - the wind (when the plan is made for one): finite, no faster than
 //!   [`crate::limits::MAX_SPEED_MPS`];
-//! - each path: finite, starting at its vehicle's start pose ([`START_POSITION_TOL_M`]) and
+//! - each path: of the plan's family (`problem.path_family`), finite, starting at its vehicle's start pose ([`START_POSITION_TOL_M`]) and
 //!   ending on its slot pose ([`END_POSITION_TOL_M`]; in a wind-aware plan, on the slot's
 //!   air-frame target `G - W T`, docs/model.md (23): the ground track ends on the slot at T), with a turning radius of at least `r_min`
-//!   and at most the radius bound, equal to its named decision variable when the plan has one;
+//!   and at most the radius bound, equal to its named decision variable when the plan has one; a
+//!   clothoid path also continuous in pose and curvature from segment to segment (each segment
+//!   integrated exactly, [`crate::fresnel`]), level at both ends, with curvature at most
+//!   `1 / radius` and sharpness at most the roll-rate limit's `sigma_max` at the vehicle's
+//!   `v_max` (`check_clothoid`);
 //! - each speed: finite and positive; with a profile, the profile is consistent (arrays of equal
 //!   length, finite, arc lengths from 0 to the path length, times from 0 increasing, arc length
 //!   gained equal to the speed integrated, [`PROFILE_CONSISTENCY_TOL_M`]);
@@ -30,13 +34,14 @@
 //! The first failed check is the error ([`CoreError::PlanCheck`]), naming the check, the
 //! vehicle and the field.
 
-use crate::elongation::{ElongatedPath, ElongatedTrack, Extension};
+use crate::cc_steer::CcPath;
+use crate::elongation::{ElongatedPath, Extension};
 use crate::error::CoreError;
 use crate::plan::{MinSeparation, Plan, PlannedPath, Violation, PLAN_SCHEMA_VERSION};
 use crate::pose::Pose;
 use crate::problem::SpeedModel;
 use crate::profile_plan::{profile_tracks_separation, ProfileTrack};
-use crate::separation::{min_separation, PreparedTrack};
+use crate::separation::{min_separation, PreparedTrack, SegmentTrack};
 use crate::speed_profile::SpeedProfile;
 use crate::speed_qp::ARRIVAL_TOLERANCE_S;
 
@@ -96,6 +101,25 @@ pub const SEPARATION_CLAIM_TOL_M: f64 = 1e-6;
 /// recomputed: the planner computes it from the same two numbers, which JSON keeps exactly, so
 /// only the rounding of one subtraction and one division remains.
 pub const LOWER_BOUND_GAP_TOL: f64 = 1e-12;
+
+/// Most segments of a continuous-curvature path: three turns of three pieces each (clothoid,
+/// arc, clothoid) for the CCC words; a CSC word has at most seven.
+pub const MAX_CLOTHOID_SEGMENTS: usize = 9;
+
+/// How far a clothoid path's segment may start from where the segment before it ends,
+/// metres: the planner starts each segment at the exact integral of the one before
+/// ([`crate::fresnel::segment_pose_at`], the function this check calls), so any difference is an
+/// edit; a micrometre, as [`START_POSITION_TOL_M`].
+pub const SEGMENT_JOIN_TOL_M: f64 = 1e-6;
+
+/// How far a segment's start curvature may differ from the end curvature of the segment before
+/// it, 1/m: the planner gives both the same number; 1e-12 1/m is a bank-angle jump far below a
+/// nanoradian on the turns of interest.
+pub const CURVATURE_JOIN_TOL_PER_M: f64 = 1e-12;
+
+/// Relative tolerance of the curvature and sharpness limits of a clothoid path: the planner's
+/// transitions are `kappa / sigma` long, and dividing back rounds by a few ulps.
+pub const SHARPNESS_CHECK_REL_TOL: f64 = 1e-9;
 
 /// What [`check_plan`] recomputed.
 #[derive(Debug, Clone, PartialEq)]
@@ -405,32 +429,55 @@ fn check_path(plan: &Plan, k: usize) -> Result<(), CoreError> {
     let vp = &plan.vehicles[k];
     let veh = &plan.problem.vehicles[k];
     let id = vp.id.as_str();
-    // The Dubins path itself, or the base of an elongated one (whose extension is checked
-    // below; its fields are under `path.base`).
-    let (d, prefix) = match &vp.path {
-        PlannedPath::Dubins(d) => (d, "path"),
+    // The Dubins path itself, the base of an elongated one (whose extension is checked
+    // below; its fields are under `path.base`), or a clothoid path.
+    let prefix = match &vp.path {
         PlannedPath::ElongatedDubins(e) => {
             check_extension(e, veh.r_min_m, k, id, plan.problem.speed_model)?;
-            (&e.base, "path.base")
+            "path.base"
         }
+        _ => "path",
     };
     let field = |f: &str| format!("vehicles[{k}].{}", f.replacen("path", prefix, 1));
     // The end is the path flown's, extension included.
     let flown_field = format!("vehicles[{k}].path");
-    finite_pose(d.start, &field("path.start"), id)?;
+    let family = plan.problem.path_family;
+    let clothoid = matches!(vp.path, PlannedPath::Clothoid(_));
+    if clothoid == family.is_dubins() {
+        return Err(refuse(
+            "path family",
+            Some(id),
+            format!("vehicles[{k}].path.family"),
+            format!(
+                "{}: the plan is made with the {} family (problem.path_family)",
+                vp.path.family_name(),
+                family.name()
+            ),
+        ));
+    }
+    let path_start = vp.path.start();
+    finite_pose(path_start, &field("path.start"), id)?;
     finite_pose(vp.slot_pose, &field("slot_pose"), id)?;
-    for (j, &l) in d.segment_lengths_m.iter().enumerate() {
-        if !(l.is_finite() && (0.0..=crate::limits::MAX_LENGTH_M).contains(&l)) {
-            return Err(refuse(
-                "path segments",
-                Some(id),
-                field(&format!("path.segment_lengths_m[{j}]")),
-                format!("{l} is not a length in [0, {}] m", crate::limits::MAX_LENGTH_M),
-            ));
+    match &vp.path {
+        PlannedPath::Clothoid(c) => {
+            let sigma_max = family.sharpness_per_m2(veh).unwrap_or(f64::NAN);
+            check_clothoid(c, sigma_max, k, id)?;
+        }
+        PlannedPath::Dubins(d) | PlannedPath::ElongatedDubins(ElongatedPath { base: d, .. }) => {
+            for (j, &l) in d.segment_lengths_m.iter().enumerate() {
+                if !(l.is_finite() && (0.0..=crate::limits::MAX_LENGTH_M).contains(&l)) {
+                    return Err(refuse(
+                        "path segments",
+                        Some(id),
+                        field(&format!("path.segment_lengths_m[{j}]")),
+                        format!("{l} is not a length in [0, {}] m", crate::limits::MAX_LENGTH_M),
+                    ));
+                }
+            }
         }
     }
     let [r_min, rho_max] = plan.problem.radius_bounds_m[k];
-    let r = d.radius_m;
+    let r = vp.path.radius_m();
     if !(r.is_finite() && r >= veh.r_min_m && r >= r_min) {
         return Err(refuse(
             "turning radius",
@@ -459,12 +506,12 @@ fn check_path(plan: &Plan, k: usize) -> Result<(), CoreError> {
         }
     }
     let start = veh.start;
-    let off_m = d.start.distance_to(&start);
+    let off_m = path_start.distance_to(&start);
     if off_m > START_POSITION_TOL_M {
-        let (fx, value) = if (d.start.x - start.x).abs() >= (d.start.y - start.y).abs() {
-            ("path.start.x", d.start.x)
+        let (fx, value) = if (path_start.x - start.x).abs() >= (path_start.y - start.y).abs() {
+            ("path.start.x", path_start.x)
         } else {
-            ("path.start.y", d.start.y)
+            ("path.start.y", path_start.y)
         };
         return Err(refuse(
             "path start",
@@ -476,7 +523,7 @@ fn check_path(plan: &Plan, k: usize) -> Result<(), CoreError> {
             ),
         ));
     }
-    let dh = crate::angle::signed_difference(d.start.heading, start.heading).abs();
+    let dh = crate::angle::signed_difference(path_start.heading, start.heading).abs();
     if dh > START_HEADING_TOL_RAD {
         return Err(refuse(
             "path start",
@@ -484,7 +531,7 @@ fn check_path(plan: &Plan, k: usize) -> Result<(), CoreError> {
             field("path.start.heading"),
             format!(
                 "{} rad differs from the vehicle's start heading {} rad",
-                d.start.heading, start.heading
+                path_start.heading, start.heading
             ),
         ));
     }
@@ -524,6 +571,113 @@ fn check_path(plan: &Plan, k: usize) -> Result<(), CoreError> {
                 end.heading, slot.heading
             ),
         ));
+    }
+    Ok(())
+}
+
+/// A clothoid path's own claims, recomputed without its planner (module docs): at most
+/// [`MAX_CLOTHOID_SEGMENTS`] segments of finite lengths; the first starting at the path's start
+/// with zero curvature, each next one where the previous one ends by its exact integral
+/// ([`crate::fresnel`], [`SEGMENT_JOIN_TOL_M`], [`START_HEADING_TOL_RAD`]) with the curvature
+/// it ends with ([`CURVATURE_JOIN_TOL_PER_M`]), the last ending with zero curvature; every
+/// curvature at most `1 / radius_m` and every sharpness at most the path's
+/// `sharpness_max_per_m2`, itself at most the family's `sigma_max` for the vehicle
+/// (`sigma_max_per_m2`, [`SHARPNESS_CHECK_REL_TOL`]).
+fn check_clothoid(c: &CcPath, sigma_max_per_m2: f64, k: usize, id: &str) -> Result<(), CoreError> {
+    let field = |f: &str| format!("vehicles[{k}].path.{f}");
+    let bad =
+        |check: &'static str, f: String, message: String| Err(refuse(check, Some(id), field(&f), message));
+    let sigma = c.sharpness_max_per_m2;
+    if !(sigma.is_finite() && sigma > 0.0 && sigma <= sigma_max_per_m2 * (1.0 + SHARPNESS_CHECK_REL_TOL)) {
+        return bad(
+            "path sharpness",
+            "sharpness_max_per_m2".into(),
+            format!(
+                "{sigma} 1/m^2 is not a sharpness in (0, {sigma_max_per_m2}] 1/m^2, the roll-rate \
+                 limit of the plan's family at the vehicle's v_max"
+            ),
+        );
+    }
+    if c.segments.len() > MAX_CLOTHOID_SEGMENTS {
+        return bad(
+            "path segments",
+            "segments".into(),
+            format!(
+                "{} segments, a continuous-curvature path has at most {MAX_CLOTHOID_SEGMENTS}",
+                c.segments.len()
+            ),
+        );
+    }
+    let kappa_max = 1.0 / c.radius_m;
+    let mut expected = c.start;
+    let mut curvature = 0.0;
+    for (j, seg) in c.segments.iter().enumerate() {
+        let sf = |f: &str| format!("segments[{j}].{f}");
+        finite_pose(seg.start, &field(&sf("start")), id)?;
+        let l = seg.length_m;
+        if !(l.is_finite() && (0.0..=crate::limits::MAX_LENGTH_M).contains(&l)) {
+            return bad(
+                "path segments",
+                sf("length_m"),
+                format!("{l} is not a length in [0, {}] m", crate::limits::MAX_LENGTH_M),
+            );
+        }
+        for (name, kappa) in [
+            ("curvature_start", seg.curvature_start),
+            ("curvature_end", seg.curvature_end),
+        ] {
+            if !(kappa.is_finite() && kappa.abs() <= kappa_max * (1.0 + SHARPNESS_CHECK_REL_TOL)) {
+                return bad(
+                    "path curvature",
+                    sf(name),
+                    format!("{kappa} 1/m is beyond the largest curvature 1 / radius_m = {kappa_max} 1/m"),
+                );
+            }
+        }
+        let off_m = seg.start.distance_to(&expected);
+        let dh = crate::angle::signed_difference(seg.start.heading, expected.heading).abs();
+        if !(off_m <= SEGMENT_JOIN_TOL_M && dh <= START_HEADING_TOL_RAD) {
+            return bad(
+                "path continuity",
+                sf("start"),
+                format!(
+                    "({}, {}, {} rad) is {off_m:.3e} m and {dh:.3e} rad from where the path \
+                     before it ends ({}, {}, {} rad)",
+                    seg.start.x, seg.start.y, seg.start.heading, expected.x, expected.y, expected.heading
+                ),
+            );
+        }
+        if (seg.curvature_start - curvature).abs() > CURVATURE_JOIN_TOL_PER_M {
+            return bad(
+                "continuous curvature",
+                sf("curvature_start"),
+                format!(
+                    "{} 1/m, but the curvature before it is {curvature} 1/m: the bank angle would jump",
+                    seg.curvature_start
+                ),
+            );
+        }
+        let dk = (seg.curvature_end - seg.curvature_start).abs();
+        if dk > 0.0 && !(dk <= sigma * l * (1.0 + SHARPNESS_CHECK_REL_TOL)) {
+            return bad(
+                "path sharpness",
+                sf("curvature_end"),
+                format!(
+                    "changes the curvature by {dk} 1/m over {l} m, faster than the path's \
+                     sharpness_max_per_m2 {sigma} 1/m^2"
+                ),
+            );
+        }
+        expected = crate::fresnel::segment_pose_at(seg, l);
+        curvature = seg.curvature_end;
+    }
+    if curvature.abs() > CURVATURE_JOIN_TOL_PER_M {
+        let j = c.segments.len().saturating_sub(1);
+        return bad(
+            "continuous curvature",
+            format!("segments[{j}].curvature_end"),
+            format!("{curvature} 1/m: a path ends on its slot with zero curvature (wings level)"),
+        );
     }
     Ok(())
 }
@@ -689,49 +843,44 @@ fn check_profile(p: &SpeedProfile, length_m: f64, field: &str, id: Option<&str>)
 fn check_separation(plan: &Plan) -> Result<Option<MinSeparation>, CoreError> {
     let n = plan.vehicles.len();
     let t = plan.formation_time_s;
-    let paths: Vec<_> = plan
-        .vehicles
-        .iter()
-        .filter_map(|v| v.path.as_dubins().copied())
-        .collect();
     let recomputed = if plan.vehicles.iter().all(|v| v.profile.is_some()) {
         let tracks: Vec<ProfileTrack<'_>> = plan
             .vehicles
             .iter()
-            .zip(&paths)
             .zip(&plan.problem.vehicles)
-            .filter_map(|((vp, path), veh)| {
+            .filter_map(|(vp, veh)| {
                 vp.profile.as_ref().map(|profile| ProfileTrack {
-                    path,
+                    path: &vp.path,
                     profile,
                     accel_max_mps2: veh.accel_max_mps2,
                 })
             })
             .collect();
         profile_tracks_separation(&tracks, t)
-    } else if paths.len() < n {
-        // Elongated paths (constant speed only, checked above): the tracks the planner scans
-        // for them (crate::elongation), so that the recomputed separation is the planner's.
-        let tracks: Vec<ElongatedTrack> = plan
-            .vehicles
-            .iter()
-            .map(|vp| {
-                let path = match vp.path {
-                    PlannedPath::ElongatedDubins(e) => e,
-                    _ => ElongatedPath::plain(*vp.path.base_dubins()),
-                };
-                ElongatedTrack::new(&path, vp.speed_mps)
-            })
-            .collect();
-        min_separation(&tracks, t)
     } else if plan.vehicles.iter().all(|v| v.profile.is_none()) {
-        let tracks: Vec<PreparedTrack> = plan
-            .vehicles
-            .iter()
-            .zip(&paths)
-            .map(|(vp, path)| PreparedTrack::new(path, vp.speed_mps))
-            .collect();
-        min_separation(&tracks, t)
+        let dubins: Option<Vec<_>> = plan.vehicles.iter().map(|v| v.path.as_dubins()).collect();
+        match dubins {
+            Some(paths) => {
+                let tracks: Vec<PreparedTrack> = plan
+                    .vehicles
+                    .iter()
+                    .zip(paths)
+                    .map(|(vp, path)| PreparedTrack::new(path, vp.speed_mps))
+                    .collect();
+                min_separation(&tracks, t)
+            }
+            None => {
+                // Elongated (constant speed only, checked above) or clothoid paths: the tracks
+                // the planner scans for them, so that the recomputed separation is the
+                // planner's.
+                let tracks: Vec<SegmentTrack> = plan
+                    .vehicles
+                    .iter()
+                    .map(|vp| SegmentTrack::new(&vp.path, vp.speed_mps))
+                    .collect();
+                min_separation(&tracks, t)
+            }
+        }
     } else {
         // Some vehicles without a profile (declared violations): no flyable separation.
         return Ok(None);

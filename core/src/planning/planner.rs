@@ -11,9 +11,7 @@ use crate::error::CoreError;
 use crate::objective::{Evaluation, ReconfigurationObjective};
 use crate::observer::{NoObserver, Observer};
 use crate::optimizer::{Budget, LowerBound, Minimizer, OptimizationResult};
-use crate::plan::{
-    DecisionVariable, OptimizerReport, Plan, PlanParts, PlannedPath, ProblemEcho, VehiclePlan, Violation,
-};
+use crate::plan::{DecisionVariable, OptimizerReport, Plan, PlanParts, ProblemEcho, VehiclePlan, Violation};
 use crate::problem::{Problem, SlotAssignment, SpeedModel};
 
 /// The default budget: 100 iterations (of a 30-particle swarm, 3030 evaluations), enough for
@@ -229,7 +227,7 @@ impl Planner {
                 slot_pose: e.slots[e.assignment[i]],
                 speed_mps: e.speeds_mps[i],
                 arrival_window_s: e.windows_s[i],
-                path: PlannedPath::with_extension(e.paths[i], e.extensions[i]),
+                path: e.paths[i].clone().with_extension(e.extensions[i]),
                 profile: None,
             })
             .collect();
@@ -238,7 +236,7 @@ impl Planner {
             .vehicles
             .iter()
             .zip(&e.paths)
-            .map(|(v, p)| (v.id.clone(), p.radius_m))
+            .map(|(v, p)| (v.id.clone(), p.radius_m()))
             .collect();
         let decision_variables = DecisionVariable::of(&self.problem.target.variables(), &e.placement, &radii);
         let mut plan = Plan::new(PlanParts {

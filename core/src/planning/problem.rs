@@ -4,6 +4,7 @@ use crate::dubins::WordSet;
 use crate::error::{compact_number, CoreError};
 use crate::formation::Formation;
 use crate::limits::{self, MAX_POSITION_M, MAX_VEHICLES};
+use crate::path_family::PathFamily;
 use crate::vehicle::Vehicle;
 use crate::wind::Wind;
 use serde::{Deserialize, Serialize};
@@ -62,6 +63,10 @@ pub struct PlannerOptions {
     /// at `v_max` cannot make up a head gust). 0 by default (the paper's model).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub speed_reserve_mps: f64,
+    /// The path family the vehicles fly ([`crate::path_family`]): Dubins by default, or
+    /// continuous-curvature paths within a roll-rate limit.
+    #[serde(default, skip_serializing_if = "PathFamily::is_dubins")]
+    pub path_family: PathFamily,
 }
 
 /// Whether `x` is zero (serde's skip of a zero reserve).
@@ -80,6 +85,7 @@ impl Default for PlannerOptions {
             formation_speed_mps: None,
             wind: Wind::CALM,
             speed_reserve_mps: 0.0,
+            path_family: PathFamily::Dubins,
         }
     }
 }
@@ -172,6 +178,9 @@ impl Problem {
         if self.options.words.is_empty() {
             return Err(CoreError::invalid("words", "[]", "the word set is empty"));
         }
+        self.options
+            .path_family
+            .validate(&self.vehicles, self.options.speed_model == SpeedModel::Constant)?;
         for (i, veh) in self.vehicles.iter().enumerate() {
             let rho_max = crate::objective::rho_max_m(self, i);
             if rho_max < veh.r_min_m {

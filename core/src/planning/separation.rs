@@ -47,6 +47,8 @@
 //! minimum is below that level, and reports a lower bound of 0.
 
 use crate::dubins::DubinsPath;
+use crate::fresnel::{advance as advance_segment, segment_sharpness};
+use crate::path::{Path, Segment};
 use crate::plan::MinSeparation;
 use crate::pose::Pose;
 use crate::separation_broad_phase::{candidate_pairs, closest_pair};
@@ -212,6 +214,80 @@ impl Track for PreparedTrack {
     /// Centripetal acceleration on the arcs, `v^2 / rho`; zero on the straight.
     fn accel_bound_mps2(&self) -> f64 {
         self.speed_mps * self.speed_mps / self.radius_m
+    }
+}
+
+/// Any path given by its [`Segment`]s (straights, arcs, clothoid transitions: an elongated
+/// Dubins path, a continuous-curvature path) flown at one constant speed from time 0. The
+/// position of a transition is its exact Fresnel integral ([`crate::fresnel`]) and the velocity
+/// the speed along the exact heading `psi0 + kappa0 s + sigma s^2 / 2`, the derivative of that
+/// position; the curvature of a segment is linear in arc length, so its magnitude is largest at
+/// an end and `v^2 max |kappa|` over the segment ends bounds the acceleration. These are the
+/// conditions of the certificate (module docs): the separation of such tracks is certified as
+/// that of Dubins tracks is.
+#[derive(Debug, Clone)]
+pub struct SegmentTrack {
+    /// The segments of the path.
+    pieces: Vec<Segment>,
+    /// Sharpness of each segment, 1/m^2 (0 for straights and arcs).
+    sharpness: Vec<f64>,
+    /// Arc length at the end of each segment, metres.
+    ends_m: Vec<f64>,
+    /// Speed, m/s.
+    speed_mps: f64,
+    /// Largest curvature magnitude at the segment ends, 1/m.
+    max_curvature: f64,
+}
+
+impl SegmentTrack {
+    /// The track of `path` flown at `speed_mps`.
+    pub fn new<P: Path + ?Sized>(path: &P, speed_mps: f64) -> Self {
+        let pieces = path.segments();
+        let mut ends_m = Vec::with_capacity(pieces.len());
+        let mut total = 0.0;
+        for p in &pieces {
+            total += p.length_m;
+            ends_m.push(total);
+        }
+        let sharpness = pieces.iter().map(segment_sharpness).collect();
+        let max_curvature = pieces
+            .iter()
+            .map(|p| p.curvature_start.abs().max(p.curvature_end.abs()))
+            .fold(0.0, f64::max);
+        SegmentTrack {
+            pieces,
+            sharpness,
+            ends_m,
+            speed_mps,
+            max_curvature,
+        }
+    }
+}
+
+impl Track for SegmentTrack {
+    fn state_at(&self, t: f64) -> ([f64; 2], [f64; 2]) {
+        let s = self.speed_mps * t.max(0.0);
+        let k = self
+            .ends_m
+            .partition_point(|&end| end < s)
+            .min(self.pieces.len().saturating_sub(1));
+        let Some(piece) = self.pieces.get(k) else {
+            return ([f64::NAN; 2], [0.0; 2]);
+        };
+        let begin = if k == 0 { 0.0 } else { self.ends_m[k - 1] };
+        let local = (s - begin).max(0.0).min(piece.length_m);
+        let p = advance_segment(piece.start, piece.curvature_start, self.sharpness[k], local);
+        let (sin_h, cos_h) = p.heading.sin_cos();
+        ([p.x, p.y], [self.speed_mps * cos_h, self.speed_mps * sin_h])
+    }
+
+    fn speed_bound_mps(&self) -> f64 {
+        self.speed_mps
+    }
+
+    /// Centripetal acceleration at the largest curvature, `v^2 kappa_max`.
+    fn accel_bound_mps2(&self) -> f64 {
+        self.speed_mps * self.speed_mps * self.max_curvature
     }
 }
 

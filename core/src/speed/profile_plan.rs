@@ -10,9 +10,9 @@
 //! 2014), the profile [`crate::speed_qp::SpeedQp`], and the separation (docs/model.md (5)) is scanned
 //! with [`crate::separation`] on [`ProfileTrack`]s.
 
-use crate::dubins::DubinsPath;
 use crate::error::CoreError;
-use crate::plan::{MinSeparation, Plan, Violation};
+use crate::path::Path;
+use crate::plan::{MinSeparation, Plan, PlannedPath, Violation};
 use crate::problem::Problem;
 use crate::separation::{min_separation, Track};
 use crate::speed_envelope::{arrival_window, SpeedLimits};
@@ -64,7 +64,7 @@ pub fn start_speed_mps(vehicle: &Vehicle, formation_speed_mps: f64) -> f64 {
 /// speed to `formation_speed_mps` within its limits. When no profile exists (start speed outside
 /// the range, an end speed out of reach, an arc too tight), the window is
 /// `[l / v_max, 0]`: empty, so that every forming time violates it by `T` seconds.
-pub fn profile_window_s(vehicle: &Vehicle, path: &DubinsPath, formation_speed_mps: f64) -> [f64; 2] {
+pub fn profile_window_s<P: Path + ?Sized>(vehicle: &Vehicle, path: &P, formation_speed_mps: f64) -> [f64; 2] {
     let limits = SpeedLimits::of_vehicle(vehicle);
     let v0 = start_speed_mps(vehicle, formation_speed_mps);
     match arrival_window(path, &limits, v0, formation_speed_mps) {
@@ -78,9 +78,9 @@ pub fn profile_window_s(vehicle: &Vehicle, path: &DubinsPath, formation_speed_mp
 ///
 /// # Errors
 /// As [`SpeedQp::new`] and [`SpeedQp::solve`] (notably [`CoreError::ArrivalOutsideWindow`]).
-pub fn vehicle_profile(
+pub fn vehicle_profile<P: Path + ?Sized>(
     vehicle: &Vehicle,
-    path: &DubinsPath,
+    path: &P,
     formation_speed_mps: f64,
     formation_time_s: f64,
 ) -> Result<SpeedProfile, CoreError> {
@@ -89,11 +89,11 @@ pub fn vehicle_profile(
     SpeedQp::new(path, &limits, v0, formation_speed_mps, DEFAULT_INTERVALS)?.solve(formation_time_s)
 }
 
-/// A Dubins path flown along a speed profile.
+/// A planned path (of any family) flown along a speed profile.
 #[derive(Debug, Clone, Copy)]
 pub struct ProfileTrack<'a> {
     /// The path.
-    pub path: &'a DubinsPath,
+    pub path: &'a PlannedPath,
     /// The profile along it.
     pub profile: &'a SpeedProfile,
     /// Longitudinal acceleration limit of the vehicle, m/s^2 (bounds the profile's).
@@ -112,7 +112,7 @@ impl Track for ProfileTrack<'_> {
         self.profile.speed_mps.iter().copied().fold(0.0, f64::max)
     }
 
-    /// Longitudinal and centripetal `v_max^2 / rho` together; the longitudinal part is the
+    /// Longitudinal and centripetal `v_max^2 kappa_max` together; the longitudinal part is the
     /// larger of the vehicle's `a_max` and the largest acceleration of the profile itself (so
     /// that the bound holds for any profile, not only for those within the vehicle's limit).
     fn accel_bound_mps2(&self) -> f64 {
@@ -130,7 +130,7 @@ impl Track for ProfileTrack<'_> {
             .fold(0.0, f64::max);
         self.accel_max_mps2
             .max(profile_accel)
-            .hypot(v * v / self.path.radius_m)
+            .hypot(v * v * self.path.max_curvature_per_m())
     }
 }
 
@@ -142,7 +142,7 @@ impl Track for ProfileTrack<'_> {
 /// lowers the certified bound by their sum times the tail (at most 4 mm at 20 m/s).
 pub fn profile_separation(
     problem: &Problem,
-    paths: &[DubinsPath],
+    paths: &[PlannedPath],
     profiles: &[SpeedProfile],
     horizon_s: f64,
 ) -> Option<MinSeparation> {
@@ -195,14 +195,14 @@ pub fn apply_profiles(problem: &Problem, plan: Plan) -> Plan {
     };
     let mut profiles = Vec::with_capacity(parts.vehicles.len());
     for (vp, vehicle) in parts.vehicles.iter_mut().zip(&problem.vehicles) {
-        let Some(path) = vp.path.as_dubins() else {
+        if matches!(vp.path, PlannedPath::ElongatedDubins(_)) {
             parts.violations.push(Violation::SpeedProfile {
                 vehicle: vp.id.clone(),
-                reason: "speed profiles are made for Dubins paths only".into(),
+                reason: "elongated paths are flown at constant speed only".into(),
             });
             continue;
-        };
-        match vehicle_profile(vehicle, path, v_f, t) {
+        }
+        match vehicle_profile(vehicle, &vp.path, v_f, t) {
             Ok(p) => {
                 profiles.push(p.clone());
                 vp.profile = Some(p);
@@ -214,11 +214,7 @@ pub fn apply_profiles(problem: &Problem, plan: Plan) -> Plan {
         }
     }
     if profiles.len() == parts.vehicles.len() && profiles.len() > 1 {
-        let paths: Vec<DubinsPath> = parts
-            .vehicles
-            .iter()
-            .filter_map(|v| v.path.as_dubins().copied())
-            .collect();
+        let paths: Vec<PlannedPath> = parts.vehicles.iter().map(|v| v.path.clone()).collect();
         // The profiles' separation replaces the constant-speed one.
         parts.min_separation = profile_separation(problem, &paths, &profiles, t);
     }
