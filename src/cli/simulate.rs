@@ -186,11 +186,11 @@ fn print_text(out: &SimOutcome, engine: &str) -> std::io::Result<()> {
         r.wind.from_rad.to_degrees()
     )?;
     outln!(
-        "id      max_xt_m  rms_xt_m  arrival_s  planned_s  error_s  slot_err_m  final_err_m  max_bank_deg"
+        "id      max_xt_m  rms_xt_m  arrival_s  planned_s  error_s  slot_err_m  final_err_m  max_bank_deg  max_bank_rate_deg_s"
     )?;
     for v in &r.vehicles {
         outln!(
-            "{:<7} {:>8.3}  {:>8.3}  {:>9}  {:>9.3}  {:>7}  {:>10.3}  {:>11.3}  {:>12.1}",
+            "{:<7} {:>8.3}  {:>8.3}  {:>9}  {:>9.3}  {:>7}  {:>10.3}  {:>11.3}  {:>12.1}  {:>19.2}",
             v.id,
             v.max_cross_track_m,
             v.rms_cross_track_m,
@@ -199,7 +199,8 @@ fn print_text(out: &SimOutcome, engine: &str) -> std::io::Result<()> {
             opt(v.arrival_error_s, 3),
             v.slot_error_at_arrival_m,
             v.final_slot_error_m,
-            v.max_bank_deg
+            v.max_bank_deg,
+            v.max_bank_rate_deg_s
         )?;
     }
     outln!(

@@ -1,5 +1,6 @@
 //! The fixed-wing model: docs/model.md (1) planar kinematics in a wind field, a first-order bank
-//! response limited to `±bank_max`, and airspeed tracking with a first-order lag and bounded
+//! response limited to `±bank_max` and to the roll rate `±roll_rate_max` (the bank angle cannot
+//! jump), and airspeed tracking with a first-order lag and bounded
 //! acceleration, integrated with a fixed-step fourth-order Runge-Kutta scheme (commands held
 //! over the step).
 //!
@@ -7,7 +8,7 @@
 //! ```text
 //! x'   = v cos psi + w_x           y' = v sin psi + w_y
 //! psi' = g tan(phi) / v            (coordinated turn: lateral acceleration a = g tan phi, docs/model.md (1))
-//! phi' = (phi_c - phi) / tau_phi   (phi_c clamped to ±bank_max)
+//! phi' = clamp((phi_c - phi) / tau_phi, -p_max, p_max)   (phi_c clamped to ±bank_max)
 //! v'   = clamp((v_c - v) / tau_v, -a_max, a_max)   (v_c clamped to [v_min, v_max])
 //! ```
 //! Defaults resemble the paper's aircraft (Chen et al. 2018, flight test: 6.4 kg, 2.4 m span,
@@ -29,6 +30,21 @@ pub const DEFAULT_BANK_MAX_RAD: f64 = 30.0 * std::f64::consts::PI / 180.0;
 /// autopilot's roll loop is slower), so 0.3 s.
 pub const DEFAULT_BANK_TIME_CONSTANT_S: f64 = 0.3;
 
+/// Default roll-rate limit of the simulated aircraft, radians per second (30 degrees per
+/// second): a small fixed-wing rolls at tens of degrees per second, and 30 deg/s is a moderate
+/// figure for one flown by an autopilot tuned for smooth flight. Three times the planner's
+/// default roll rate of the clothoid family
+/// (`reform_core::path_family::DEFAULT_ROLL_RATE_DEG_S`, 10 deg/s), which leaves the guidance
+/// room for its corrections. A Dubins path asks for a jump of the bank at every arc end; at
+/// this rate the 15 degrees of a 150 m turn at 20 m/s take half a second, and the aircraft
+/// falls behind the path there (docs/sim.md).
+pub const DEFAULT_ROLL_RATE_MAX_RAD_S: f64 = 30.0 * std::f64::consts::PI / 180.0;
+
+/// The serde default of [`AircraftParams::roll_rate_max_rad_s`].
+fn default_roll_rate() -> f64 {
+    DEFAULT_ROLL_RATE_MAX_RAD_S
+}
+
 /// Default airspeed time constant, seconds: the throttle/pitch loop of a small electric
 /// aircraft tracks airspeed steps within a few seconds; the acceleration bound usually binds
 /// first.
@@ -45,6 +61,9 @@ pub struct AircraftParams {
     pub bank_max_rad: f64,
     /// Time constant of the first-order bank response, seconds.
     pub bank_time_constant_s: f64,
+    /// Largest roll rate `|phi'|`, radians per second ([`DEFAULT_ROLL_RATE_MAX_RAD_S`]).
+    #[serde(default = "default_roll_rate")]
+    pub roll_rate_max_rad_s: f64,
     /// Time constant of the airspeed response, seconds.
     pub speed_time_constant_s: f64,
     /// Bound on the airspeed rate, m/s^2.
@@ -56,11 +75,13 @@ pub struct AircraftParams {
 }
 
 impl AircraftParams {
-    /// The paper's aircraft: 15-20 m/s, 30 degrees bank, 1 m/s^2.
+    /// The paper's aircraft: 15-20 m/s, 30 degrees bank, 30 degrees per second of roll rate,
+    /// 1 m/s^2.
     pub fn paper() -> Self {
         AircraftParams {
             bank_max_rad: DEFAULT_BANK_MAX_RAD,
             bank_time_constant_s: DEFAULT_BANK_TIME_CONSTANT_S,
+            roll_rate_max_rad_s: DEFAULT_ROLL_RATE_MAX_RAD_S,
             speed_time_constant_s: DEFAULT_SPEED_TIME_CONSTANT_S,
             accel_max_mps2: reform_core::vehicle::DEFAULT_ACCEL_MAX_MPS2,
             v_min_mps: 15.0,
@@ -74,6 +95,7 @@ impl AircraftParams {
         AircraftParams {
             bank_max_rad: vehicle.bank_max_rad.unwrap_or(DEFAULT_BANK_MAX_RAD),
             bank_time_constant_s: DEFAULT_BANK_TIME_CONSTANT_S,
+            roll_rate_max_rad_s: DEFAULT_ROLL_RATE_MAX_RAD_S,
             speed_time_constant_s: DEFAULT_SPEED_TIME_CONSTANT_S,
             accel_max_mps2: vehicle.accel_max_mps2,
             v_min_mps: vehicle.v_min_mps,
@@ -95,6 +117,7 @@ impl AircraftParams {
             ));
         }
         AdapterError::check_positive(format!("{field}.bank_time_constant_s"), self.bank_time_constant_s)?;
+        AdapterError::check_positive(format!("{field}.roll_rate_max_rad_s"), self.roll_rate_max_rad_s)?;
         AdapterError::check_positive(
             format!("{field}.speed_time_constant_s"),
             self.speed_time_constant_s,
@@ -146,7 +169,7 @@ fn derivative(s: [f64; 5], p: &AircraftParams, c: &Command, wind: Vector2) -> [f
         v * psi.cos() + wind.x,
         v * psi.sin() + wind.y,
         GRAVITY_MPS2 * phi.tan() / v.max(MIN_AIRSPEED_MPS),
-        (phi_c - phi) / p.bank_time_constant_s,
+        ((phi_c - phi) / p.bank_time_constant_s).clamp(-p.roll_rate_max_rad_s, p.roll_rate_max_rad_s),
         ((v_c - v) / p.speed_time_constant_s).clamp(-p.accel_max_mps2, p.accel_max_mps2),
     ]
 }
@@ -239,7 +262,11 @@ mod tests {
 
     #[test]
     fn bank_follows_first_order_lag_and_limit() {
-        let p = AircraftParams::paper();
+        // A roll rate far above what the lag asks for (1.75 rad/s at the start): the lag alone.
+        let p = AircraftParams {
+            roll_rate_max_rad_s: 100.0,
+            ..AircraftParams::paper()
+        };
         let c = Command {
             bank_rad: 1.0, // above the limit: the response heads for bank_max
             airspeed_mps: 18.0,
@@ -256,6 +283,38 @@ mod tests {
             "{} vs {expected}",
             s.bank_rad
         );
+    }
+
+    #[test]
+    fn bank_rate_is_limited() {
+        // A step command of 15 degrees: the lag asks for 0.87 rad/s at first, the limit
+        // (30 deg/s) holds it until (phi_c - phi) / tau falls to the limit, at
+        // phi = phi_c - tau p_max; the bank gets there in (phi_c - tau p_max) / p_max seconds.
+        let p = AircraftParams::paper();
+        let (phi_c, p_max, tau) = (15f64.to_radians(), p.roll_rate_max_rad_s, p.bank_time_constant_s);
+        let c = Command {
+            bank_rad: phi_c,
+            airspeed_mps: 18.0,
+        };
+        let dt = 0.001;
+        let ramp_s = (phi_c - tau * p_max) / p_max;
+        let mut s = state(18.0, 0.0);
+        let mut largest_rate: f64 = 0.0;
+        for _ in 0..(ramp_s / dt).round() as usize {
+            let next = s.step(&p, &c, Vector2::zeros(), dt);
+            largest_rate = largest_rate.max((next.bank_rad - s.bank_rad).abs() / dt);
+            s = next;
+        }
+        assert!(
+            (s.bank_rad - (phi_c - tau * p_max)).abs() < 1e-9,
+            "{}",
+            s.bank_rad
+        );
+        assert!(largest_rate <= p_max * (1.0 + 1e-12), "{largest_rate} vs {p_max}");
+        let mut bad = AircraftParams::paper();
+        bad.roll_rate_max_rad_s = 0.0;
+        let e = bad.validate("aircraft").unwrap_err().to_string();
+        assert!(e.contains("aircraft.roll_rate_max_rad_s"), "{e}");
     }
 
     #[test]

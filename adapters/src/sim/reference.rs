@@ -1,44 +1,74 @@
-//! The reference path a vehicle follows: its planned path (the constant-curvature segments of
-//! a Dubins path, docs/model.md (11)-(12)) continued by the hold pattern, with closed-form poses and
-//! a local projection of a position onto it (arc length of the foot point and signed
-//! cross-track error).
+//! The reference path a vehicle follows: its planned path (the segments of a path of any
+//! family: the straights and arcs of a Dubins path, docs/model.md (11)-(12), and the clothoid
+//! transitions of a continuous-curvature path, docs/model.md (19)) continued by the hold
+//! pattern, with exact poses (closed forms on straights and arcs, the Fresnel integral on
+//! clothoids) and a local projection of a position onto it (arc length of the foot point and
+//! signed cross-track error; on a clothoid by Newton's method, [`FOOT_ITERATIONS`]).
 
 use super::hold::HoldPattern;
 use crate::error::AdapterError;
 use reform_core::angle::signed_difference;
-use reform_core::path::{Path, SegmentKind};
+use reform_core::fresnel::{advance, segment_sharpness};
+use reform_core::path::Path;
 use reform_core::Pose;
 
-/// One constant-curvature piece.
+/// Newton steps of the foot point on a clothoid piece: the foot condition
+/// `f(u) = (p(u) - q) . t(u) = 0` has `f'(u) = 1 - kappa(u) (q - p(u)) . n(u)`, close to 1 for a
+/// vehicle metres from a path whose radius is at least tens of metres, so from the anchor (the
+/// previous foot, centimetres away at 50 Hz) the step converges quadratically to rounding in
+/// 2-3 steps; 8 bounds the cost.
+pub const FOOT_ITERATIONS: usize = 8;
+
+/// Newton on the foot stops once the step is below this, metres: a micrometre of arc length,
+/// far below any cross-track figure the simulator reports (centimetres).
+const FOOT_TOLERANCE_M: f64 = 1e-6;
+
+/// One piece: constant curvature, or a clothoid whose curvature changes linearly.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Piece {
     start: Pose,
     s0_m: f64,
     length_m: f64,
+    /// Curvature at the start, 1/m.
     curvature_per_m: f64,
+    /// Rate of change of the curvature along the piece, 1/m^2 (0 for straights and arcs).
+    sharpness_per_m2: f64,
 }
 
 impl Piece {
     fn pose_at_local(&self, u: f64) -> Pose {
-        let h = self.start.heading;
-        let k = self.curvature_per_m;
-        if k == 0.0 {
-            Pose::new(self.start.x + u * h.cos(), self.start.y + u * h.sin(), h)
-        } else {
-            let h1 = h + k * u;
-            Pose::new(
-                self.start.x + (h1.sin() - h.sin()) / k,
-                self.start.y - (h1.cos() - h.cos()) / k,
-                h1,
-            )
-        }
+        advance(self.start, self.curvature_per_m, self.sharpness_per_m2, u)
+    }
+
+    /// Curvature at local arc length `u` (clamped into the piece), 1/m.
+    fn curvature_at_local(&self, u: f64) -> f64 {
+        self.curvature_per_m + self.sharpness_per_m2 * u.max(0.0).min(self.length_m)
     }
 
     /// Arc length (global) of the foot of `(x, y)` on this piece's circle or line, taken
     /// nearest to the anchor `s_anchor` (global, clamped into the piece); not clamped.
     fn foot_s(&self, x: f64, y: f64, s_anchor: f64) -> f64 {
         let k = self.curvature_per_m;
-        if k == 0.0 {
+        if self.sharpness_per_m2 != 0.0 {
+            // A clothoid: Newton from the anchor (module docs), on the clothoid continued
+            // beyond the piece's ends so that a foot past an end shows as such.
+            let mut u = (s_anchor - self.s0_m).clamp(0.0, self.length_m);
+            for _ in 0..FOOT_ITERATIONS {
+                let p = self.pose_at_local(u);
+                let (sin_h, cos_h) = p.heading.sin_cos();
+                let (dx, dy) = (x - p.x, y - p.y);
+                let along = dx * cos_h + dy * sin_h;
+                let normal = -dx * sin_h + dy * cos_h;
+                let kappa = k + self.sharpness_per_m2 * u;
+                let slope = 1.0 - kappa * normal;
+                let step = if slope > 0.0 { along / slope } else { along };
+                u += step;
+                if !(step.abs() > FOOT_TOLERANCE_M) {
+                    break;
+                }
+            }
+            self.s0_m + u
+        } else if k == 0.0 {
             let h = self.start.heading;
             self.s0_m + (x - self.start.x) * h.cos() + (y - self.start.y) * h.sin()
         } else {
@@ -77,24 +107,19 @@ impl ReferencePath {
     /// `planned` continued by `hold_length_m` metres of `hold`.
     ///
     /// # Errors
-    /// [`AdapterError::Unsupported`] for a path with curvature-varying (clothoid) segments;
     /// [`AdapterError::InvalidParameter`] for a negative hold length.
     pub fn new(planned: &dyn Path, hold: &HoldPattern, hold_length_m: f64) -> Result<Self, AdapterError> {
         AdapterError::check_non_negative("sim.hold_length_m", hold_length_m)?;
         let mut pieces = Vec::new();
         let mut s0 = 0.0;
         for seg in planned.segments() {
-            if seg.kind() == SegmentKind::Transition {
-                return Err(AdapterError::Unsupported(
-                    "the simulator follows constant-curvature segments only (no clothoids yet)".into(),
-                ));
-            }
             if seg.length_m > 0.0 {
                 pieces.push(Piece {
                     start: seg.start,
                     s0_m: s0,
                     length_m: seg.length_m,
                     curvature_per_m: seg.curvature_start,
+                    sharpness_per_m2: segment_sharpness(&seg),
                 });
                 s0 += seg.length_m;
             }
@@ -106,6 +131,7 @@ impl ReferencePath {
             s0_m: planned_length_m,
             length_m: hold_length_m,
             curvature_per_m: hold.curvature_per_m(),
+            sharpness_per_m2: 0.0,
         });
         Ok(ReferencePath {
             pieces,
@@ -139,7 +165,8 @@ impl ReferencePath {
 
     /// Signed curvature at arc length `s`, 1/m.
     pub fn curvature_at(&self, s: f64) -> f64 {
-        self.pieces[self.piece_index(s)].curvature_per_m
+        let p = &self.pieces[self.piece_index(s)];
+        p.curvature_at_local(s - p.s0_m)
     }
 
     /// Projects `(x, y)` onto the path near arc length `s_guess` (the previous projection):

@@ -32,6 +32,14 @@ pub struct VehicleReport {
     pub final_slot_error_m: f64,
     /// Largest |bank angle| flown, degrees.
     pub max_bank_deg: f64,
+    /// Largest |bank rate| flown along the planned path (up to the planned arrival less the
+    /// guidance's feed-forward lead, [`super::guidance::L1Guidance::lead_s`]: from then on the
+    /// aircraft rolls into the hold pattern, which is not part of the plan), degrees per second: the largest change
+    /// of the bank angle between two samples over the time between them (the mean rate over one
+    /// step, which the aircraft's roll-rate limit bounds,
+    /// [`super::aircraft::AircraftParams::roll_rate_max_rad_s`]).
+    #[serde(default)]
+    pub max_bank_rate_deg_s: f64,
     /// Slowest and fastest airspeed flown, m/s.
     pub airspeed_range_mps: [f64; 2],
 }
@@ -97,7 +105,9 @@ fn position_at(time_s: &[f64], v: &VehicleTrace, t: f64) -> (f64, f64) {
     )
 }
 
-fn vehicle_report(trace: &Trace, v: &VehicleTrace, f: &VehicleFacts, capture_m: f64) -> VehicleReport {
+fn vehicle_report(trace: &Trace, v: &VehicleTrace, f: &VehicleFacts, config: &SimConfig) -> VehicleReport {
+    let capture_m = config.capture_cross_track_m;
+    let planned_until_s = f.planned_arrival_s - config.guidance.lead_s;
     let t = &trace.time_s;
     let n = t.len();
     let capture = v.cross_track_m.iter().position(|e| e.abs() <= capture_m);
@@ -149,6 +159,18 @@ fn vehicle_report(trace: &Trace, v: &VehicleTrace, f: &VehicleFacts, capture_m: 
             .iter()
             .fold(0.0_f64, |m, b| m.max(b.abs()))
             .to_degrees(),
+        max_bank_rate_deg_s: (1..n)
+            .take_while(|&k| t[k] <= planned_until_s)
+            .map(|k| {
+                let dt = t[k] - t[k - 1];
+                if dt > 0.0 {
+                    (v.bank_rad[k] - v.bank_rad[k - 1]).abs() / dt
+                } else {
+                    0.0
+                }
+            })
+            .fold(0.0_f64, f64::max)
+            .to_degrees(),
         airspeed_range_mps: [vmin, vmax],
     }
 }
@@ -166,7 +188,7 @@ pub(crate) fn build_report(
         .vehicles
         .iter()
         .zip(facts)
-        .map(|(v, f)| vehicle_report(trace, v, f, config.capture_cross_track_m))
+        .map(|(v, f)| vehicle_report(trace, v, f, config))
         .collect();
     let th = config.thresholds;
     let mut failures = Vec::new();
