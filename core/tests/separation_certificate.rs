@@ -1,6 +1,6 @@
 //! The certified separation (core/src/planning/separation.rs, "Certificate") against an independent
 //! brute force: on seeded random pairs of Dubins tracks, at constant speeds and along random
-//! speed profiles, the certified lower bound is never above the densely sampled minimum (also
+//! speed profiles, and of continuous-curvature (clothoid) tracks at constant speeds, the certified lower bound is never above the densely sampled minimum (also
 //! sampled finely around the reported closest approach), and the reported minimum is within
 //! the certificate's error bound of the sampled one.
 
@@ -10,7 +10,9 @@ use reform_core::dubins::{self, DubinsPath};
 use reform_core::plan::MinSeparation;
 use reform_core::plan::PlannedPath;
 use reform_core::profile_plan::{profile_tracks_separation, ProfileTrack};
-use reform_core::separation::{min_separation, PreparedTrack, Track, SEPARATION_CERTIFICATE_TOL_M};
+use reform_core::cc_steer::{CcPath, CcSteer};
+use reform_core::separation::{min_separation, PreparedTrack, SegmentTrack, Track, SEPARATION_CERTIFICATE_TOL_M};
+use reform_core::steering::Steering;
 use reform_core::speed_profile::SpeedProfile;
 use reform_core::Pose;
 
@@ -88,6 +90,39 @@ fn constant_speed_pairs_are_certified_against_brute_force() {
         let m = min_separation(&[a, b], horizon).unwrap();
         assert_certified(&a, &b, horizon, m, &format!("constant case {case}"));
     }
+}
+
+/// A random continuous-curvature path in the same square: radius 40-150 m, sharpness from a
+/// roll rate of 5-40 deg/s at 15-25 m/s (transitions from a few metres to a few hundred).
+fn random_cc_path(rng: &mut ChaCha8Rng) -> CcPath {
+    let (from, to) = (random_pose(rng, 200.0), random_pose(rng, 200.0));
+    let radius = rng.random_range(40.0..150.0);
+    let family = loop {
+        let rate = rng.random_range(5.0f64..40.0).to_radians();
+        let f = CcSteer::from_roll_rate(rate, rng.random_range(15.0..25.0)).unwrap();
+        // Transitions that turn by less than pi at this radius (the family's own limit).
+        if 1.0 / (radius * radius * f.sharpness_max_per_m2) < 3.0 {
+            break f;
+        }
+    };
+    family.steer(from, to, radius).unwrap()
+}
+
+#[test]
+fn clothoid_pairs_are_certified_against_brute_force() {
+    let mut rng = ChaCha8Rng::seed_from_u64(2027);
+    let mut transitions = 0;
+    for case in 0..40 {
+        let (p, q) = (random_cc_path(&mut rng), random_cc_path(&mut rng));
+        transitions += p.segments.iter().filter(|s| s.curvature_start != s.curvature_end).count();
+        let horizon = p.length().max(q.length()) / 20.0;
+        let a = SegmentTrack::new(&p, p.length() / horizon);
+        let b = SegmentTrack::new(&q, q.length() / horizon);
+        let m = min_separation(&[a.clone(), b.clone()], horizon).unwrap();
+        assert_certified(&a, &b, horizon, m, &format!("clothoid case {case}"));
+    }
+    // The cases do fly clothoids (not only degenerate straights).
+    assert!(transitions > 100, "{transitions}");
 }
 
 /// A random profile along a path of `length_m`: speeds at 41 nodes in [15, 20] m/s, the times
