@@ -201,3 +201,35 @@ fn a_speed_reserve_keeps_the_speeds_inside_the_envelope() {
         assert!(err.contains("speed_reserve_mps"), "{bad}: {err}");
     }
 }
+
+#[test]
+fn the_clothoid_family_plans_checks_flies_and_names_its_errors() {
+    let (code, out, err) = run_reform(&["plan", "--path", "clothoid", "--json"], None);
+    assert_eq!(code, 0, "stderr: {err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    assert_eq!(
+        v["problem"]["path_family"],
+        serde_json::json!({"family": "clothoid", "roll_rate_deg_s": 10.0})
+    );
+    for p in v["vehicles"].as_array().unwrap() {
+        assert_eq!(p["path"]["family"], "clothoid", "{p}");
+        assert!(p["path"]["sharpness_max_per_m2"].as_f64().unwrap() > 0.0, "{p}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("clothoid.json");
+    std::fs::write(&file, &out).unwrap();
+    let path = file.to_str().unwrap();
+    let (code, out, err) = run_reform(&["check", path], None);
+    assert_eq!(code, 0, "stderr: {err}\n{out}");
+    let (code, out, err) = run_reform(&["simulate", path, "--json"], None);
+    assert_eq!(code, 0, "stderr: {err}");
+    let r: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    assert_eq!(r["success"], true, "{r}");
+    // A roll rate without the clothoid family, and one too slow for the radius.
+    let (code, _, err) = run_reform(&["plan", "--roll-rate-deg-s", "5"], None);
+    assert_ne!(code, 0);
+    assert!(err.contains("--roll-rate-deg-s 5") && err.contains("clothoid"), "{err}");
+    let (code, _, err) = run_reform(&["plan", "--path", "clothoid", "--roll-rate-deg-s", "0.1"], None);
+    assert_ne!(code, 0);
+    assert!(err.contains("roll_rate_deg_s") && err.contains("0.1"), "{err}");
+}
