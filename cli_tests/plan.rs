@@ -228,7 +228,10 @@ fn the_clothoid_family_plans_checks_flies_and_names_its_errors() {
     // A roll rate without the clothoid family, and one too slow for the radius.
     let (code, _, err) = run_reform(&["plan", "--roll-rate-deg-s", "5"], None);
     assert_ne!(code, 0);
-    assert!(err.contains("--roll-rate-deg-s 5") && err.contains("clothoid"), "{err}");
+    assert!(
+        err.contains("--roll-rate-deg-s 5") && err.contains("clothoid"),
+        "{err}"
+    );
     let (code, _, err) = run_reform(&["plan", "--path", "clothoid", "--roll-rate-deg-s", "0.1"], None);
     assert_ne!(code, 0);
     assert!(err.contains("roll_rate_deg_s") && err.contains("0.1"), "{err}");

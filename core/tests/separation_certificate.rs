@@ -6,14 +6,16 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use reform_core::cc_steer::{CcPath, CcSteer};
 use reform_core::dubins::{self, DubinsPath};
 use reform_core::plan::MinSeparation;
 use reform_core::plan::PlannedPath;
 use reform_core::profile_plan::{profile_tracks_separation, ProfileTrack};
-use reform_core::cc_steer::{CcPath, CcSteer};
-use reform_core::separation::{min_separation, PreparedTrack, SegmentTrack, Track, SEPARATION_CERTIFICATE_TOL_M};
-use reform_core::steering::Steering;
+use reform_core::separation::{
+    min_separation, PreparedTrack, SegmentTrack, Track, SEPARATION_CERTIFICATE_TOL_M,
+};
 use reform_core::speed_profile::SpeedProfile;
+use reform_core::steering::Steering;
 use reform_core::Pose;
 
 /// Sampling step of the global brute force, seconds: at closing speeds below 45 m/s the true
@@ -114,7 +116,11 @@ fn clothoid_pairs_are_certified_against_brute_force() {
     let mut transitions = 0;
     for case in 0..40 {
         let (p, q) = (random_cc_path(&mut rng), random_cc_path(&mut rng));
-        transitions += p.segments.iter().filter(|s| s.curvature_start != s.curvature_end).count();
+        transitions += p
+            .segments
+            .iter()
+            .filter(|s| s.curvature_start != s.curvature_end)
+            .count();
         let horizon = p.length().max(q.length()) / 20.0;
         let a = SegmentTrack::new(&p, p.length() / horizon);
         let b = SegmentTrack::new(&q, q.length() / horizon);

@@ -380,8 +380,17 @@ fn the_wind_table_sets_the_planned_wind_and_bad_values_name_the_field() {
 fn the_path_family_key_and_its_errors() {
     use reform_core::path_family::{PathFamily, DEFAULT_ROLL_RATE_DEG_S};
     let with = |planner: &str| BASE.replacen("seed = 3\n", &format!("seed = 3\n[planner]\n{planner}\n"), 1);
-    let family = |planner: &str| Scenario::from_toml_str(&with(planner)).unwrap().problem.options.path_family;
-    assert_eq!(Scenario::from_toml_str(BASE).unwrap().problem.options.path_family, PathFamily::Dubins);
+    let family = |planner: &str| {
+        Scenario::from_toml_str(&with(planner))
+            .unwrap()
+            .problem
+            .options
+            .path_family
+    };
+    assert_eq!(
+        Scenario::from_toml_str(BASE).unwrap().problem.options.path_family,
+        PathFamily::Dubins
+    );
     assert_eq!(family("path = \"dubins\""), PathFamily::Dubins);
     assert_eq!(
         family("path = \"clothoid\""),
@@ -391,18 +400,40 @@ fn the_path_family_key_and_its_errors() {
     );
     assert_eq!(
         family("path = \"clothoid\"\nroll_rate_deg_s = 25.0"),
-        PathFamily::Clothoid { roll_rate_deg_s: 25.0 }
+        PathFamily::Clothoid {
+            roll_rate_deg_s: 25.0
+        }
     );
     for (planner, field, value) in [
         ("path = \"bezier\"", "planner.path", "bezier"),
         ("path = 3", "planner.path", "wanted string"),
-        ("path = \"clothoid\"\nroll_rate_deg_s = -5.0", "planner.roll_rate_deg_s", "-5"),
-        ("path = \"clothoid\"\nroll_rate_deg_s = nan", "planner.roll_rate_deg_s", "NaN"),
-        ("path = \"clothoid\"\nroll_rate_deg_s = 5000.0", "planner.roll_rate_deg_s", "5000"),
+        (
+            "path = \"clothoid\"\nroll_rate_deg_s = -5.0",
+            "planner.roll_rate_deg_s",
+            "-5",
+        ),
+        (
+            "path = \"clothoid\"\nroll_rate_deg_s = nan",
+            "planner.roll_rate_deg_s",
+            "NaN",
+        ),
+        (
+            "path = \"clothoid\"\nroll_rate_deg_s = 5000.0",
+            "planner.roll_rate_deg_s",
+            "5000",
+        ),
         // So slow that a turn's transitions at r_min = 150 m would turn more than pi.
-        ("path = \"clothoid\"\nroll_rate_deg_s = 0.1", "planner.roll_rate_deg_s", "0.1"),
+        (
+            "path = \"clothoid\"\nroll_rate_deg_s = 0.1",
+            "planner.roll_rate_deg_s",
+            "0.1",
+        ),
         ("roll_rate_deg_s = 10.0", "planner.roll_rate_deg_s", "10"),
-        ("path = \"dubins\"\nroll_rate_deg_s = 10.0", "planner.roll_rate_deg_s", "10"),
+        (
+            "path = \"dubins\"\nroll_rate_deg_s = 10.0",
+            "planner.roll_rate_deg_s",
+            "10",
+        ),
     ] {
         let e = error_of(&with(planner)).to_string();
         assert!(e.contains(field) && e.contains(value), "{planner}: {e}");
@@ -414,5 +445,8 @@ fn the_path_family_key_and_its_errors() {
     // The same key as JSON.
     let file = ScenarioFile::from_toml_str(&with("path = \"clothoid\"\nroll_rate_deg_s = 12.5")).unwrap();
     let json = file.to_json_string().unwrap();
-    assert!(json.contains("\"path\": \"clothoid\"") && json.contains("\"roll_rate_deg_s\": 12.5"), "{json}");
+    assert!(
+        json.contains("\"path\": \"clothoid\"") && json.contains("\"roll_rate_deg_s\": 12.5"),
+        "{json}"
+    );
 }

@@ -126,7 +126,11 @@ fn clothoid_plans_end_on_their_slots_with_continuous_bounded_curvature() {
         for k in 1..=n {
             let s = len * k as f64 / n as f64;
             let kappa = v.path.curvature_at(s);
-            assert!(kappa.abs() <= kappa_max * (1.0 + BOUND_REL_TOL), "{}: {kappa} at {s}", v.id);
+            assert!(
+                kappa.abs() <= kappa_max * (1.0 + BOUND_REL_TOL),
+                "{}: {kappa} at {s}",
+                v.id
+            );
             // Continuous with bounded sharpness: no change faster than sigma_max per metre.
             let ds = len / n as f64;
             assert!(
@@ -151,20 +155,28 @@ fn plan_check_accepts_honest_and_refuses_tampered_clothoid_plans() {
         let p: Plan = serde_json::from_value(v).unwrap();
         check_plan(&p).unwrap_err().to_string()
     };
-    let seg = |v: &mut serde_json::Value, j: usize| -> serde_json::Value { v["vehicles"][0]["path"]["segments"][j].clone() };
+    let seg = |v: &mut serde_json::Value, j: usize| -> serde_json::Value {
+        v["vehicles"][0]["path"]["segments"][j].clone()
+    };
     // A segment moved off the end of the one before it.
     let e = tamper(&|v| {
         let x = seg(v, 1)["start"]["x"].as_f64().unwrap();
         v["vehicles"][0]["path"]["segments"][1]["start"]["x"] = (x + 0.5).into();
     });
-    assert!(e.contains("path continuity") && e.contains("segments[1].start"), "{e}");
+    assert!(
+        e.contains("path continuity") && e.contains("segments[1].start"),
+        "{e}"
+    );
     // A jump of the curvature (a bank-angle jump) where the first transition meets the arc:
     // the arc made to start at less than the transition's end curvature.
     let e = tamper(&|v| {
         let k = seg(v, 0)["curvature_end"].as_f64().unwrap();
         v["vehicles"][0]["path"]["segments"][1]["curvature_start"] = (0.9 * k).into();
     });
-    assert!(e.contains("continuous curvature") && e.contains("segments[1].curvature_start"), "{e}");
+    assert!(
+        e.contains("continuous curvature") && e.contains("segments[1].curvature_start"),
+        "{e}"
+    );
     // A transition's end curvature changed: its end moves, so the next segment no longer
     // starts there.
     let e = tamper(&|v| {
@@ -193,7 +205,10 @@ fn plan_check_accepts_honest_and_refuses_tampered_clothoid_plans() {
     let e = tamper(&|v| {
         v["problem"].as_object_mut().unwrap().remove("path_family");
     });
-    assert!(e.contains("path family") && e.contains("vehicles[0].path.family"), "{e}");
+    assert!(
+        e.contains("path family") && e.contains("vehicles[0].path.family"),
+        "{e}"
+    );
     // A slower roll-rate limit in the echo than the paths were planned for.
     let e = tamper(&|v| {
         v["problem"]["path_family"]["roll_rate_deg_s"] = 5.0.into();
@@ -210,7 +225,10 @@ fn clothoid_separation_is_a_proven_bound_against_a_dense_scan() {
     // farther above the sampled minimum than sampling can miss (40 m/s closing for DENSE_DT_S).
     assert!(s.lower_bound_m <= dense + 1e-9, "{s:?} vs dense {dense}");
     assert!(s.distance_m <= dense + 1e-9, "{s:?} vs dense {dense}");
-    assert!(dense - s.distance_m <= 40.0 * DENSE_DT_S, "{s:?} vs dense {dense}");
+    assert!(
+        dense - s.distance_m <= 40.0 * DENSE_DT_S,
+        "{s:?} vs dense {dense}"
+    );
     assert!(s.distance_m - s.lower_bound_m <= 1e-3, "{s:?}");
 }
 
@@ -236,7 +254,11 @@ fn clothoid_plan_flies_within_the_roll_rate_and_halves_the_cross_track_error() {
         );
     }
     // The Dubins plan asks for bank jumps: some vehicle rolls at the aircraft's own limit.
-    let dubins_rate = rd.vehicles.iter().map(|v| v.max_bank_rate_deg_s).fold(0.0, f64::max);
+    let dubins_rate = rd
+        .vehicles
+        .iter()
+        .map(|v| v.max_bank_rate_deg_s)
+        .fold(0.0, f64::max);
     assert!(dubins_rate > 0.99 * aircraft_deg_s, "{dubins_rate}");
     assert!(
         rc.max_cross_track_m <= CROSS_TRACK_RATIO_MAX * rd.max_cross_track_m,
