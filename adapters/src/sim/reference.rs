@@ -63,7 +63,7 @@ impl Piece {
                 let slope = 1.0 - kappa * normal;
                 let step = if slope > 0.0 { along / slope } else { along };
                 u += step;
-                if !(step.abs() > FOOT_TOLERANCE_M) {
+                if step.is_nan() || step.abs() <= FOOT_TOLERANCE_M {
                     break;
                 }
             }

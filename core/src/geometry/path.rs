@@ -1,5 +1,5 @@
-//! The path-primitive trait that every planar path family implements (Dubins now, clothoid
-//! variants later), and the curvature-parameterised segment they are made of.
+//! The path-primitive trait that every planar path family implements (Dubins, elongated Dubins,
+//! continuous-curvature), and the curvature-parameterised segment they are made of.
 
 use crate::pose::Pose;
 use serde::{Deserialize, Serialize};

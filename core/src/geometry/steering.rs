@@ -1,8 +1,9 @@
 //! The steering trait: a family of paths that joins two poses under a turning-radius limit.
 //!
-//! Dubins ([`crate::dubins::Dubins`]) implements it. The objective, separation, arrival windows
-//! and the plan still use `DubinsPath` directly; a second family (clothoid, wind-aware) needs
-//! them to go through this trait or an enum of families first.
+//! Dubins ([`crate::dubins::Dubins`]) and CC-Steer ([`crate::cc_steer::CcSteer`]) implement it.
+//! The planner reaches them through [`crate::path_family::PathFamily`], whose paths are
+//! [`crate::plan::PlannedPath`]s: the one path type of the objective, the separation, the
+//! arrival windows, the speed profiles, the plan and its check.
 
 use crate::error::CoreError;
 use crate::path::Path;

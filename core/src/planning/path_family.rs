@@ -100,7 +100,7 @@ impl PathFamily {
         for (i, v) in vehicles.iter().enumerate() {
             let sigma = sharpness_from_roll_rate(rate.to_radians(), v.v_max_mps)?;
             let deflection = 1.0 / (v.r_min_m * v.r_min_m * sigma);
-            if !(deflection <= MAX_TRANSITION_DEFLECTION_RAD) {
+            if deflection.is_nan() || deflection > MAX_TRANSITION_DEFLECTION_RAD {
                 return Err(CoreError::invalid(
                     "roll_rate_deg_s",
                     rate,
@@ -192,7 +192,7 @@ mod tests {
         assert!(e.contains("more than pi") && e.contains("vehicles[0]"), "{e}");
         let fixed = Vehicle::new("a", Pose::new(0.0, 0.0, 0.0), 18.0, 18.0, 150.0);
         let e = PathFamily::CLOTHOID
-            .validate(&[fixed.clone()], true)
+            .validate(std::slice::from_ref(&fixed), true)
             .unwrap_err()
             .to_string();
         assert!(e.contains("path") && e.contains("fixed speed"), "{e}");

@@ -658,7 +658,7 @@ fn check_clothoid(c: &CcPath, sigma_max_per_m2: f64, k: usize, id: &str) -> Resu
             );
         }
         let dk = (seg.curvature_end - seg.curvature_start).abs();
-        if dk > 0.0 && !(dk <= sigma * l * (1.0 + SHARPNESS_CHECK_REL_TOL)) {
+        if dk > sigma * l * (1.0 + SHARPNESS_CHECK_REL_TOL) {
             return bad(
                 "path sharpness",
                 sf("curvature_end"),
