@@ -26,7 +26,6 @@
 
 use crate::run::{check_at_least, rng_of};
 use rand::Rng;
-use reform_core::dubins::shortest_in;
 use reform_core::executor::{Executor, Run, Solver, Step, EXHAUSTED};
 use reform_core::optimizer::{Budget, Fitness, Objective, OptimizationResult, SearchSpace};
 use reform_core::problem::Problem;
@@ -115,7 +114,7 @@ impl Inner<'_, '_> {
         self.run.exhausted()
     }
 
-    /// Length of vehicle `i`'s path to `slot` with radius `rho`; NaN once the budget is spent
+    /// Length of vehicle `i`'s path of the problem's family to `slot` with radius `rho`; NaN once the budget is spent
     /// (NaN compares false, so a fit stops at once and the placement is dropped).
     fn length(&self, i: usize, slot: Pose, rho: f64) -> f64 {
         if self.spent_all() {
@@ -123,7 +122,10 @@ impl Inner<'_, '_> {
         }
         self.run.charge_partial(self.problem.vehicles.len().max(1));
         let v = &self.problem.vehicles[i];
-        shortest_in(v.start, slot, rho, self.problem.options.words).map_or(f64::INFINITY, |p| p.length())
+        let o = &self.problem.options;
+        o.path_family
+            .shortest_in(v, v.start, slot, rho, o.words)
+            .map_or(f64::INFINITY, |p| p.length())
     }
 
     /// Samples `l_i(rho)` at `rho_samples + 1` radii from `lo` to `hi`; then, if `refine`,
