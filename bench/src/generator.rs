@@ -184,10 +184,19 @@ pub fn triangle(
             "heading_deg": heading_deg,
         }
     });
+    formation_from_json(json, "triangle")
+}
+
+/// A formation from its scenario-file form `json`, whose typetag name is `type_name`.
+///
+/// # Errors
+/// [`BenchError::Core`] naming `formation.type` when no formation of that name is registered
+/// or it rejects the values.
+fn formation_from_json(json: serde_json::Value, type_name: &str) -> Result<Box<dyn Formation>, BenchError> {
     serde_json::from_value(json).map_err(|e| {
         BenchError::Core(reform_core::CoreError::invalid(
             "formation.type",
-            "triangle",
+            type_name,
             e.to_string(),
         ))
     })
@@ -214,13 +223,7 @@ pub fn line(
             "heading_deg": heading_deg,
         }
     });
-    serde_json::from_value(json).map_err(|e| {
-        BenchError::Core(reform_core::CoreError::invalid(
-            "formation.type",
-            "line",
-            e.to_string(),
-        ))
-    })
+    formation_from_json(json, "line")
 }
 
 /// Vehicles with the spec's limits at the given poses, ids `uav1`, `uav2`, ...

@@ -508,6 +508,45 @@ impl Search {
     }
 }
 
+/// The evaluation cap of `budget` for the placement-level searches (this one and
+/// [`crate::swarm_search`]): `Budget::Iterations(q)` counts as the PSO's `30 (q + 1)`
+/// evaluations, so the searches are comparable with it under the planner's default budget.
+pub(crate) fn evaluation_cap(budget: Budget) -> usize {
+    match budget {
+        Budget::Evaluations(e) => e,
+        Budget::Iterations(q) => DEFAULT_PARTICLES.saturating_mul(q.saturating_add(1)),
+    }
+}
+
+/// The run's objective seen as a placement and one radius per vehicle, for the optimiser
+/// named `optimizer` (its typetag name, quoted in the error).
+///
+/// # Errors
+/// [`CoreError`] naming `optimizer.type` when the objective has no placement view (not the
+/// planner's), or `search_space` when the run's dimension is not the placement's plus one per
+/// vehicle.
+pub(crate) fn placement_view<'r>(
+    run: &'r Run<'_>,
+    optimizer: &str,
+) -> Result<&'r dyn PlacementFit, CoreError> {
+    let Some(fit) = run.objective().placement_fit() else {
+        return Err(CoreError::invalid(
+            "optimizer.type",
+            optimizer,
+            "needs an objective over a placement and one radius per vehicle (the planner's)",
+        ));
+    };
+    let (k, n) = (fit.placement_dimension(), fit.vehicle_count());
+    if run.dimension() != k + n {
+        return Err(CoreError::Dimension {
+            field: "search_space".into(),
+            expected: k + n,
+            got: run.dimension(),
+        });
+    }
+    Ok(fit)
+}
+
 impl PlacementSearch {
     fn check(&self) -> Result<(), CoreError> {
         limits::check_count("optimizer.screen_points", self.screen_points, 1, MAX_EVALUATIONS)?;
@@ -517,10 +556,7 @@ impl PlacementSearch {
 
     /// The evaluation cap of `budget` (module docs).
     fn cap(budget: Budget) -> usize {
-        match budget {
-            Budget::Evaluations(e) => e,
-            Budget::Iterations(q) => DEFAULT_PARTICLES.saturating_mul(q.saturating_add(1)),
-        }
+        evaluation_cap(budget)
     }
 
     /// The starting state of a search that takes `cap` evaluations (its phases' shares are
@@ -532,21 +568,8 @@ impl PlacementSearch {
     /// (`optimizer.type`), or a space of the wrong dimension.
     pub fn init_with_cap(&self, run: &Run<'_>, cap: usize) -> Result<Search, CoreError> {
         self.check()?;
-        let Some(fit) = run.objective().placement_fit() else {
-            return Err(CoreError::invalid(
-                "optimizer.type",
-                NAME,
-                "needs an objective over a placement and one radius per vehicle (the planner's)",
-            ));
-        };
-        let (k, n) = (fit.placement_dimension(), fit.vehicle_count());
-        if run.dimension() != k + n {
-            return Err(CoreError::Dimension {
-                field: "search_space".into(),
-                expected: k + n,
-                got: run.dimension(),
-            });
-        }
+        let fit = placement_view(run, NAME)?;
+        let k = fit.placement_dimension();
         Ok(Search {
             k,
             m: 1,

@@ -40,8 +40,7 @@
 //! Budget: as the placement search's (`Budget::Iterations(q)` is `30 (q + 1)` evaluations,
 //! each Dubins query of the placement-level work charged `1 / (4 n)` evaluation).
 
-use crate::placement_search::ATTEMPTS;
-use crate::pso::DEFAULT_PARTICLES;
+use crate::placement_search::{evaluation_cap, placement_view, ATTEMPTS};
 use rayon::prelude::*;
 use reform_core::executor::{Run, Solver, Step};
 use reform_core::limits::{self, MAX_EVALUATIONS};
@@ -198,10 +197,7 @@ impl SwarmSearch {
     }
 
     fn cap(budget: Budget) -> usize {
-        match budget {
-            Budget::Evaluations(e) => e,
-            Budget::Iterations(q) => DEFAULT_PARTICLES.saturating_mul(q.saturating_add(1)),
-        }
+        evaluation_cap(budget)
     }
 
     /// The starting state of a search that may use `cap` evaluations of the run (the whole
@@ -211,21 +207,8 @@ impl SwarmSearch {
     /// [`CoreError`] naming a bad setting, or an objective without a placement view.
     pub fn init_with_cap(&self, run: &Run<'_>, cap: usize) -> Result<SwarmState, CoreError> {
         self.check()?;
-        let Some(fit) = run.objective().placement_fit() else {
-            return Err(CoreError::invalid(
-                "optimizer.type",
-                NAME,
-                "needs an objective over a placement and one radius per vehicle (the planner's)",
-            ));
-        };
-        let (k, n) = (fit.placement_dimension(), fit.vehicle_count());
-        if run.dimension() != k + n {
-            return Err(CoreError::Dimension {
-                field: "search_space".into(),
-                expected: k + n,
-                got: run.dimension(),
-            });
-        }
+        let fit = placement_view(run, NAME)?;
+        let k = fit.placement_dimension();
         let mut m = 1;
         if k > 0 {
             while (m + 1usize)
