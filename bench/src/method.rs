@@ -159,6 +159,7 @@ impl ReferenceMethod {
             Box::new(PlacementSearch {
                 screen_points: DEFAULT_SCREEN_POINTS * REFERENCE_GRID_FACTOR,
                 polish_starts: 8,
+                repair_evaluations: 0,
             }),
             seed,
         )];

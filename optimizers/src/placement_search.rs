@@ -8,9 +8,15 @@
 //! of them, `T(p)`; every other vehicle's radius is fitted by bisection so that its length
 //! lies in `[T v_min, T v_max]` (exact where the length is monotone in the radius, which it
 //! is for the true Dubins distance); where a length jumps over its band (a loop gained), T
-//! moves to the earliest time past the jump. The separation (docs/model.md (5)) is then
-//! checked by the planner's objective. When it fails, the fit is repeated with the stretched
-//! vehicles elsewhere in their windows and then with T a little later ([`ATTEMPTS`]).
+//! moves to the earliest time past the jump, or, under the default elongation fallback
+//! (docs/model.md (13b)), the vehicle keeps the radius just short of it and the evaluation
+//! elongates its path. The separation (docs/model.md (5)) is then checked by the planner's
+//! objective. When it fails, the fit is repeated with the stretched vehicles elsewhere in
+//! their windows ([`ATTEMPTS`]); when every aim at the earliest T fails, the **repair**
+//! (`Search::repair`) searches one window fraction per vehicle at that T (a coordinate search
+//! on the separation shortfall: the optima of the wide bench population put one stretched
+//! vehicle at full speed and another at its least stretch, which no common fraction reaches);
+//! then T past the jumps of the lengths, then T a little later.
 //!
 //! **Outside, over the placement**, a Lipschitz branch and bound in the manner of Piyavskii
 //! (1972) and Shubert (1972), with the box trisection of DIRECT (Jones, Perttunen and Stuckman,
@@ -70,25 +76,93 @@ use std::collections::{BTreeMap, BinaryHeap, VecDeque};
 /// The optimiser's typetag name.
 pub const NAME: &str = "placement";
 
-/// The fits tried for one placement, in order, until one passes the separation test:
-/// `(delay, fraction)` aims at `T (1 + delay)` and puts each stretched vehicle at `fraction`
-/// of its window ([`FitAim`]). First the earliest T with the least stretch, then the middle
-/// and near full speed of the windows (each moves the stretched vehicles, and so who is where
-/// when), then T later by 0.5 %, 2 %, 5 % and 10 % (the latest vehicle stretched too).
-pub const ATTEMPTS: [(f64, f64); 7] = [
-    (0.0, 0.02),
-    (0.0, 0.5),
-    (0.0, 0.9),
-    (0.005, 0.5),
-    (0.02, 0.5),
-    (0.05, 0.5),
-    (0.1, 0.5),
+/// One aim of the fits tried for a placement ([`ATTEMPTS`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Attempt {
+    /// The forming time aimed at is `T(p) (1 + delay)`.
+    pub delay: f64,
+    /// Where each stretched vehicle is put in its window ([`FitAim::window_fraction`]).
+    pub fraction: f64,
+    /// Whether a vehicle whose radius cannot reach T keeps a radius short of it, for the
+    /// evaluation to elongate ([`FitAim::elongate`]); otherwise T moves past the jump.
+    pub elongate: bool,
+}
+
+impl Attempt {
+    const fn new(delay: f64, fraction: f64, elongate: bool) -> Attempt {
+        Attempt {
+            delay,
+            fraction,
+            elongate,
+        }
+    }
+
+    /// The fit's aim for a placement of earliest arrivals `e`.
+    pub fn aim(&self, e: &EarliestArrivals) -> FitAim<'static> {
+        let aim = FitAim::common(e.latest_s * (1.0 + self.delay), self.fraction);
+        if self.elongate {
+            aim
+        } else {
+            aim.without_elongation()
+        }
+    }
+
+    /// Whether this attempt only repeats an earlier fit of the placement: an aim at the
+    /// earliest T without elongation differs from the one with it only where that one
+    /// elongated (`elongated`).
+    pub fn repeats(&self, elongated: bool) -> bool {
+        !self.elongate && self.delay == 0.0 && !elongated
+    }
+}
+
+/// The fits tried for one placement, in order, until one passes the separation test: each
+/// aims at `T(p) (1 + delay)` and puts each stretched vehicle at `fraction` of its window
+/// ([`FitAim`]). First the earliest T with the least stretch, the middle and near full speed
+/// of the windows (each moves the stretched vehicles, and so who is where when), a vehicle
+/// that no radius brings to T elongated ([`reform_core::problem::Elongation::Fallback`]);
+/// then the earliest T past the jumps of the lengths (the radii that gain a loop instead of an
+/// elongation), then T later by 0.5 %, 2 %, 5 % and 10 % (the latest vehicle stretched too),
+/// by the radii alone.
+pub const ATTEMPTS: [Attempt; 8] = [
+    Attempt::new(0.0, 0.02, true),
+    Attempt::new(0.0, 0.5, true),
+    Attempt::new(0.0, 0.9, true),
+    Attempt::new(0.0, 0.02, false),
+    Attempt::new(0.005, 0.5, false),
+    Attempt::new(0.02, 0.5, false),
+    Attempt::new(0.05, 0.5, false),
+    Attempt::new(0.1, 0.5, false),
 ];
 
-/// The attempts of the uniform pass: the first two of [`ATTEMPTS`] and one later T (the
-/// pass only has to find where feasible plans are; best first, the branch and bound and the
-/// polish try all of [`ATTEMPTS`]).
-pub const SCREEN_ATTEMPTS: [(f64, f64); 3] = [(0.0, 0.02), (0.0, 0.5), (0.02, 0.5)];
+/// The levels of the repair's coordinate search (`Search::repair`): first each vehicle's
+/// window fraction at 0, 1/2 and 1 (the least stretch, the middle, arriving at T at full
+/// speed: where the optima of the wide bench population put their stretched vehicles), then
+/// steps of 1/4 and 1/8 of the window while they lower the violation.
+pub const REPAIR_LEVELS: [Option<f64>; 6] = [
+    None,
+    Some(0.25),
+    Some(0.125),
+    Some(0.0625),
+    Some(0.03125),
+    Some(0.015625),
+];
+
+/// How close each vehicle's fit comes to its fraction in the repair (of its window): a
+/// fifth of the finest step of [`REPAIR_LEVELS`], so that the steps are distinct aims.
+pub const REPAIR_TOLERANCE: f64 = 0.003;
+
+/// Default evaluations of the repair per vehicle and placement.
+pub const DEFAULT_REPAIR_EVALUATIONS: usize = 6;
+
+/// The attempts of the uniform pass: the first two of [`ATTEMPTS`], the earliest T past the
+/// jumps, and one later T (the pass only has to find where feasible plans are; best first,
+/// the branch and bound and the polish try all of [`ATTEMPTS`]).
+pub const SCREEN_ATTEMPTS: [Attempt; 4] = [
+    Attempt::new(0.0, 0.02, true),
+    Attempt::new(0.0, 0.5, true),
+    Attempt::new(0.0, 0.02, false),
+    Attempt::new(0.02, 0.5, false),
+];
 
 /// Default number of placements screened (grid cells, `m^k <= screen_points` for `k` free
 /// variables): 512 cells put a circle's slot angle on a grid of 0.7 degrees (2.5 m of a
@@ -135,6 +209,9 @@ pub struct PlacementSearch {
     pub screen_points: usize,
     /// Distinct starts of the final compass search.
     pub polish_starts: usize,
+    /// Evaluations of the per-vehicle repair per vehicle, for each placement whose common
+    /// aims all fail (0: no repair).
+    pub repair_evaluations: usize,
 }
 
 impl Default for PlacementSearch {
@@ -142,6 +219,7 @@ impl Default for PlacementSearch {
         PlacementSearch {
             screen_points: DEFAULT_SCREEN_POINTS,
             polish_starts: DEFAULT_POLISH_STARTS,
+            repair_evaluations: DEFAULT_REPAIR_EVALUATIONS,
         }
     }
 }
@@ -264,6 +342,8 @@ pub struct Search {
     kind: BoundKind,
     /// The budget is spent (a query or an evaluation was refused).
     exhausted: bool,
+    /// Evaluations of the repair per placement.
+    repair_cap: usize,
     phase: Phase,
 }
 
@@ -335,7 +415,8 @@ impl Search {
         u: &[f64],
         e: &EarliestArrivals,
         bound: Option<Fitness>,
-        attempts: &[(f64, f64)],
+        attempts: &[Attempt],
+        repair: bool,
     ) -> Option<Fitness> {
         if !self.could_beat(e.latest_s)
             || bound.is_some_and(|b| b.is_feasible() && e.latest_s > b.value + 0.5 * T_TIE_RESOLUTION_S)
@@ -344,11 +425,30 @@ impl Search {
         }
         let p = self.placement(cx, u);
         let mut found: Option<Fitness> = None;
-        for &(delay, fraction) in attempts {
-            let aim = FitAim {
-                not_before_s: e.latest_s * (1.0 + delay),
-                window_fraction: fraction,
-            };
+        // The attempt of the least violation, where the repair starts.
+        let mut start: Option<Attempt> = None;
+        let mut repaired = false;
+        let mut elongated = false;
+        for attempt in attempts {
+            if !attempt.elongate && repair && !repaired && self.repair_cap > 0 {
+                // Every aim at the earliest T failed: the repair at that T, before any later.
+                repaired = true;
+                if let (Some(f), Some(a)) = (found, start) {
+                    if !f.is_feasible() {
+                        let r = self.repair(cx, &p, e, a, f, bound);
+                        if let Some(r) = r {
+                            if r.is_feasible() {
+                                return Some(r);
+                            }
+                            found = Some(r);
+                        }
+                    }
+                }
+            }
+            if attempt.repeats(elongated) {
+                continue;
+            }
+            let aim = attempt.aim(e);
             if !self.could_beat(aim.not_before_s) {
                 break;
             }
@@ -356,6 +456,7 @@ impl Search {
                 self.exhausted = true;
                 break;
             };
+            elongated |= fitted.elongated;
             let Some(x) = fitted.x else {
                 // A vehicle cannot arrive as late as this T on any radius: nor any later.
                 break;
@@ -373,12 +474,102 @@ impl Search {
             if self.best.as_ref().is_none_or(|(_, b)| f.better_than(b)) {
                 self.best = Some((x, f));
             }
+            if found.is_none_or(|g| f.better_than(&g)) {
+                start = Some(*attempt);
+            }
             found = Some(f);
             if f.is_feasible() {
                 break;
             }
         }
         found
+    }
+
+    /// The repair of a placement whose common aims at the earliest T all fail (module docs): a
+    /// coordinate search over one window fraction per vehicle ([`FitAim::vehicle_fractions`])
+    /// at the T of the attempt `from_attempt` of the least violation, from its fraction (the
+    /// latest vehicle at 1) and its fitness `from`, lowering the violation until the candidate
+    /// is feasible, with at most `repair_cap` evaluations. Each vehicle first tries the ends and
+    /// the middle of its window ([`REPAIR_LEVELS`]), then ever finer steps.
+    fn repair(
+        &mut self,
+        cx: &Ctx<'_>,
+        p: &[f64],
+        e: &EarliestArrivals,
+        from_attempt: Attempt,
+        from: Fitness,
+        bound: Option<Fitness>,
+    ) -> Option<Fitness> {
+        let start_aim = from_attempt.aim(e);
+        let (not_before_s, fraction) = (start_aim.not_before_s, start_aim.window_fraction);
+        let n = e.windows_s.len();
+        let critical = (0..n)
+            .max_by(|&a, &b| e.windows_s[a][0].total_cmp(&e.windows_s[b][0]))
+            .unwrap_or(0);
+        let mut f: Vec<f64> = (0..n)
+            .map(|i| if i == critical { 1.0 } else { fraction })
+            .collect();
+        let mut current = from;
+        let mut spent = 0;
+        for level in REPAIR_LEVELS {
+            loop {
+                let mut improved = false;
+                for i in 0..n {
+                    let tries: Vec<f64> = match level {
+                        None => vec![0.0, 0.5, 1.0],
+                        Some(step) => vec![f[i] + step, f[i] - step],
+                    };
+                    for value in tries {
+                        let value = value.clamp(0.0, 1.0);
+                        if (value - f[i]).abs() < 1e-9 {
+                            continue;
+                        }
+                        if spent >= self.repair_cap || !self.could_beat(not_before_s) {
+                            return Some(current);
+                        }
+                        let mut g = f.clone();
+                        g[i] = value;
+                        let aim = FitAim {
+                            not_before_s,
+                            window_fraction: fraction,
+                            vehicle_fractions: Some(&g),
+                            tolerance: REPAIR_TOLERANCE,
+                            elongate: start_aim.elongate,
+                        };
+                        let Some(fitted) = cx.fit.fit(p, e, aim) else {
+                            self.exhausted = true;
+                            return Some(current);
+                        };
+                        let Some(x) = fitted.x else { continue };
+                        let against = match bound {
+                            Some(b) if b.better_than(&current) => b,
+                            _ => current,
+                        };
+                        spent += 1;
+                        let Some(outcome) = cx.run.evaluate_against(&x, Some(&against)) else {
+                            self.exhausted = true;
+                            return Some(current);
+                        };
+                        let Some(fq) = outcome else { continue };
+                        self.evaluated.push((x.clone(), fq));
+                        if self.best.as_ref().is_none_or(|(_, b)| fq.better_than(b)) {
+                            self.best = Some((x, fq));
+                        }
+                        if fq.better_than(&current) {
+                            (current, f) = (fq, g);
+                            improved = true;
+                            if current.is_feasible() {
+                                return Some(current);
+                            }
+                        }
+                    }
+                }
+                if !improved || level.is_none() {
+                    break;
+                }
+            }
+        }
+        Some(current)
     }
 
     /// The lower bound of `T` over cell `c` ([`Slack`]).
@@ -551,6 +742,12 @@ impl PlacementSearch {
     fn check(&self) -> Result<(), CoreError> {
         limits::check_count("optimizer.screen_points", self.screen_points, 1, MAX_EVALUATIONS)?;
         limits::check_count("optimizer.polish_starts", self.polish_starts, 0, MAX_EVALUATIONS)?;
+        limits::check_count(
+            "optimizer.repair_evaluations",
+            self.repair_evaluations,
+            0,
+            MAX_EVALUATIONS,
+        )?;
         Ok(())
     }
 
@@ -583,6 +780,7 @@ impl PlacementSearch {
             slack: None,
             kind: BoundKind::Heuristic,
             exhausted: false,
+            repair_cap: self.repair_evaluations.saturating_mul(fit.vehicle_count()),
             phase: Phase::Screen,
         })
     }
@@ -637,7 +835,7 @@ impl PlacementSearch {
             }
             let Some(e) = earliest_of[g].take() else { continue };
             let u = s.cells[g].centre();
-            let f = s.solve(cx, &u, &e, None, &SCREEN_ATTEMPTS);
+            let f = s.solve(cx, &u, &e, None, &SCREEN_ATTEMPTS, false);
             s.cells[g].feasible = Some(f.is_some_and(|f| f.is_feasible()));
             if let Some(f) = f {
                 s.fitted.push((g, f));
@@ -659,7 +857,7 @@ impl PlacementSearch {
                 break;
             }
             let u = s.cells[g].centre();
-            let f = s.solve(cx, &u, &e, None, &ATTEMPTS);
+            let f = s.solve(cx, &u, &e, None, &ATTEMPTS, true);
             s.cells[g].feasible = Some(f.is_some_and(|f| f.is_feasible()));
             if let Some(f) = f {
                 s.fitted.push((g, f));
@@ -753,7 +951,7 @@ impl PlacementSearch {
                 };
                 cell.earliest_s = e.latest_s;
                 if s.could_beat(e.latest_s) {
-                    let f = s.solve(cx, &u, &e, None, &ATTEMPTS);
+                    let f = s.solve(cx, &u, &e, None, &ATTEMPTS, true);
                     cell.feasible = Some(f.is_some_and(|f| f.is_feasible()));
                 }
                 new_cells.push(cell);
@@ -847,7 +1045,7 @@ impl PlacementSearch {
                     q[j] = q[j].clamp(0.0, 1.0);
                 }
                 let Some(e) = s.earliest(cx, &q) else { return false };
-                if let Some(fq) = s.solve(cx, &q, &e, Some(*f), &ATTEMPTS) {
+                if let Some(fq) = s.solve(cx, &q, &e, Some(*f), &ATTEMPTS, true) {
                     if fq.better_than(f) {
                         (*u, *f) = (q, fq);
                         improved = true;
@@ -909,7 +1107,7 @@ impl Solver for PlacementSearch {
                 return Ok(Step::Done);
             }
             if let Some(e) = s.earliest(&cx, &[]) {
-                s.solve(&cx, &[], &e, None, &ATTEMPTS);
+                s.solve(&cx, &[], &e, None, &ATTEMPTS, true);
                 if fit.earliest_is_bound() {
                     s.cells.push(Cell {
                         lo: vec![],

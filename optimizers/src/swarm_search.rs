@@ -46,7 +46,7 @@ use reform_core::executor::{Run, Solver, Step};
 use reform_core::limits::{self, MAX_EVALUATIONS};
 use reform_core::objective::T_TIE_RESOLUTION_S;
 use reform_core::optimizer::{Budget, Fitness, Objective, Optimizer, SearchSpace};
-use reform_core::placement_fit::{EarliestArrivals, FitAim};
+use reform_core::placement_fit::EarliestArrivals;
 use reform_core::CoreError;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
@@ -353,11 +353,12 @@ impl SwarmSearch {
         };
         let p = Self::placement(run.space(), s.k, &point.u);
         let e = &point.earliest;
-        for &(delay, fraction) in &ATTEMPTS {
-            let aim = FitAim {
-                not_before_s: e.latest_s * (1.0 + delay),
-                window_fraction: fraction,
-            };
+        let mut elongated = false;
+        for attempt in &ATTEMPTS {
+            if attempt.repeats(elongated) {
+                continue;
+            }
+            let aim = attempt.aim(e);
             if !s.could_beat(aim.not_before_s) {
                 break;
             }
@@ -365,6 +366,7 @@ impl SwarmSearch {
                 s.exhausted = true;
                 return;
             };
+            elongated |= fitted.elongated;
             let Some(x) = fitted.x else {
                 // A vehicle cannot arrive as late as this T on any radius: nor any later.
                 break;

@@ -6,10 +6,14 @@
 //! this test's calls; a change of any of them means that the seeded search itself changed.
 //! One pin (Nelder-Mead under an evaluation budget) was re-recorded when the search began to
 //! test the certified lower bound of the separation; the others were unchanged by it. The
-//! ten-vehicle pin (optimal assignment) was re-recorded for the CAPT assignment.
+//! ten-vehicle pin (optimal assignment) was re-recorded for the CAPT assignment. The problems
+//! are planned under the paper's model of lengthening (`Elongation::FixedSpeed`: radii only),
+//! the objective those figures were recorded with; the default elongation fallback makes
+//! other candidates feasible and so changes what a seeded search finds.
 
 use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::planner::Planner;
+use reform_core::problem::{Elongation, Problem};
 use reform_optimizers::structured::StructuredSearch;
 use reform_optimizers::{ArgminPso, GridSearch, NelderMead, Pso, RandomSearch, SimulatedAnnealing};
 use reform_scenario::paper_cases::{ten_circle_to_circle, triangle_to_circle};
@@ -106,9 +110,15 @@ const BEFORE: [(Budget, &str, u64, u64, usize); 11] = [
     ),
 ];
 
+/// A paper case under the radii-only lengthening of the recorded figures (module docs).
+fn radii_only(mut problem: Problem) -> Problem {
+    problem.options.elongation = Elongation::FixedSpeed;
+    problem
+}
+
 #[test]
 fn every_optimizer_gives_the_answer_it_gave_with_its_own_loop() {
-    let planner = Planner::new(triangle_to_circle()).unwrap();
+    let planner = Planner::new(radii_only(triangle_to_circle())).unwrap();
     let objective = planner.objective().unwrap();
     let space = objective.search_space().clone();
     let methods: Vec<Box<dyn Optimizer>> = vec![
@@ -135,7 +145,7 @@ fn every_optimizer_gives_the_answer_it_gave_with_its_own_loop() {
     }
     assert!(mismatches.is_empty(), "{}", mismatches.join("\n"));
     let r = StructuredSearch::default()
-        .solve(&triangle_to_circle(), &objective, &space, 3000, 7)
+        .solve(&radii_only(triangle_to_circle()), &objective, &space, 3000, 7)
         .unwrap();
     assert_eq!(
         (r.best.value.to_bits(), fingerprint(&r.best_x), r.evaluations),
@@ -143,7 +153,7 @@ fn every_optimizer_gives_the_answer_it_gave_with_its_own_loop() {
         "structured: T = {} s",
         r.best.value
     );
-    let ten = Planner::new(ten_circle_to_circle()).unwrap();
+    let ten = Planner::new(radii_only(ten_circle_to_circle())).unwrap();
     let plan = ten.plan(&Pso::default(), Budget::Iterations(30), 7).unwrap();
     assert_eq!(
         // The plan holds the decision variables after the repair, not the optimiser's point:

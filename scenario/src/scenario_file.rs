@@ -24,6 +24,8 @@
 //!                            # curvature, docs/paths.md)
 //! roll_rate_deg_s = 10.0     # clothoid only: roll-rate limit; default 10 deg/s
 //!                            # (path_family::DEFAULT_ROLL_RATE_DEG_S)
+//! elongation = "fallback"    # default; or "fixed_speed": radii only, but for v_min = v_max
+//!                            # (the paper's model; docs/model.md (13b))
 //! [optimizer]                # optional; default: none (the planner chooses). typetag:
 //! type = "pso"               # `type` names the optimiser, the other keys are its settings
 //! [budget]                   # optional; default: none (the planner chooses)
@@ -71,7 +73,7 @@ use reform_core::limits::{
 use reform_core::optimizer::{Budget, Optimizer};
 use reform_core::path_family::{PathFamily, DEFAULT_ROLL_RATE_DEG_S};
 use reform_core::planner::Planner;
-use reform_core::problem::{PlannerOptions, Problem, SlotAssignment, SpeedModel};
+use reform_core::problem::{Elongation, PlannerOptions, Problem, SlotAssignment, SpeedModel};
 use reform_core::vehicle::{Vehicle, DEFAULT_ACCEL_MAX_MPS2};
 use reform_core::wind::Wind;
 use reform_core::{CoreError, Pose};
@@ -113,6 +115,11 @@ pub struct PlannerSection {
     /// [`DEFAULT_ROLL_RATE_DEG_S`]); only with `path = "clothoid"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub roll_rate_deg_s: Option<f64>,
+    /// Which vehicles may fly an elongated path: `"fallback"` (default: any vehicle whose
+    /// radius cannot bring it to T) or `"fixed_speed"` (only `v_min = v_max`, the paper's
+    /// model otherwise) ([`Elongation`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elongation: Option<Elongation>,
 }
 
 /// The names of the path families in a scenario's `[planner] path`.
@@ -145,6 +152,7 @@ impl PlannerSection {
                     roll_rate_deg_s: self.roll_rate_deg_s.unwrap_or(DEFAULT_ROLL_RATE_DEG_S),
                 },
             },
+            elongation: self.elongation.unwrap_or(d.elongation),
         }
     }
 

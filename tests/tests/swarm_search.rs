@@ -176,10 +176,7 @@ fn the_per_vehicle_fits_are_exact() {
             .map(|j| rng.random_range(space.lower[j]..=space.upper[j]))
             .collect();
         let e = objective.earliest(&p).unwrap();
-        let aim = FitAim {
-            not_before_s: 0.0,
-            window_fraction: rng.random_range(0.0..1.0),
-        };
+        let aim = FitAim::common(0.0, rng.random_range(0.0..1.0));
         let Some(x) = objective.fit(&p, &e, aim).unwrap().x else {
             continue;
         };

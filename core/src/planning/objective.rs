@@ -35,7 +35,7 @@
 //! part is minus the separation in resolution steps, the fractional part grows with the total
 //! length.
 
-use crate::arrival::{arrival_window_s, constant_speed_window_s};
+use crate::arrival::{arrival_window_s, constant_speed_window_with_reserve_s};
 use crate::assignment::{capt_assignment, refine_bottleneck};
 use crate::dubins::{self, DubinsPath, WordSet};
 use crate::elongation::{elongate, Extension};
@@ -44,7 +44,7 @@ use crate::optimizer::{Fitness, Objective, SearchSpace};
 use crate::placement_fit::{EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit};
 use crate::plan::{MinSeparation, PlannedPath};
 use crate::pose::Pose;
-use crate::problem::{Problem, SlotAssignment, SpeedModel};
+use crate::problem::{Elongation, Problem, SlotAssignment, SpeedModel};
 use crate::separation::{min_separation_until, PreparedTrack, SegmentTrack};
 use crate::wind::{forming_time_search, Wind};
 use std::sync::Mutex;
@@ -111,8 +111,8 @@ pub const STRETCH_SLOPE_BOUND: f64 = 25.0;
 /// straddles the window holds a jump of the length (a loop gained), not a steep piece.
 pub const FIT_BISECTIONS: usize = 72;
 
-/// How close to its aim a stretched vehicle's latest arrival must come, as a fraction of its
-/// window's width at T, `T (v_max / v_min - 1)`: a twentieth keeps the fit's aims (the least
+/// How close to its aim a stretched vehicle's latest arrival must come under the common aims
+/// ([`FitAim::common`]), as a fraction of its window's width at T, `T (v_max / v_min - 1)`: a twentieth keeps the fit's aims (the least
 /// stretch, the middle, near full speed) distinct while stopping the bisection after a few
 /// halvings.
 pub const FIT_AIM_TOLERANCE: f64 = 0.05;
@@ -539,15 +539,19 @@ impl<'a> ReconfigurationObjective<'a> {
                 }
                 // Only Dubins paths are elongated (the clothoid family refuses fixed-speed
                 // vehicles, crate::path_family).
-                let elongated = (fixed_speed && t.is_finite())
+                // A vehicle whose radius cannot reach T is elongated too under the fallback
+                // rule, to the least length that arrives at T.
+                let reserve_mps = self.problem.options.speed_reserve_mps;
+                let elongates = fixed_speed || self.elongation_fallback();
+                let elongated = (elongates && t.is_finite())
                     .then(|| paths[i].as_dubins())
                     .flatten()
-                    .and_then(|base| elongate(base, vehicle.r_min_m, t * vehicle.v_min_mps));
+                    .and_then(|base| elongate(base, vehicle.r_min_m, t * (vehicle.v_min_mps + reserve_mps)));
                 match elongated {
                     Some(e) => {
                         let length_m = paths[i].length() + e.extension.map_or(0.0, |x| x.added_length_m());
                         extensions[i] = e.extension;
-                        windows_s[i] = constant_speed_window_s(vehicle, length_m);
+                        windows_s[i] = constant_speed_window_with_reserve_s(vehicle, length_m, reserve_mps);
                     }
                     None if needs_feasible => break,
                     None => {}
@@ -836,6 +840,19 @@ impl<'a> ReconfigurationObjective<'a> {
     }
 }
 
+/// What one vehicle's radius fit aims at ([`FitAim`] seen by one vehicle).
+#[derive(Debug, Clone, Copy)]
+struct VehicleAim {
+    /// Its window fraction ([`FitAim::fraction_of`]).
+    fraction: f64,
+    /// [`FitAim::tolerance`].
+    tolerance: f64,
+    /// [`FitAim::elongate`].
+    elongate: bool,
+    /// It sets the forming time: its earliest arrival aimed at T itself.
+    critical: bool,
+}
+
 /// The outcome of fitting one vehicle's radius to a forming time.
 enum VehicleFit {
     /// A radius whose window holds the time.
@@ -845,6 +862,9 @@ enum VehicleFit {
     LaterThan(f64),
     /// Even the largest radius arrives too early.
     TooShort,
+    /// A radius whose path is short of the time, elongated by the evaluation
+    /// ([`FitAim::elongate`]).
+    Elongated(f64),
 }
 
 impl ReconfigurationObjective<'_> {
@@ -856,25 +876,54 @@ impl ReconfigurationObjective<'_> {
         ok.then(|| arrival_window_s(self.problem, i, &p))
     }
 
+    /// Whether a vehicle with a speed range that no radius brings to T is elongated
+    /// ([`Elongation::Fallback`], docs/model.md (13b)): under the constant speed model in calm
+    /// air (in wind the paths are planned in the air frame, and a trombone flown in gusts
+    /// spreads the arrivals beyond the time keeping's reach: radii only there).
+    fn elongation_fallback(&self) -> bool {
+        let o = &self.problem.options;
+        o.elongation == Elongation::Fallback && o.speed_model == SpeedModel::Constant && o.wind.is_calm()
+    }
+
+    /// Whether vehicle `i`'s path to `slot` at radius `rho`, too short for `t`, is elongated
+    /// to arrive at `t` by the evaluation ([`crate::problem::Elongation::Fallback`]).
+    fn elongates_to(&self, i: usize, slot: Pose, rho: f64, t: f64, queries: &mut usize) -> bool {
+        if !self.elongation_fallback() {
+            return false;
+        }
+        let o = &self.problem.options;
+        *queries += 1;
+        let (p, ok) = self.path_to(i, slot, rho);
+        let vehicle = &self.problem.vehicles[i];
+        ok && p
+            .as_dubins()
+            .and_then(|base| {
+                elongate(
+                    base,
+                    vehicle.r_min_m,
+                    t * (vehicle.v_min_mps + o.speed_reserve_mps),
+                )
+            })
+            .is_some()
+    }
+
     /// Fits vehicle `i`'s radius so that its window holds `t` (module docs of
     /// [`crate::placement_fit`]): with `critical`, its earliest arrival is aimed at `t` itself
     /// (it sets the forming time, flying at full speed); otherwise its latest arrival at
     /// `t (1 + fraction (v_max / v_min - 1))`, keeping `R_min` when it is long enough already.
-    fn fit_vehicle(
-        &self,
-        i: usize,
-        slot: Pose,
-        t: f64,
-        fraction: f64,
-        critical: bool,
-        queries: &mut usize,
-    ) -> VehicleFit {
+    fn fit_vehicle(&self, i: usize, slot: Pose, t: f64, aim: VehicleAim, queries: &mut usize) -> VehicleFit {
+        let VehicleAim {
+            fraction,
+            tolerance,
+            elongate,
+            critical,
+        } = aim;
         let k = self.free.len();
         let (mut lo, mut hi) = (self.space.lower[k + i], self.space.upper[k + i]);
         let vehicle = &self.problem.vehicles[i];
         let width_s = t * (vehicle.v_max_mps / vehicle.v_min_mps - 1.0);
         let aim_s = t + fraction.clamp(0.0, 1.0) * width_s;
-        let tolerance_s = FIT_AIM_TOLERANCE * width_s;
+        let tolerance_s = tolerance * width_s;
         // `long(w)`: the radius is at least as long as aimed; `accept(w)`: its window holds t
         // close enough to the aim.
         let long = |w: [f64; 2]| if critical { w[0] >= t } else { w[1] >= aim_s };
@@ -900,7 +949,12 @@ impl ReconfigurationObjective<'_> {
             return VehicleFit::TooShort;
         };
         if w_hi[1] < t {
-            return VehicleFit::TooShort;
+            // Too short on every radius: elongated from the longest, where it can be.
+            return if elongate && self.elongates_to(i, slot, hi, t, queries) {
+                VehicleFit::Elongated(hi)
+            } else {
+                VehicleFit::TooShort
+            };
         }
         if !long(w_hi) {
             // Not as long as aimed even at the largest radius, but it holds t.
@@ -943,6 +997,9 @@ impl ReconfigurationObjective<'_> {
             VehicleFit::Radius(hi)
         } else if holds(w_low) {
             VehicleFit::Radius(lo)
+        } else if elongate && w_low[1] < t && self.elongates_to(i, slot, lo, t, queries) {
+            // The length jumps over the window: the path just short of it, elongated.
+            VehicleFit::Elongated(lo)
         } else {
             VehicleFit::LaterThan(w_high[0])
         }
@@ -999,7 +1056,12 @@ impl PlacementFit for ReconfigurationObjective<'_> {
         })
     }
 
-    fn fit(&self, placement: &[f64], earliest: &EarliestArrivals, aim: FitAim) -> Option<FittedPlacement> {
+    fn fit(
+        &self,
+        placement: &[f64],
+        earliest: &EarliestArrivals,
+        aim: FitAim<'_>,
+    ) -> Option<FittedPlacement> {
         let n = self.problem.vehicles.len();
         let mut queries = 0;
         let mut t = earliest.latest_s.max(aim.not_before_s);
@@ -1008,6 +1070,7 @@ impl PlacementFit for ReconfigurationObjective<'_> {
                 x: None,
                 formation_time_s: t,
                 dubins_queries: queries,
+                elongated: false,
             })
         };
         if !t.is_finite() || earliest.slots.len() != n {
@@ -1019,13 +1082,18 @@ impl PlacementFit for ReconfigurationObjective<'_> {
             .unwrap_or(0);
         for _ in 0..FIT_ROUNDS {
             let mut radii = Vec::with_capacity(n);
+            let mut elongated = false;
             let mut later = t;
             for i in 0..n {
                 let slot = earliest.slots[earliest.assignment[i]];
                 let w = earliest.windows_s[i];
                 let r_min = self.problem.vehicles[i].r_min_m;
                 // The latest vehicle sets T when T is later than every earliest arrival.
-                let sets_t = i == critical && t > earliest.latest_s + 0.5 * T_TIE_RESOLUTION_S;
+                // With one fraction per vehicle none is singled out (FitAim::vehicle_fractions).
+                let sets_t = i == critical
+                    && aim.vehicle_fractions.is_none()
+                    && t > earliest.latest_s + 0.5 * T_TIE_RESOLUTION_S;
+                let fraction = aim.fraction_of(i);
                 // A fixed-speed vehicle keeps R_min: its window is the single time l / v, which
                 // no radius hits exactly, and the evaluation elongates its path to exactly
                 // T v (crate::elongation) whenever it can arrive by T.
@@ -1033,14 +1101,24 @@ impl PlacementFit for ReconfigurationObjective<'_> {
                 let fixed_speed = self.problem.options.speed_model == SpeedModel::Constant
                     && vehicle.v_min_mps == vehicle.v_max_mps;
                 let keeps_r_min = (fixed_speed && w[0] <= t + 0.5 * T_TIE_RESOLUTION_S)
-                    || (!sets_t && w[0] <= t && w[1] >= t && aim.window_fraction <= 0.0);
+                    || (!sets_t && w[0] <= t && w[1] >= t && fraction <= 0.0);
                 let fit = if keeps_r_min {
                     VehicleFit::Radius(r_min)
                 } else {
-                    self.fit_vehicle(i, slot, t, aim.window_fraction, sets_t, &mut queries)
+                    let vehicle_aim = VehicleAim {
+                        fraction,
+                        tolerance: aim.tolerance,
+                        elongate: aim.elongate,
+                        critical: sets_t,
+                    };
+                    self.fit_vehicle(i, slot, t, vehicle_aim, &mut queries)
                 };
                 match fit {
                     VehicleFit::Radius(r) => radii.push(r),
+                    VehicleFit::Elongated(r) => {
+                        elongated = true;
+                        radii.push(r);
+                    }
                     VehicleFit::LaterThan(t_i) => later = later.max(t_i),
                     VehicleFit::TooShort => return none(t, queries),
                 }
@@ -1052,6 +1130,7 @@ impl PlacementFit for ReconfigurationObjective<'_> {
                     x: Some(x),
                     formation_time_s: t,
                     dubins_queries: queries,
+                    elongated,
                 });
             }
             if later <= t {

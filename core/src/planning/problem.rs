@@ -31,6 +31,29 @@ pub enum SpeedModel {
     Profile,
 }
 
+/// Which vehicles may fly an elongated path ([`crate::elongation`]: a trombone on the straight
+/// or a loiter circle, arcs at `R_min`, ending exactly on the slot pose) instead of a longer
+/// radius, to arrive later.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Elongation {
+    /// Only fixed-speed vehicles (`v_min = v_max`, whose one arrival time no radius hits):
+    /// every other vehicle is lengthened by its radius alone (the paper's model).
+    FixedSpeed,
+    /// Also any vehicle whose radius cannot bring its arrival window to T (its length jumps
+    /// over the window where the shortest path gains a loop): it flies its path elongated to
+    /// the least length that arrives at T, under the constant speed model in calm air.
+    #[default]
+    Fallback,
+}
+
+impl Elongation {
+    /// Whether this is the default (serde's skip).
+    pub fn is_default(&self) -> bool {
+        *self == Elongation::default()
+    }
+}
+
 /// Default safety distance, metres (the paper's simulation).
 pub const DEFAULT_D_MIN_M: f64 = 40.0;
 
@@ -67,6 +90,9 @@ pub struct PlannerOptions {
     /// continuous-curvature paths within a roll-rate limit.
     #[serde(default, skip_serializing_if = "PathFamily::is_dubins")]
     pub path_family: PathFamily,
+    /// Which vehicles may fly an elongated path to arrive later ([`Elongation`]).
+    #[serde(default, skip_serializing_if = "Elongation::is_default")]
+    pub elongation: Elongation,
 }
 
 /// Whether `x` is zero (serde's skip of a zero reserve).
@@ -86,6 +112,7 @@ impl Default for PlannerOptions {
             wind: Wind::CALM,
             speed_reserve_mps: 0.0,
             path_family: PathFamily::Dubins,
+            elongation: Elongation::default(),
         }
     }
 }

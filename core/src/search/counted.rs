@@ -238,7 +238,12 @@ impl<O: Objective + ?Sized> PlacementFit for CountedObjective<'_, O> {
         Some(e)
     }
 
-    fn fit(&self, placement: &[f64], earliest: &EarliestArrivals, aim: FitAim) -> Option<FittedPlacement> {
+    fn fit(
+        &self,
+        placement: &[f64],
+        earliest: &EarliestArrivals,
+        aim: FitAim<'_>,
+    ) -> Option<FittedPlacement> {
         let f = self.inner_fit()?.fit(placement, earliest, aim)?;
         self.charge(f.dubins_queries);
         Some(f)

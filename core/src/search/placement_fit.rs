@@ -43,7 +43,7 @@ pub struct EarliestArrivals {
 
 /// What a fit aims at, besides the earliest forming time of the placement.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FitAim {
+pub struct FitAim<'a> {
     /// The forming time is at least this, seconds (0: the earliest the placement allows).
     /// When it is later than the placement's earliest, the latest vehicle is stretched to
     /// arrive then at full speed.
@@ -53,6 +53,47 @@ pub struct FitAim {
     /// length `T (v_min + f (v_max - v_min))`: 0 is the least stretch (it flies at `v_min`),
     /// 1 the most (at `v_max`).
     pub window_fraction: f64,
+    /// One window fraction per vehicle instead of [`FitAim::window_fraction`] for all
+    /// (`None`: the common one). With them no vehicle is singled out to set the forming
+    /// time: a vehicle at fraction 1 arrives at T at full speed, and where no vehicle does, the
+    /// candidate forms earlier than aimed (its T is the evaluation's, docs/model.md (3)).
+    pub vehicle_fractions: Option<&'a [f64]>,
+    /// How close to its aim each stretched vehicle's latest arrival must come, as a fraction
+    /// of its window's width (the bisection stops there).
+    pub tolerance: f64,
+    /// Whether a vehicle whose length jumps over its window (or stays short of it on every
+    /// radius) keeps the radius just short of it, for the evaluation to elongate its path
+    /// ([`crate::problem::Elongation::Fallback`]); otherwise T moves past the jump, to the
+    /// radius that gains the loop.
+    pub elongate: bool,
+}
+
+impl FitAim<'_> {
+    /// The common aim: T at least `not_before_s`, every stretched vehicle at `window_fraction`.
+    pub fn common(not_before_s: f64, window_fraction: f64) -> FitAim<'static> {
+        FitAim {
+            not_before_s,
+            window_fraction,
+            vehicle_fractions: None,
+            tolerance: crate::objective::FIT_AIM_TOLERANCE,
+            elongate: true,
+        }
+    }
+
+    /// This aim without elongation ([`FitAim::elongate`]).
+    pub fn without_elongation(self) -> Self {
+        FitAim {
+            elongate: false,
+            ..self
+        }
+    }
+
+    /// The window fraction aimed at for vehicle `i`.
+    pub fn fraction_of(&self, i: usize) -> f64 {
+        self.vehicle_fractions
+            .and_then(|f| f.get(i).copied())
+            .unwrap_or(self.window_fraction)
+    }
 }
 
 /// The radii fitted to one placement.
@@ -67,6 +108,9 @@ pub struct FittedPlacement {
     pub formation_time_s: f64,
     /// Dubins queries spent.
     pub dubins_queries: usize,
+    /// Whether some vehicle's radius was left short for the evaluation to elongate
+    /// ([`FitAim::elongate`]).
+    pub elongated: bool,
 }
 
 /// How the slots move along one placement variable, for a proven lower bound of T between
@@ -121,7 +165,8 @@ pub trait PlacementFit: Sync {
     /// Radii for `placement` such that every vehicle's arrival window holds one forming time,
     /// the earliest that `aim` allows; `earliest` is [`PlacementFit::earliest`] of the same
     /// placement.
-    fn fit(&self, placement: &[f64], earliest: &EarliestArrivals, aim: FitAim) -> Option<FittedPlacement>;
+    fn fit(&self, placement: &[f64], earliest: &EarliestArrivals, aim: FitAim<'_>)
+        -> Option<FittedPlacement>;
 
     /// Whether [`EarliestArrivals::latest_s`] is a proven lower bound of the forming time of
     /// every candidate of its placement: under constant speeds, with every Dubins word (the
