@@ -236,3 +236,18 @@ fn the_clothoid_family_plans_checks_flies_and_names_its_errors() {
     assert_ne!(code, 0);
     assert!(err.contains("roll_rate_deg_s") && err.contains("0.1"), "{err}");
 }
+
+#[test]
+fn the_elongation_rule_is_an_option_and_names_its_errors() {
+    // The paper's case needs no elongation: both rules give its optimum.
+    for rule in ["fallback", "fixed_speed"] {
+        let (code, out, err) = run_reform(&["plan", "--elongation", rule, "--json"], None);
+        assert_eq!(code, 0, "{rule}: {err}");
+        let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+        let t = v["formation_time_s"].as_f64().unwrap();
+        assert!((t - 59.281).abs() < 0.01, "{rule}: T = {t} s");
+    }
+    let (code, _, err) = run_reform(&["plan", "--elongation", "always"], None);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--elongation") && err.contains("always"), "{err}");
+}

@@ -7,7 +7,7 @@ use reform_core::observer::{Observer, Progress, StopFlag};
 use reform_core::path::Path as _;
 use reform_core::path_family::PathFamily;
 use reform_core::plan::Plan;
-use reform_core::problem::{Problem, SpeedModel};
+use reform_core::problem::{Elongation, Problem, SpeedModel};
 use reform_scenario::paper_cases;
 use reform_scenario::Scenario;
 use std::io::{IsTerminal, Write};
@@ -57,6 +57,12 @@ pub struct PlanArgs {
     /// `planner.roll_rate_deg_s`; default 10 deg/s); only with the clothoid family.
     #[arg(long, value_name = "DEG_S", allow_hyphen_values = true)]
     pub roll_rate_deg_s: Option<f64>,
+    /// Which vehicles may fly an elongated path (overrides the scenario's
+    /// `planner.elongation`): `fallback`, any vehicle whose radius cannot bring it to T
+    /// (the default, docs/model.md (13b)), or `fixed_speed`, only vehicles with v_min = v_max
+    /// (the paper's radii-only model otherwise).
+    #[arg(long, value_name = "RULE", value_parser = ["fallback", "fixed_speed"])]
+    pub elongation: Option<String>,
 }
 
 /// What to plan: a scenario and a title.
@@ -105,6 +111,11 @@ pub fn run(a: PlanArgs) -> anyhow::Result<ExitCode> {
         _ => {}
     }
     let options = &mut job.scenario.problem.options;
+    match a.elongation.as_deref() {
+        Some("fallback") => options.elongation = Elongation::Fallback,
+        Some("fixed_speed") => options.elongation = Elongation::FixedSpeed,
+        _ => {}
+    }
     match a.path.as_deref() {
         Some("dubins") => options.path_family = PathFamily::Dubins,
         Some("clothoid") if options.path_family.is_dubins() => options.path_family = PathFamily::CLOTHOID,
@@ -221,6 +232,7 @@ pub fn run_default() -> anyhow::Result<ExitCode> {
         speed_reserve_mps: None,
         path: None,
         roll_rate_deg_s: None,
+        elongation: None,
     })
 }
 

@@ -7,19 +7,21 @@
 //! plan forms at about 82 s, with the fallback much earlier. The plan's elongated paths are
 //! checked against independent truths: the plan check of a plan file (exact end poses, radii
 //! and extension figures), each elongated length `T (v_min + r)` exactly, and a separation
-//! recomputed from the file.
+//! recomputed from the file. The repair of the placement search is checked on a five-vehicle
+//! circle problem of the bench (seed 5033) where no common aim reaches the plan it finds.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use reform_bench::generator::{random_problem, ProblemSpec, Spread, TargetKind};
 use reform_core::dubins;
 use reform_core::objective::ReconfigurationObjective;
-use reform_core::optimizer::Objective;
+use reform_core::optimizer::{Budget, Minimizer, Objective};
 use reform_core::placement_fit::{FitAim, PlacementFit};
 use reform_core::plan::PlannedPath;
 use reform_core::plan_check::check_plan;
 use reform_core::planner::{Planner, DEFAULT_BUDGET};
 use reform_core::problem::{Elongation, Problem};
+use reform_optimizers::placement_search::PlacementSearch;
 use reform_optimizers::Hybrid;
 
 /// Relative tolerance of an elongated length against `T (v_min + r)`: the forming time is
@@ -142,4 +144,34 @@ fn each_vehicle_is_fitted_to_its_own_window_fraction() {
         checked += 1;
     }
     assert!(checked >= 8, "only {checked} of 20 placements fitted");
+}
+
+#[test]
+fn the_placement_search_repair_reaches_plans_that_no_common_aim_reaches() {
+    let spec = ProblemSpec {
+        vehicles: 5,
+        ..ProblemSpec::default()
+    };
+    let problem = random_problem(&spec, 5000, 33).unwrap();
+    let objective = ReconfigurationObjective::new(&problem).unwrap();
+    let space = objective.search_space().clone();
+    let search = |repair_evaluations: usize| {
+        let r = PlacementSearch {
+            repair_evaluations,
+            ..PlacementSearch::default()
+        }
+        .minimize(&objective, &space, Budget::Evaluations(9000), 1)
+        .unwrap();
+        assert!(r.best.is_feasible(), "repair {repair_evaluations}");
+        // The objective's own evaluation of the reported point, independent of the search.
+        let e = objective.evaluation(&r.best_x).unwrap();
+        assert_eq!(e.fitness.violation, 0.0, "repair {repair_evaluations}");
+        e.formation_time_s
+    };
+    let (without, with) = (search(0), search(6));
+    // Measured: 82.1 s without the repair, 54.5 s with it.
+    assert!(
+        with < 0.8 * without,
+        "{with} s with the repair, {without} s without"
+    );
 }
