@@ -159,6 +159,8 @@ impl ReferenceMethod {
             Box::new(PlacementSearch {
                 screen_points: DEFAULT_SCREEN_POINTS * REFERENCE_GRID_FACTOR,
                 polish_starts: 8,
+                // The plain aims only: the default's placement search repairs, the
+                // reference's stays a different search.
                 repair_evaluations: 0,
             }),
             seed,

@@ -137,7 +137,8 @@ pub const ATTEMPTS: [Attempt; 8] = [
 /// The levels of the repair's coordinate search (`Search::repair`): first each vehicle's
 /// window fraction at 0, 1/2 and 1 (the least stretch, the middle, arriving at T at full
 /// speed: where the optima of the wide bench population put their stretched vehicles), then
-/// steps of 1/4 and 1/8 of the window while they lower the violation.
+/// steps of 1/4, 1/8, ... down to 1/64 of the window, each level repeated while it lowers the
+/// violation.
 pub const REPAIR_LEVELS: [Option<f64>; 6] = [
     None,
     Some(0.25),
@@ -436,12 +437,10 @@ impl Search {
                 if let (Some(f), Some(a)) = (found, start) {
                     if !f.is_feasible() {
                         let r = self.repair(cx, &p, e, a, f, bound);
-                        if let Some(r) = r {
-                            if r.is_feasible() {
-                                return Some(r);
-                            }
-                            found = Some(r);
+                        if r.is_feasible() {
+                            return Some(r);
                         }
+                        found = Some(r);
                     }
                 }
             }
@@ -470,10 +469,7 @@ impl Search {
                 break;
             };
             let Some(f) = outcome else { continue };
-            self.evaluated.push((x.clone(), f));
-            if self.best.as_ref().is_none_or(|(_, b)| f.better_than(b)) {
-                self.best = Some((x, f));
-            }
+            self.record(x, f);
             if found.is_none_or(|g| f.better_than(&g)) {
                 start = Some(*attempt);
             }
@@ -485,12 +481,21 @@ impl Search {
         found
     }
 
+    /// Keeps an evaluated candidate: among the hybrid's seeds, and as the run's best when it is.
+    fn record(&mut self, x: Vec<f64>, f: Fitness) {
+        self.evaluated.push((x.clone(), f));
+        if self.best.as_ref().is_none_or(|(_, b)| f.better_than(b)) {
+            self.best = Some((x, f));
+        }
+    }
+
     /// The repair of a placement whose common aims at the earliest T all fail (module docs): a
     /// coordinate search over one window fraction per vehicle ([`FitAim::vehicle_fractions`])
     /// at the T of the attempt `from_attempt` of the least violation, from its fraction (the
     /// latest vehicle at 1) and its fitness `from`, lowering the violation until the candidate
-    /// is feasible, with at most `repair_cap` evaluations. Each vehicle first tries the ends and
-    /// the middle of its window ([`REPAIR_LEVELS`]), then ever finer steps.
+    /// is feasible, with at most `repair_cap` evaluations; returns the best fitness it reached
+    /// (`from` when nothing lowered it). Each vehicle first tries the ends and the middle of its
+    /// window ([`REPAIR_LEVELS`]), then ever finer steps.
     fn repair(
         &mut self,
         cx: &Ctx<'_>,
@@ -499,7 +504,7 @@ impl Search {
         from_attempt: Attempt,
         from: Fitness,
         bound: Option<Fitness>,
-    ) -> Option<Fitness> {
+    ) -> Fitness {
         let start_aim = from_attempt.aim(e);
         let (not_before_s, fraction) = (start_aim.not_before_s, start_aim.window_fraction);
         let n = e.windows_s.len();
@@ -525,7 +530,7 @@ impl Search {
                             continue;
                         }
                         if spent >= self.repair_cap || !self.could_beat(not_before_s) {
-                            return Some(current);
+                            return current;
                         }
                         let mut g = f.clone();
                         g[i] = value;
@@ -538,7 +543,7 @@ impl Search {
                         };
                         let Some(fitted) = cx.fit.fit(p, e, aim) else {
                             self.exhausted = true;
-                            return Some(current);
+                            return current;
                         };
                         let Some(x) = fitted.x else { continue };
                         let against = match bound {
@@ -548,18 +553,15 @@ impl Search {
                         spent += 1;
                         let Some(outcome) = cx.run.evaluate_against(&x, Some(&against)) else {
                             self.exhausted = true;
-                            return Some(current);
+                            return current;
                         };
                         let Some(fq) = outcome else { continue };
-                        self.evaluated.push((x.clone(), fq));
-                        if self.best.as_ref().is_none_or(|(_, b)| fq.better_than(b)) {
-                            self.best = Some((x, fq));
-                        }
+                        self.record(x, fq);
                         if fq.better_than(&current) {
                             (current, f) = (fq, g);
                             improved = true;
                             if current.is_feasible() {
-                                return Some(current);
+                                return current;
                             }
                         }
                     }
@@ -569,7 +571,7 @@ impl Search {
                 }
             }
         }
-        Some(current)
+        current
     }
 
     /// The lower bound of `T` over cell `c` ([`Slack`]).

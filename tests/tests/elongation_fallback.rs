@@ -98,7 +98,7 @@ fn each_vehicle_is_fitted_to_its_own_window_fraction() {
     let k = objective.placement_dimension();
     let n = problem.vehicles.len();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
-    let mut checked = 0;
+    let (mut checked, mut on_their_aims) = (0, 0);
     for _ in 0..20 {
         let space = objective.search_space();
         let p: Vec<f64> = (0..k)
@@ -127,10 +127,13 @@ fn each_vehicle_is_fitted_to_its_own_window_fraction() {
             let width_m = t * (v.v_max_mps - v.v_min_mps);
             let aimed = t * v.v_min_mps + fractions[i] * width_m;
             // On its aim, or at R_min already longer than aimed, or at the largest radius
-            // still shorter (the window holds T either way).
-            let on_aim = (l - aimed).abs() <= tolerance * width_m * v.v_max_mps / v.v_min_mps + 1e-6;
+            // still shorter (the window holds T either way). The fit stops when the latest
+            // arrival `l / v_min` is within `tolerance` of the window's width in seconds,
+            // `T (v_max / v_min - 1)`: in length, `tolerance` of `T (v_max - v_min)`.
+            let on_aim = (l - aimed).abs() <= tolerance * width_m + 1e-6;
             let kept = rho == v.r_min_m && l >= aimed - 1e-6;
             let longest = rho >= space.upper[k + i] - 1e-9 && l <= aimed + 1e-6;
+            on_their_aims += usize::from(on_aim && !kept && !longest);
             assert!(
                 on_aim || kept || longest,
                 "vehicle {i}: {l} m at rho {rho}, aimed {aimed} m (fraction {})",
@@ -144,6 +147,8 @@ fn each_vehicle_is_fitted_to_its_own_window_fraction() {
         checked += 1;
     }
     assert!(checked >= 8, "only {checked} of 20 placements fitted");
+    // The aims themselves are checked, not only the ends of the radius range.
+    assert!(on_their_aims >= checked, "{on_their_aims} vehicles on their aims");
 }
 
 #[test]

@@ -38,7 +38,7 @@
 use crate::arrival::{arrival_window_s, constant_speed_window_with_reserve_s};
 use crate::assignment::{capt_assignment, refine_bottleneck};
 use crate::dubins::{self, DubinsPath, WordSet};
-use crate::elongation::{elongate, Extension};
+use crate::elongation::{elongate, ElongatedPath, Extension};
 use crate::error::CoreError;
 use crate::optimizer::{Fitness, Objective, SearchSpace};
 use crate::placement_fit::{EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit};
@@ -112,9 +112,9 @@ pub const STRETCH_SLOPE_BOUND: f64 = 25.0;
 pub const FIT_BISECTIONS: usize = 72;
 
 /// How close to its aim a stretched vehicle's latest arrival must come under the common aims
-/// ([`FitAim::common`]), as a fraction of its window's width at T, `T (v_max / v_min - 1)`: a twentieth keeps the fit's aims (the least
-/// stretch, the middle, near full speed) distinct while stopping the bisection after a few
-/// halvings.
+/// ([`FitAim::common`]), as a fraction of its window's width at T, `T (v_max / v_min - 1)`: a
+/// twentieth keeps the fit's aims (the least stretch, the middle, near full speed) distinct
+/// while stopping the bisection after a few halvings.
 pub const FIT_AIM_TOLERANCE: f64 = 0.05;
 
 /// Most rounds of the fit's search of T: each round either fits every vehicle or raises T past
@@ -541,17 +541,20 @@ impl<'a> ReconfigurationObjective<'a> {
                 // vehicles, crate::path_family).
                 // A vehicle whose radius cannot reach T is elongated too under the fallback
                 // rule, to the least length that arrives at T.
-                let reserve_mps = self.problem.options.speed_reserve_mps;
                 let elongates = fixed_speed || self.elongation_fallback();
                 let elongated = (elongates && t.is_finite())
                     .then(|| paths[i].as_dubins())
                     .flatten()
-                    .and_then(|base| elongate(base, vehicle.r_min_m, t * (vehicle.v_min_mps + reserve_mps)));
+                    .and_then(|base| self.elongated_to(i, base, t));
                 match elongated {
                     Some(e) => {
                         let length_m = paths[i].length() + e.extension.map_or(0.0, |x| x.added_length_m());
                         extensions[i] = e.extension;
-                        windows_s[i] = constant_speed_window_with_reserve_s(vehicle, length_m, reserve_mps);
+                        windows_s[i] = constant_speed_window_with_reserve_s(
+                            vehicle,
+                            length_m,
+                            self.problem.options.speed_reserve_mps,
+                        );
                     }
                     None if needs_feasible => break,
                     None => {}
@@ -891,20 +894,21 @@ impl ReconfigurationObjective<'_> {
         if !self.elongation_fallback() {
             return false;
         }
-        let o = &self.problem.options;
         *queries += 1;
         let (p, ok) = self.path_to(i, slot, rho);
-        let vehicle = &self.problem.vehicles[i];
         ok && p
             .as_dubins()
-            .and_then(|base| {
-                elongate(
-                    base,
-                    vehicle.r_min_m,
-                    t * (vehicle.v_min_mps + o.speed_reserve_mps),
-                )
-            })
+            .and_then(|base| self.elongated_to(i, base, t))
             .is_some()
+    }
+
+    /// Vehicle `i`'s path `base` elongated to the least length that arrives at `t` under the
+    /// constant speed model, `t (v_min + r)` (docs/model.md (13b); `r` the speed reserve, 0 for
+    /// a fixed-speed vehicle), with arcs of its `R_min`; `None` where no figure reaches it.
+    fn elongated_to(&self, i: usize, base: &DubinsPath, t: f64) -> Option<ElongatedPath> {
+        let vehicle = &self.problem.vehicles[i];
+        let length_m = t * (vehicle.v_min_mps + self.problem.options.speed_reserve_mps);
+        elongate(base, vehicle.r_min_m, length_m)
     }
 
     /// Fits vehicle `i`'s radius so that its window holds `t` (module docs of
