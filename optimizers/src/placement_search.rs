@@ -398,7 +398,19 @@ impl Search {
                 .is_none_or(|b| t <= b + 0.5 * T_TIE_RESOLUTION_S)
     }
 
+    /// Whether the search's own cap is reached (it may be a share of a larger run, as in the
+    /// hybrid, whose run would refuse only at its own cap): the search is then exhausted.
+    fn over_cap(&mut self, cx: &Ctx<'_>) -> bool {
+        if cx.run.evaluations() >= self.cap {
+            self.exhausted = true;
+        }
+        self.exhausted
+    }
+
     fn earliest(&mut self, cx: &Ctx<'_>, u: &[f64]) -> Option<EarliestArrivals> {
+        if self.over_cap(cx) {
+            return None;
+        }
         let p = self.placement(cx, u);
         let e = cx.fit.earliest(&p);
         if e.is_none() {
@@ -448,7 +460,7 @@ impl Search {
                 continue;
             }
             let aim = attempt.aim(e);
-            if !self.could_beat(aim.not_before_s) {
+            if !self.could_beat(aim.not_before_s) || self.over_cap(cx) {
                 break;
             }
             let Some(fitted) = cx.fit.fit(&p, e, aim) else {
@@ -529,7 +541,7 @@ impl Search {
                         if (value - f[i]).abs() < 1e-9 {
                             continue;
                         }
-                        if spent >= self.repair_cap || !self.could_beat(not_before_s) {
+                        if spent >= self.repair_cap || !self.could_beat(not_before_s) || self.over_cap(cx) {
                             return current;
                         }
                         let mut g = f.clone();

@@ -100,3 +100,36 @@ fn the_default_leaves_the_basin_traps_of_the_wide_population() {
         );
     }
 }
+
+/// A four-vehicle problem of the wide population (base seed 9000, problem 2) on which the
+/// placement search's fits are costly (its vehicles' lengths jump over their windows): its
+/// uniform pass alone once spent the hybrid's whole budget, which left no evaluation to the
+/// swarms, and the default failed with every seed while the paper's PSO alone succeeds.
+const COSTLY_FITS: u64 = 9002;
+
+#[test]
+fn the_placement_search_keeps_to_its_share_and_the_swarms_run() {
+    let mut spec = wide_spec();
+    spec.vehicles = 4;
+    let problem = random_problem(&spec, COSTLY_FITS, 0).unwrap();
+    let objective = ReconfigurationObjective::new(&problem).unwrap();
+    let space = objective.search_space().clone();
+    // The trap is real: the paper's PSO finds a plan here with the default budget.
+    let pso = Pso::default()
+        .minimize(&objective, &space, DEFAULT_BUDGET, 1)
+        .unwrap();
+    assert!(
+        pso.best.is_feasible(),
+        "the paper's PSO found no plan: {:?}",
+        pso.best
+    );
+    for seed in [1, 2, 3] {
+        let planner = Planner::new(clone_problem(&problem)).unwrap();
+        let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, seed).unwrap();
+        assert!(plan.success(), "seed {seed}: {:?}", plan.violations());
+        println!(
+            "seed {seed}: default {:.3} s, the paper's PSO {:.3} s",
+            plan.formation_time_s, pso.best.value
+        );
+    }
+}
