@@ -1,6 +1,6 @@
 //! The default optimiser (typetag name `hybrid`): the placement search, then several
-//! independent runs of the paper's particle swarm, then one swarm seeded with the best of
-//! them all.
+//! independent runs of the paper's particle swarm, one swarm over the fitted parametrisation,
+//! then one swarm seeded with the best of them all.
 //!
 //! 1. [`PlacementSearch`] with [`PLACEMENT_SHARE`] of the budget: a deterministic global search
 //!    over the placement only (Lipschitz branch and bound with the trisection of DIRECT, Jones,
@@ -15,15 +15,22 @@
 //!    global optimisation; Marti, "Multi-start methods", Handbook of Metaheuristics, 2003).
 //!    **Adaptive**: when step 1 has proven its plan within [`PROVEN_ENOUGH`] of the optimum
 //!    (its bound is proven and that close), step 2 is skipped and its budget not spent.
+//!
+//!    2b. One swarm over the fitted parametrisation ([`crate::fitted_swarm`]) with
+//!    [`FITTED_SHARE`] of the budget: its particles are a placement, a forming time up to
+//!    twice the placement's earliest and one window fraction per vehicle, the radii fitted
+//!    exactly. It reaches the optima that both searches above miss, plans that form far later
+//!    than `T(p)` with every vehicle at an end of its window and the separation at `d_min`.
+//!    Skipped with step 2.
 //! 3. [`Pso`] with the rest of the budget, its initial swarm holding the [`SEEDS`] best
 //!    candidates of step 1 whose placements lie in distinct screening cells and the
-//!    [`FREE_SEEDS`] best distinct personal bests of step 2 (radii included), the other
-//!    particles started as the paper's from streams of their own. It refines the radii freely
-//!    in every basin that steps 1 and 2 found good.
+//!    [`FREE_SEEDS`] best distinct ones of step 2's personal bests and step 2b's best plan
+//!    (radii included), the other particles started as the paper's from streams of their own.
+//!    It refines the radii freely in every basin that steps 1 to 2b found good.
 //!
 //! **Swarms.** From [`SWARM_MIN_VEHICLES`] vehicles on, the hybrid runs the swarm search
 //! ([`crate::swarm_search`], over the placement only, its work per placement linear in the
-//! vehicles) with the whole budget instead of the three steps, and a PSO only when that found
+//! vehicles) with the whole budget instead of the steps above, and a PSO only when that found
 //! no feasible plan (with what is left, seeded with the search's best candidate); no bound is
 //! reported then.
 //!
@@ -37,8 +44,9 @@
 //! narrow region of placement and radii (a free formation whose optimum needs one vehicle
 //! stretched by a loop while the others keep their separation, docs/bench.md "Measured: the
 //! wide population"), one of the bench reference's eight searches may be the only one to find
-//! it, and runs with different seeds can differ by tens of percent. A formation with two or three free placement variables gets a coarse
-//! grid (8 to 22 cells per variable) and only a heuristic bound.
+//! it, and runs with different seeds can differ by tens of percent. A formation with two or
+//! three free placement variables gets a coarse grid (8 to 22 cells per variable) and only a
+//! heuristic bound.
 //!
 //! Budget: `Budget::Evaluations(e)` caps the whole run at `e` counted evaluations (the
 //! placement search's Dubins queries charged as [`reform_core::counted`] says);
@@ -46,6 +54,7 @@
 //! iterations, `CAP_FACTOR * 30 (q + 1)` evaluations. The planner's default budget (100
 //! iterations) is thus 9,090 evaluations.
 
+use crate::fitted_swarm::run_fitted_swarm;
 use crate::placement_search::{PlacementSearch, Search};
 use crate::pso::{Pso, Swarm};
 use crate::swarm_search::{SwarmSearch, SwarmState, SWARM_MIN_VEHICLES};
@@ -69,6 +78,17 @@ pub const FREE_SHARE: f64 = 0.6;
 
 /// Independent swarms of step 2.
 pub const FREE_SWARMS: usize = 3;
+
+/// Share of the budget of the fitted swarm (step 2b). With [`PLACEMENT_SHARE`] and
+/// [`FREE_SHARE`] it leaves a tenth to the final swarm, which only refines the basins found. On
+/// the wide bench population, over three draws of every swarm's seed, it lowered the runs more
+/// than 2 % above the reference from 42 of 552 to 32; other splits (0.2 to 0.6 of the budget,
+/// taken from the free or the final swarms) gave 29 to 37, within the seeds' noise, and on the
+/// circle population every split was neutral to slightly worse (docs/bench.md).
+pub const FITTED_SHARE: f64 = 0.2;
+
+/// Offset of the fitted swarm's random streams from the run's seed.
+pub const FITTED_STREAM: u64 = 0x7f4a_7c15;
 
 /// Candidates of the placement search seeded into the final swarm.
 pub const SEEDS: usize = 5;
@@ -150,6 +170,24 @@ impl Hybrid {
         (self.cap(budget) as f64 * FREE_SHARE) as usize / FREE_SWARMS.max(1)
     }
 
+    /// Evaluations of the fitted swarm (step 2b) of a run with `budget`.
+    fn fitted_evaluations(&self, budget: Budget) -> usize {
+        (self.cap(budget) as f64 * FITTED_SHARE) as usize
+    }
+
+    /// Step 2b: the fitted swarm; its best plan joins `bests`, step 2's personal bests.
+    fn fitted_swarm(&self, run: &Run<'_>, bests: &mut Vec<(Vec<f64>, Fitness)>) -> Result<(), CoreError> {
+        let evaluations = self.fitted_evaluations(run.budget());
+        if evaluations < 2 * self.pso.particles.max(1) {
+            return Ok(());
+        }
+        let seed = run.seed().wrapping_add(FITTED_STREAM);
+        if let Some(best) = run_fitted_swarm(&self.pso, run, evaluations, seed)? {
+            bests.push(best);
+        }
+        Ok(())
+    }
+
     /// Whether step 1 has proven its plan close enough to the optimum to skip step 2.
     fn proven_enough(&self, search: &Search) -> bool {
         match (self.placement.lower_bound(search), search.best_feasible_s()) {
@@ -174,8 +212,9 @@ impl Hybrid {
     /// After step 1: step 2, or step 3 when step 2 is skipped or has no budget.
     fn after_placement(&self, run: &Run<'_>, search: Box<Search>) -> Result<HybridState, CoreError> {
         if self.proven_enough(&search) {
-            // The free swarms' budget is not spent.
-            let skipped = self.free_evaluations(run.budget()) * FREE_SWARMS;
+            // The free and fitted swarms' budget is not spent.
+            let skipped =
+                self.free_evaluations(run.budget()) * FREE_SWARMS + self.fitted_evaluations(run.budget());
             return self.start_swarm(run, &search, &[], skipped);
         }
         match self.free_swarm(run, 0)? {
@@ -316,7 +355,10 @@ impl Solver for Hybrid {
                             },
                             Step::Continue,
                         ),
-                        None => (self.start_swarm(run, &search, &bests, 0)?, Step::Continue),
+                        None => {
+                            self.fitted_swarm(run, &mut bests)?;
+                            (self.start_swarm(run, &search, &bests, 0)?, Step::Continue)
+                        }
                     }
                 } else {
                     (

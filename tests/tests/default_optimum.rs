@@ -356,8 +356,10 @@ fn the_default_reports_the_placement_bound() {
         "{}",
         plan.optimizer.evaluations
     );
+    // At least the final swarm's tenth of it: a plan proven within `PROVEN_ENOUGH` of its
+    // bound skips the free and fitted swarms, whose budget is not spent.
     assert!(
-        plan.optimizer.evaluations > 30 * 101,
+        plan.optimizer.evaluations >= 90 * 101 / 10,
         "{}",
         plan.optimizer.evaluations
     );

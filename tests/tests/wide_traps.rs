@@ -11,9 +11,12 @@
 
 use reform_bench::generator::{random_problem, ProblemSpec, Spread, TargetKind};
 use reform_core::objective::ReconfigurationObjective;
+use reform_core::optimizer::Objective;
 use reform_core::optimizer::{Budget, Minimizer};
+use reform_core::placement_fit::PlacementFit;
 use reform_core::planner::{Planner, DEFAULT_BUDGET};
 use reform_core::problem::Problem;
+use reform_optimizers::fitted_swarm::FittedObjective;
 use reform_optimizers::{Hybrid, Pso};
 
 /// Within 10 % of the independent search: out of the traps (the previous default was 34-107 %
@@ -132,4 +135,59 @@ fn the_placement_search_keeps_to_its_share_and_the_swarms_run() {
             plan.formation_time_s, pso.best.value
         );
     }
+}
+
+/// A three-vehicle problem of the wide population (base seed 8000, problem 9) whose best known
+/// plan (the bench's reference, 87.45 s) forms 43 % later than its placement's earliest T, two
+/// vehicles at `v_min` and one arriving at full speed, the separation at `d_min`; the paper's
+/// PSO over the radii stops at 91.0 s with most seeds.
+const LATE_CORNER: u64 = 8009;
+
+/// Seeds of both swarms: the fitted one reaches the corner with seeds 2 and 4 of these, the
+/// paper's with none (with seeds 1 to 10: 5 and 4 of them, so alone neither is reliable; the
+/// hybrid runs both).
+const CORNER_SEEDS: [u64; 4] = [1, 2, 3, 4];
+
+#[test]
+fn the_fitted_swarm_reaches_a_late_corner_optimum() {
+    let problem = random_problem(&wide_spec(), LATE_CORNER, 0).unwrap();
+    let objective = ReconfigurationObjective::new(&problem).unwrap();
+    let space = objective.search_space().clone();
+    let fitted = FittedObjective::new(&objective).unwrap();
+    let fitted_space = fitted.search_space(&space).unwrap();
+    let k = objective.placement_dimension();
+    let (mut best_fitted, mut best_radii) = (f64::INFINITY, f64::INFINITY);
+    for seed in CORNER_SEEDS {
+        let radii = Pso::default()
+            .minimize(&objective, &space, DEFAULT_BUDGET, seed)
+            .unwrap();
+        let r = Pso::default()
+            .minimize(&fitted, &fitted_space, DEFAULT_BUDGET, seed)
+            .unwrap();
+        assert!(r.best.is_feasible(), "seed {seed}: {:?}", r.best);
+        // The fitted candidate is a plan of the planner's objective, with the same fitness.
+        let x = fitted.decision(&r.best_x).unwrap();
+        assert_eq!(objective.evaluate(&x), r.best, "seed {seed}");
+        println!(
+            "seed {seed}: fitted {:.3} s, radii {:.3} s",
+            r.best.value, radii.best.value
+        );
+        if r.best.value < best_fitted {
+            best_fitted = r.best.value;
+            // The corner forms far later than the earliest its placement allows.
+            let earliest = objective.earliest(&x[..k]).unwrap().latest_s;
+            assert!(
+                r.best.value > 1.3 * earliest,
+                "{} s, T(p) {earliest} s",
+                r.best.value
+            );
+        }
+        if radii.best.is_feasible() {
+            best_radii = best_radii.min(radii.best.value);
+        }
+    }
+    assert!(
+        best_fitted < 0.97 * best_radii,
+        "fitted {best_fitted} s, radii {best_radii} s"
+    );
 }

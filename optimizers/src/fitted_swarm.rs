@@ -1,0 +1,195 @@
+//! The paper's particle swarm (Chen et al. 2018, docs/model.md (14), (15)) over the fitted
+//! parametrisation: each particle is a placement, a delay and one window fraction per vehicle,
+//! and the turning radii follow from an exact fit ([`reform_core::placement_fit`]) instead of
+//! being searched.
+//!
+//! A candidate `z = (p, s, f_1 .. f_n)` aims at the forming time `T(p) (1 + s)`, `T(p)` the
+//! placement's earliest (docs/model.md (13a)), with vehicle `i` at fraction `f_i` of its arrival
+//! window ([`FitAim::vehicle_fractions`]: 0 flies the least stretch, at `v_min`, 1 arrives at T
+//! at full speed); the fit gives the radii, and the candidate is the planner's objective at
+//! `(p, radii)`. Every candidate thus meets every vehicle's arrival window by construction
+//! (where a fit exists), and the swarm searches only what the windows leave open: the
+//! separation, through the placement, the forming time and who flies fast or slow.
+//!
+//! Why: on the wide bench population the optima that the placement search and the swarms over
+//! the radii miss form far later than `T(p)` (1.4 to 2.2 times) with every vehicle at an end
+//! of its window (at `v_min` or arriving at T at `v_max`) and the separation at `d_min`: a
+//! thin set of radii, but a box of `(s, f)` whose corners hold it. In the radii a swarm finds
+//! such a set by chance; here it is a face of the search box.
+//!
+//! Used by the hybrid ([`crate::hybrid`], its step 2b) through [`run_fitted_swarm`]: a swarm
+//! of its own over a [`FittedObjective`] that wraps the run's counted objective, so that every
+//! evaluation and every Dubins query of the fits is counted in the run, and the run keeps the
+//! best plan.
+
+use crate::pso::Pso;
+use reform_core::counted::EXHAUSTED;
+use reform_core::executor::Run;
+use reform_core::observer::{Observer, Progress};
+use reform_core::optimizer::{Budget, Fitness, Minimizer, Objective, SearchSpace};
+use reform_core::placement_fit::{FitAim, PlacementFit};
+use reform_core::CoreError;
+use std::ops::ControlFlow;
+
+/// Largest delay `s`: the forming time aimed at is at most twice the placement's earliest. The
+/// optima of the wide population that need a later T than the placement search's aims lie at
+/// 1.4 to 2.2 times `T(p)`; a box up to 2.5 times was measured as well and did worse (the
+/// swarm spreads over later times that never win).
+pub const MAX_DELAY: f64 = 1.0;
+
+/// How close each vehicle's fit comes to its fraction, as a fraction of its window: 0.3 %, so
+/// that the swarm's moves of a fraction by less than a percent are distinct candidates.
+pub const FIT_TOLERANCE: f64 = 0.003;
+
+/// Counted evaluations one fitted candidate costs, for the swarm's iteration count: one
+/// evaluation and the fit's Dubins queries (1.8 to 2.5 on the wide bench population; the
+/// upper end, so that the swarm's schedule of inertia runs its course within its share).
+pub const FIT_COST: f64 = 2.5;
+
+/// The fitness of a candidate whose placement has no fit (a slot that cannot be reached, or a
+/// vehicle that cannot arrive as late as T on any radius): infeasible, worse than any
+/// candidate the planner's objective returns.
+const UNFIT: Fitness = Fitness {
+    value: f64::MAX,
+    violation: f64::MAX,
+    tie_break: 0.0,
+};
+
+/// The planner's objective seen through the fitted parametrisation (module docs).
+pub struct FittedObjective<'a> {
+    /// The objective of the decision vectors `(placement, radii)`.
+    inner: &'a dyn Objective,
+    /// Its placement-level view.
+    fit: &'a dyn PlacementFit,
+    /// Free placement variables.
+    k: usize,
+    /// Vehicles.
+    n: usize,
+}
+
+impl<'a> FittedObjective<'a> {
+    /// The fitted view of `inner` (`None` when it has no placement-level view).
+    pub fn new(inner: &'a dyn Objective) -> Option<Self> {
+        let fit = inner.placement_fit()?;
+        Some(FittedObjective {
+            inner,
+            fit,
+            k: fit.placement_dimension(),
+            n: fit.vehicle_count(),
+        })
+    }
+
+    /// The box of `z`: the placement's part of `outer` (the objective's own space), the delay in
+    /// `[0, MAX_DELAY]`, each fraction in `[0, 1]`.
+    ///
+    /// # Errors
+    /// [`CoreError`] when `outer` is shorter than the placement.
+    pub fn search_space(&self, outer: &SearchSpace) -> Result<SearchSpace, CoreError> {
+        let k = self.k;
+        if outer.dimension() < k {
+            return Err(CoreError::invalid(
+                "space.dimension",
+                outer.dimension(),
+                format!("is below the placement's {k} variables"),
+            ));
+        }
+        let mut lower = outer.lower[..k].to_vec();
+        let mut upper = outer.upper[..k].to_vec();
+        let mut periodic = outer.periodic[..k].to_vec();
+        lower.extend(std::iter::repeat_n(0.0, 1 + self.n));
+        upper.push(MAX_DELAY);
+        upper.extend(std::iter::repeat_n(1.0, self.n));
+        periodic.extend(std::iter::repeat_n(false, 1 + self.n));
+        SearchSpace::new(lower, upper, periodic)
+    }
+
+    /// The decision vector `(placement, radii)` of `z`, fitted (`None`: no fit, a slot that
+    /// cannot be reached or a vehicle that cannot arrive as late as T on any radius).
+    pub fn decision(&self, z: &[f64]) -> Option<Vec<f64>> {
+        let k = self.k;
+        let placement = &z[..k];
+        let earliest = self.fit.earliest(placement)?;
+        if !earliest.latest_s.is_finite() {
+            return None;
+        }
+        let aim = FitAim {
+            not_before_s: earliest.latest_s * (1.0 + z[k]),
+            window_fraction: 0.5,
+            vehicle_fractions: Some(&z[k + 1..]),
+            tolerance: FIT_TOLERANCE,
+            elongate: true,
+        };
+        self.fit.fit(placement, &earliest, aim)?.x
+    }
+}
+
+impl Objective for FittedObjective<'_> {
+    fn dimension(&self) -> usize {
+        self.k + 1 + self.n
+    }
+
+    fn evaluate(&self, z: &[f64]) -> Fitness {
+        self.decision(z).map_or(UNFIT, |x| self.inner.evaluate(&x))
+    }
+
+    fn evaluate_against(&self, z: &[f64], bound: Option<&Fitness>) -> Option<Fitness> {
+        match self.decision(z) {
+            Some(x) => self.inner.evaluate_against(&x, bound),
+            None => Some(UNFIT),
+        }
+    }
+
+    fn infeasible_offset(&self) -> f64 {
+        self.inner.infeasible_offset()
+    }
+}
+
+/// Stops the fitted swarm after the first iteration at which the run has counted `at`
+/// evaluations (the check is between iterations, so the stop does not depend on the order
+/// in which the particles of an iteration are evaluated in parallel).
+struct StopAt<'r> {
+    run: &'r Run<'r>,
+    at: usize,
+}
+
+impl Observer for StopAt<'_> {
+    fn observe(&mut self, _progress: &Progress<'_>) -> ControlFlow<()> {
+        if self.run.evaluations() >= self.at {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    }
+}
+
+/// Runs `pso` over the fitted view of `run`'s objective with about `evaluations` of the run's
+/// budget (it stops after the iteration that reaches them), its random streams from `seed`;
+/// returns the best decision vector it found and its fitness (`None`: the objective has no
+/// placement-level view, or the swarm found nothing a fit reaches). The run's counter sees
+/// every evaluation and query, and keeps the best plan like any other step's.
+///
+/// # Errors
+/// [`CoreError`] from the swarm's settings.
+pub fn run_fitted_swarm(
+    pso: &Pso,
+    run: &Run<'_>,
+    evaluations: usize,
+    seed: u64,
+) -> Result<Option<(Vec<f64>, Fitness)>, CoreError> {
+    let inner: &dyn Objective = run.objective();
+    let Some(fitted) = FittedObjective::new(inner) else {
+        return Ok(None);
+    };
+    let space = fitted.search_space(run.space())?;
+    let candidates = ((evaluations as f64 / FIT_COST) as usize).max(2 * pso.particles.max(1));
+    let mut stop = StopAt {
+        run,
+        at: run.evaluations().saturating_add(evaluations),
+    };
+    let r = pso.minimize_observed(&fitted, &space, Budget::Evaluations(candidates), seed, &mut stop)?;
+    let best = fitted.decision(&r.best_x).and_then(|x| {
+        let f = run.evaluate(&x)?;
+        (f.value < EXHAUSTED.value).then_some((x, f))
+    });
+    Ok(best)
+}
