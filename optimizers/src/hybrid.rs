@@ -21,7 +21,10 @@
 //!    twice the placement's earliest and one window fraction per vehicle, the radii fitted
 //!    exactly. It reaches the optima that both searches above miss, plans that form far later
 //!    than `T(p)` with every vehicle at an end of its window and the separation at `d_min`.
-//!    Skipped with step 2.
+//!    Skipped with step 2, and where step 1's bound is proven (a circle target under constant
+//!    speeds with every word and the fixed assignment): there the fits are exact and the
+//!    branch and bound covers the placement, the fitted swarm was neutral to slightly worse on
+//!    the bench's circles, and its share is left to step 3.
 //! 3. [`Pso`] with the rest of the budget, its initial swarm holding the [`SEEDS`] best
 //!    candidates of step 1 whose placements lie in distinct screening cells and the
 //!    [`FREE_SEEDS`] best distinct ones of step 2's personal bests and step 2b's best plan
@@ -176,7 +179,16 @@ impl Hybrid {
     }
 
     /// Step 2b: the fitted swarm; its best plan joins `bests`, step 2's personal bests.
-    fn fitted_swarm(&self, run: &Run<'_>, bests: &mut Vec<(Vec<f64>, Fitness)>) -> Result<(), CoreError> {
+    /// Skipped where step 1's bound is proven (module docs), its share left to step 3.
+    fn fitted_swarm(
+        &self,
+        run: &Run<'_>,
+        search: &Search,
+        bests: &mut Vec<(Vec<f64>, Fitness)>,
+    ) -> Result<(), CoreError> {
+        if matches!(self.placement.lower_bound(search), Some((_, BoundKind::Proven))) {
+            return Ok(());
+        }
         let evaluations = self.fitted_evaluations(run.budget());
         if evaluations < 2 * self.pso.particles.max(1) {
             return Ok(());
@@ -356,7 +368,7 @@ impl Solver for Hybrid {
                             Step::Continue,
                         ),
                         None => {
-                            self.fitted_swarm(run, &mut bests)?;
+                            self.fitted_swarm(run, &search, &mut bests)?;
                             (self.start_swarm(run, &search, &bests, 0)?, Step::Continue)
                         }
                     }
