@@ -2,7 +2,8 @@
 //! independent runs of the paper's particle swarm, one swarm over the fitted parametrisation,
 //! then one swarm seeded with the best of them all.
 //!
-//! 1. [`PlacementSearch`] with [`PLACEMENT_SHARE`] of the budget: a deterministic global search
+//! 1. [`PlacementSearch`] with [`PLACEMENT_SHARE`] of the budget ([`PROVEN_PLACEMENT_SHARE`]
+//!    where its bound is proven, the extra share taken from step 2): a deterministic global search
 //!    over the placement only (Lipschitz branch and bound with the trisection of DIRECT, Jones,
 //!    Perttunen and Stuckman 1993), each vehicle's radius fitted exactly inside; it ends on
 //!    its own when every cell's lower bound is within [`crate::placement_search::BOUND_TOLERANCE`]
@@ -75,6 +76,16 @@ pub const CAP_FACTOR: usize = 3;
 
 /// Share of the budget the placement search may take (step 1).
 pub const PLACEMENT_SHARE: f64 = 0.1;
+
+/// Share of the budget the placement search may take where its bound is proven (a formation
+/// whose slots drift, a circle, under constant speeds with every word and the fixed
+/// assignment): its branch and bound then covers the placement and can prove its plan, which
+/// skips steps 2 and 2b. The extra tenth comes from the free swarms. On the bench's circle
+/// population (four draws of the swarms' seeds) the runs more than 2 % above the reference went
+/// from 27 of 772 to 18, the p95 from 0.61 % to 0.05 %, and the median wall time halved (the
+/// proof skips the swarms more often); the wide population's figures stayed the same
+/// (docs/bench.md).
+pub const PROVEN_PLACEMENT_SHARE: f64 = 0.2;
 
 /// Share of the budget of the independent swarms (step 2), split equally among them.
 pub const FREE_SHARE: f64 = 0.6;
@@ -169,8 +180,23 @@ impl Hybrid {
     }
 
     /// Evaluations of each independent swarm of a run with `budget`.
-    fn free_evaluations(&self, budget: Budget) -> usize {
-        (self.cap(budget) as f64 * FREE_SHARE) as usize / FREE_SWARMS.max(1)
+    fn free_evaluations(&self, run: &Run<'_>) -> usize {
+        let share = FREE_SHARE - (self.placement_share(run) - PLACEMENT_SHARE);
+        (self.cap(run.budget()) as f64 * share) as usize / FREE_SWARMS.max(1)
+    }
+
+    /// The placement search's share of the run: [`PROVEN_PLACEMENT_SHARE`] where its bound is
+    /// proven (the objective's placement view declares a drift), [`PLACEMENT_SHARE`] elsewhere.
+    fn placement_share(&self, run: &Run<'_>) -> f64 {
+        let proven = run
+            .objective()
+            .placement_fit()
+            .is_some_and(|p| p.drift().is_some());
+        if proven {
+            PROVEN_PLACEMENT_SHARE
+        } else {
+            PLACEMENT_SHARE
+        }
     }
 
     /// Evaluations of the fitted swarm (step 2b) of a run with `budget`.
@@ -211,7 +237,7 @@ impl Hybrid {
     /// Independent swarm `k` of step 2 (`None`: its budget is too small for two iterations).
     fn free_swarm(&self, run: &Run<'_>, k: usize) -> Result<Option<Swarm>, CoreError> {
         let particles = self.pso.particles.max(1);
-        let evaluations = self.free_evaluations(run.budget());
+        let evaluations = self.free_evaluations(run);
         if evaluations < 2 * particles {
             return Ok(None);
         }
@@ -225,8 +251,7 @@ impl Hybrid {
     fn after_placement(&self, run: &Run<'_>, search: Box<Search>) -> Result<HybridState, CoreError> {
         if self.proven_enough(&search) {
             // The free and fitted swarms' budget is not spent.
-            let skipped =
-                self.free_evaluations(run.budget()) * FREE_SWARMS + self.fitted_evaluations(run.budget());
+            let skipped = self.free_evaluations(run) * FREE_SWARMS + self.fitted_evaluations(run.budget());
             return self.start_swarm(run, &search, &[], skipped);
         }
         match self.free_swarm(run, 0)? {
@@ -324,7 +349,7 @@ impl Solver for Hybrid {
             let search = SwarmSearch::default().init_with_cap(run, self.cap(run.budget()))?;
             return Ok(HybridState::SwarmSearch(Box::new(search)));
         }
-        let share = (self.cap(run.budget()) as f64 * PLACEMENT_SHARE) as usize;
+        let share = (self.cap(run.budget()) as f64 * self.placement_share(run)) as usize;
         Ok(HybridState::Placement {
             search: Box::new(self.placement.init_with_cap(run, share.max(1))?),
             share,
