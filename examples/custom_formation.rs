@@ -198,8 +198,9 @@ mod tests {
     //! the plan against the geometry of the V, independently of the formation's code.
     use super::*;
 
-    /// The best forming time known for the embedded scenario, 31.32 s (uav1 and uav2 on
-    /// 626.3 m paths at full speed), rounded up to the 5 ms of its two decimals.
+    /// The best forming time known for the embedded scenario under the radii alone, 31.32 s
+    /// (uav1 and uav2 on 626.3 m paths at full speed), rounded up to the 5 ms of its two
+    /// decimals; the default elongation fallback plans 31.02 s (uav3 on a trombone).
     const OPTIMUM_S: f64 = 31.325;
 
     #[test]

@@ -179,7 +179,8 @@ impl Hybrid {
         }
     }
 
-    /// Evaluations of each independent swarm of a run with `budget`.
+    /// Evaluations of each independent swarm of `run` (step 2's share less what step 1 takes
+    /// beyond [`PLACEMENT_SHARE`]).
     fn free_evaluations(&self, run: &Run<'_>) -> usize {
         let share = FREE_SHARE - (self.placement_share(run) - PLACEMENT_SHARE);
         (self.cap(run.budget()) as f64 * share) as usize / FREE_SWARMS.max(1)
