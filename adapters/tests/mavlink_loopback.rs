@@ -83,11 +83,19 @@ fn upload_survives_20_percent_loss_both_ways() {
         let ep = endpoint(LossyLink::new(loopback(), 0.2, seed), 3, 1000);
         let items = mission(1);
         let mut ch = MavChannel::new(LossyLink::new(loopback(), 0.2, 100 + seed), 255, 190);
-        let r = upload_mission(&mut ch, Some(ep.local_addr()), &items, &fast_config(None)).unwrap();
+        // The vehicle's heartbeat comes at 1 Hz and a fifth of it is lost each way; with the
+        // other tests of this file planning on the same cores (CI has two), the 10 s bounds of
+        // `fast_config` were once reached before a heartbeat got through. 30 s, still bounded.
+        let config = UploadConfig {
+            connect_timeout: Duration::from_secs(30),
+            total_timeout: Duration::from_secs(30),
+            ..fast_config(None)
+        };
+        let r = upload_mission(&mut ch, Some(ep.local_addr()), &items, &config).unwrap();
         assert_eq!(
             r.outcome,
             UploadOutcome::Accepted { items: items.len() },
-            "seed {seed}"
+            "seed {seed}: {r:?}"
         );
         assert!(
             r.retries > 0,
