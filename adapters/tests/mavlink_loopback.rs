@@ -83,9 +83,10 @@ fn upload_survives_20_percent_loss_both_ways() {
         let ep = endpoint(LossyLink::new(loopback(), 0.2, seed), 3, 1000);
         let items = mission(1);
         let mut ch = MavChannel::new(LossyLink::new(loopback(), 0.2, 100 + seed), 255, 190);
-        // The vehicle's heartbeat comes at 1 Hz and a fifth of it is lost each way; with the
-        // other tests of this file planning on the same cores (CI has two), the 10 s bounds of
-        // `fast_config` were once reached before a heartbeat got through. 30 s, still bounded.
+        // The vehicle's heartbeat comes at 1 Hz and a fifth of the datagrams is lost each way,
+        // while the file's other tests run in parallel on the same cores (CI has two): 30 s
+        // for the connection and the upload leave room for scheduling delays that the 10 s of
+        // `fast_config` do not, and every wait stays bounded.
         let config = UploadConfig {
             connect_timeout: Duration::from_secs(30),
             total_timeout: Duration::from_secs(30),

@@ -11,8 +11,7 @@
 
 use reform_bench::generator::{random_problem, ProblemSpec, Spread, TargetKind};
 use reform_core::objective::ReconfigurationObjective;
-use reform_core::optimizer::Objective;
-use reform_core::optimizer::{Budget, Minimizer};
+use reform_core::optimizer::{Budget, Minimizer, Objective};
 use reform_core::placement_fit::PlacementFit;
 use reform_core::planner::{Planner, DEFAULT_BUDGET};
 use reform_core::problem::Problem;
@@ -105,9 +104,10 @@ fn the_default_leaves_the_basin_traps_of_the_wide_population() {
 }
 
 /// A four-vehicle problem of the wide population (base seed 9000, problem 2) on which the
-/// placement search's fits are costly (its vehicles' lengths jump over their windows): its
-/// uniform pass alone once spent the hybrid's whole budget, which left no evaluation to the
-/// swarms, and the default failed with every seed while the paper's PSO alone succeeds.
+/// placement search's fits are costly (its vehicles' lengths jump over their windows): a
+/// placement search that checked its share only between its iterations spends the hybrid's
+/// whole budget in its uniform pass here, no swarm runs, and the default fails with every seed,
+/// while the paper's PSO alone succeeds.
 const COSTLY_FITS: u64 = 9002;
 
 #[test]
