@@ -49,7 +49,7 @@ pub const FIT_COST: f64 = 2.5;
 /// The fitness of a candidate whose placement has no fit (a slot that cannot be reached, or a
 /// vehicle that cannot arrive as late as T on any radius): infeasible, worse than any
 /// candidate the planner's objective returns.
-const UNFIT: Fitness = Fitness {
+pub(crate) const UNFIT: Fitness = Fitness {
     value: f64::MAX,
     violation: f64::MAX,
     tie_break: 0.0,
@@ -120,6 +120,25 @@ impl<'a> FittedObjective<'a> {
             elongate: true,
         };
         self.fit.fit(placement, &earliest, aim)?.x
+    }
+
+    /// The point `z` of the fitted parametrisation that the decision vector `x` corresponds to
+    /// (its placement, delay and window fractions, [`PlacementFit::window_fractions`]; the
+    /// delay clamped to `[0, MAX_DELAY]`), so that `decision(z)` is `x` up to the fit's
+    /// tolerance. `None` when `x` has no finite forming time or its placement no finite
+    /// earliest one.
+    pub fn coordinates(&self, x: &[f64]) -> Option<Vec<f64>> {
+        let placement = x.get(..self.k)?;
+        let w = self.fit.window_fractions(x)?;
+        let earliest = self.fit.earliest(placement)?.latest_s;
+        if !(earliest.is_finite() && earliest > 0.0) {
+            return None;
+        }
+        let delay = (w.formation_time_s / earliest - 1.0).clamp(0.0, MAX_DELAY);
+        let mut z = placement.to_vec();
+        z.push(delay);
+        z.extend(w.fractions);
+        Some(z)
     }
 }
 

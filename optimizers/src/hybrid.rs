@@ -1,6 +1,6 @@
 //! The default optimiser (typetag name `hybrid`): the placement search, then several
 //! independent runs of the paper's particle swarm, one swarm over the fitted parametrisation,
-//! then one swarm seeded with the best of them all.
+//! one swarm seeded with the best of them all, and a local polish of the best plan.
 //!
 //! 1. [`PlacementSearch`] with [`PLACEMENT_SHARE`] of the budget ([`PROVEN_PLACEMENT_SHARE`]
 //!    where its bound is proven, the extra share taken from step 2): a deterministic global search
@@ -31,6 +31,11 @@
 //!    [`FREE_SEEDS`] best distinct ones of step 2's personal bests and step 2b's best plan
 //!    (radii included), the other particles started as the paper's from streams of their own.
 //!    It refines the radii freely in every basin that steps 1 to 2b found good.
+//! 4. A compass search from the run's best plan over the fitted parametrisation
+//!    ([`crate::fitted_polish`]) with [`POLISH_SHARE`] of the budget (taken from step 2), to
+//!    the cap or until its step is below its tolerance: it moves the placement, the forming
+//!    time and one vehicle's speed at a time, each vehicle kept in its window by the fits,
+//!    where a swarm's last iterations stop short of the basin's optimum.
 //!
 //! **Swarms.** From [`SWARM_MIN_VEHICLES`] vehicles on, the hybrid runs the swarm search
 //! ([`crate::swarm_search`], over the placement only, its work per placement linear in the
@@ -88,18 +93,27 @@ pub const PLACEMENT_SHARE: f64 = 0.1;
 pub const PROVEN_PLACEMENT_SHARE: f64 = 0.2;
 
 /// Share of the budget of the independent swarms (step 2), split equally among them.
-pub const FREE_SHARE: f64 = 0.6;
+pub const FREE_SHARE: f64 = 0.55;
 
 /// Independent swarms of step 2.
 pub const FREE_SWARMS: usize = 3;
 
-/// Share of the budget of the fitted swarm (step 2b). With [`PLACEMENT_SHARE`] and
-/// [`FREE_SHARE`] it leaves a tenth to the final swarm, which only refines the basins found. On
-/// the wide bench population, over three draws of every swarm's seed, it lowered the runs more
-/// than 2 % above the reference from 42 of 552 to 32; other splits (0.2 to 0.6 of the budget,
-/// taken from the free or the final swarms) gave 29 to 37, within the seeds' noise, and on the
-/// circle population every split was neutral to slightly worse (docs/bench.md).
+/// Share of the budget of the fitted swarm (step 2b). With [`PLACEMENT_SHARE`], [`FREE_SHARE`]
+/// and [`POLISH_SHARE`] it leaves a tenth to the final swarm, which only refines the basins
+/// found. On the wide bench population, over three draws of every swarm's seed, it lowered the
+/// runs more than 2 % above the reference from 42 of 552 to 32; other splits (0.2 to 0.6 of
+/// the budget, taken from the free or the final swarms) gave 29 to 37, within the seeds'
+/// noise, and on the circle population every split was neutral to slightly worse
+/// (docs/bench.md).
 pub const FITTED_SHARE: f64 = 0.2;
+
+/// Share of the budget of the polish (step 4), taken from the independent swarms. On the wide
+/// bench population, over eight draws of every swarm's seed (1,472 runs), it lowered the runs
+/// more than 0.5 % above the reference from 150 to 126, more than 2 % from 96 to 84, more than
+/// 10 % from 30 to 23, and the p95 gap from 3.5 % to 2.7 %; in an earlier comparison over four
+/// draws a share of 0.02 did as well, 0.1 worse, and the same share taken from the final swarm
+/// instead worse. On the circle population it was neutral (docs/bench.md).
+pub const POLISH_SHARE: f64 = 0.05;
 
 /// Offset of the fitted swarm's random streams from the run's seed.
 pub const FITTED_STREAM: u64 = 0x7f4a_7c15;
@@ -160,6 +174,8 @@ pub enum HybridState {
         swarm: Swarm,
         /// Step 1's lower bound of T.
         bound: Option<(f64, BoundKind)>,
+        /// Whether step 4 follows (not after the swarm search).
+        polish: bool,
     },
     /// Finished (the budget left no room for a swarm), with step 1's bound.
     Finished(Option<(f64, BoundKind)>),
@@ -197,6 +213,18 @@ impl Hybrid {
             PROVEN_PLACEMENT_SHARE
         } else {
             PLACEMENT_SHARE
+        }
+    }
+
+    /// Evaluations of the polish (step 4) of a run with `budget`.
+    fn polish_evaluations(&self, budget: Budget) -> usize {
+        (self.cap(budget) as f64 * POLISH_SHARE) as usize
+    }
+
+    /// Step 4: the compass search from the run's best plan, to the cap.
+    fn polish(&self, run: &Run<'_>) {
+        if let Some((x, _)) = run.best() {
+            crate::fitted_polish::polish(run, &x, self.cap(run.budget()));
         }
     }
 
@@ -280,7 +308,8 @@ impl Hybrid {
         let left = self
             .cap(run.budget())
             .saturating_sub(run.evaluations())
-            .saturating_sub(unspent);
+            .saturating_sub(unspent)
+            .saturating_sub(self.polish_evaluations(run.budget()));
         let particles = self.pso.particles.max(1);
         if left < 2 * particles {
             return Ok(HybridState::Finished(bound));
@@ -305,7 +334,11 @@ impl Hybrid {
         let swarm = self
             .pso
             .init_seeded_with(run, &seeds, left / particles - 1, seed)?;
-        Ok(HybridState::Swarm { swarm, bound })
+        Ok(HybridState::Swarm {
+            swarm,
+            bound,
+            polish: true,
+        })
     }
 }
 
@@ -410,9 +443,16 @@ impl Solver for Hybrid {
                     )
                 }
             }
-            HybridState::Swarm { mut swarm, bound } => {
+            HybridState::Swarm {
+                mut swarm,
+                bound,
+                polish,
+            } => {
                 let step = self.pso.next_iter(run, &mut swarm)?;
-                (HybridState::Swarm { swarm, bound }, step)
+                if step == Step::Done && polish {
+                    self.polish(run);
+                }
+                (HybridState::Swarm { swarm, bound, polish }, step)
             }
             HybridState::Finished(bound) => (HybridState::Finished(bound), Step::Done),
             HybridState::SwarmSearch(mut search) => {
@@ -429,7 +469,14 @@ impl Solver for Hybrid {
                     } else {
                         let seeds: Vec<Vec<f64>> = search.best_x().into_iter().collect();
                         let swarm = self.pso.init_seeded(run, &seeds, left / particles - 1)?;
-                        (HybridState::Swarm { swarm, bound: None }, Step::Continue)
+                        (
+                            HybridState::Swarm {
+                                swarm,
+                                bound: None,
+                                polish: false,
+                            },
+                            Step::Continue,
+                        )
                     }
                 }
             }

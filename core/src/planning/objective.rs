@@ -41,7 +41,9 @@ use crate::dubins::{self, DubinsPath, WordSet};
 use crate::elongation::{elongate, ElongatedPath, Extension};
 use crate::error::CoreError;
 use crate::optimizer::{Fitness, Objective, SearchSpace};
-use crate::placement_fit::{EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit};
+use crate::placement_fit::{
+    EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit, WindowFractions,
+};
 use crate::plan::{MinSeparation, PlannedPath};
 use crate::pose::Pose;
 use crate::problem::{Elongation, Problem, SlotAssignment, SpeedModel};
@@ -942,6 +944,12 @@ impl ReconfigurationObjective<'_> {
         let Some(w_lo) = self.window_at(i, slot, lo, queries) else {
             return VehicleFit::TooShort;
         };
+        // The least radius within the tolerance of its aim: a vehicle at R_min that arrives
+        // at t at full speed meets the aim of fraction 1 only up to the rounding of `l / v_min`
+        // against `t v_max / v_min`, and keeps R_min.
+        if accept(w_lo) {
+            return VehicleFit::Radius(lo);
+        }
         if long(w_lo) {
             return if holds(w_lo) {
                 VehicleFit::Radius(lo)
@@ -1144,6 +1152,37 @@ impl PlacementFit for ReconfigurationObjective<'_> {
             t = later;
         }
         none(t, queries)
+    }
+
+    /// From the full evaluation of `x`: its forming time, and each vehicle's latest arrival
+    /// as a fraction of the span `T (v_max / v_min - 1)` past T ([`FitAim::window_fraction`]).
+    fn window_fractions(&self, x: &[f64]) -> Option<WindowFractions> {
+        if x.len() != Objective::dimension(self) {
+            return None;
+        }
+        let e = self.evaluate_with(x, None)?;
+        let t = e.formation_time_s;
+        if !(t.is_finite() && t > 0.0) {
+            return None;
+        }
+        let fractions = e
+            .windows_s
+            .iter()
+            .zip(&self.problem.vehicles)
+            .map(|(w, v)| {
+                let span = v.v_max_mps / v.v_min_mps - 1.0;
+                let f = (w[1] / t - 1.0) / span;
+                if span > 0.0 && f.is_finite() {
+                    f.clamp(0.0, 1.0)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        Some(WindowFractions {
+            formation_time_s: t,
+            fractions,
+        })
     }
 
     fn earliest_is_bound(&self) -> bool {

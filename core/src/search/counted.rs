@@ -11,7 +11,9 @@
 //! [`Minimizer`]: crate::optimizer::Minimizer
 
 use crate::optimizer::{Budget, Fitness, HistoryPoint, Objective, OptimizationResult};
-use crate::placement_fit::{EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit};
+use crate::placement_fit::{
+    EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit, WindowFractions,
+};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -247,6 +249,13 @@ impl<O: Objective + ?Sized> PlacementFit for CountedObjective<'_, O> {
         let f = self.inner_fit()?.fit(placement, earliest, aim)?;
         self.charge(f.dubins_queries);
         Some(f)
+    }
+
+    /// Charged as one evaluation (the inner view times the candidate in full).
+    fn window_fractions(&self, x: &[f64]) -> Option<WindowFractions> {
+        let w = self.inner_fit()?.window_fractions(x)?;
+        self.charge(QUERIES_PER_VEHICLE * self.vehicle_count().max(1));
+        Some(w)
     }
 
     fn earliest_is_bound(&self) -> bool {

@@ -113,6 +113,18 @@ pub struct FittedPlacement {
     pub elongated: bool,
 }
 
+/// Where a decision vector sits in the fitted parametrisation: its forming time and each
+/// vehicle's window fraction (the inverse of a fit with [`FitAim::vehicle_fractions`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindowFractions {
+    /// The decision vector's forming time, seconds.
+    pub formation_time_s: f64,
+    /// Each vehicle's fraction in `[0, 1]`: its latest arrival is `T (1 + f (v_max / v_min -
+    /// 1))` ([`FitAim::window_fraction`]); 0 for a vehicle whose speed range is one value or
+    /// whose path is elongated to `T v_min`.
+    pub fractions: Vec<f64>,
+}
+
 /// How the slots move along one placement variable, for a proven lower bound of T between
 /// sampled placements.
 ///
@@ -173,6 +185,14 @@ pub trait PlacementFit: Sync {
     /// length is then monotone in the radius, module docs) and the fixed assignment (the
     /// optimal one also tries the identity and the conflict repair's swaps).
     fn earliest_is_bound(&self) -> bool;
+
+    /// The forming time and window fractions of the decision vector `x` (placement, then one
+    /// radius per vehicle): the point of the fitted parametrisation that `x` corresponds to, up
+    /// to the fit's tolerance. `None` when `x` has no finite forming time, does not match the
+    /// objective's dimension, or the view does not provide it (the default).
+    fn window_fractions(&self, _x: &[f64]) -> Option<WindowFractions> {
+        None
+    }
 
     /// The drift bound of the earliest forming time between placements: `Some` only when
     /// [`PlacementFit::earliest_is_bound`] holds, the formation declares a [`SlotDrift`] of a
