@@ -25,8 +25,13 @@
 //! 1. screening: a grid of cells over the placement box ([`PlacementSearch::screen_points`]
 //!    in total); each cell's centre gets its earliest forming time `T(p)` (`n` Dubins
 //!    queries, no fit);
-//! 2. best first: centres in increasing `T(p)` are fitted and checked until `T(p)` exceeds the
-//!    best plan found (no later centre can beat it: a plan's T is at least `T(p)`);
+//! 2. the uniform pass: every `m^k / UNIFORM_FITS`-th centre fitted whatever its `T(p)` (in
+//!    van der Corput order for one variable, so that a pass cut short at [`UNIFORM_SHARE`] of
+//!    the budget is still spread over the box), then best first: the grid's local minima of
+//!    `T(p)`, then the other centres, each in increasing `T(p)`, fitted and checked until
+//!    `T(p)` exceeds the best plan found (no later centre can beat it: a plan's T is at least
+//!    `T(p)`). The lowest basin of `T(p)` can be all infeasible: the minima first enter every
+//!    basin before the budget is spent in one;
 //! 3. branch and bound: each cell has a lower bound of `T` over it; the cell of lowest bound
 //!    is trisected along its longest side while its bound is below the best plan, and the
 //!    new centres are fitted when their `T(p)` could beat it;
@@ -176,6 +181,11 @@ pub const DEFAULT_SCREEN_POINTS: usize = 512;
 /// slot angle (the paper's optimum lies in a band of about 11 degrees), at most three
 /// evaluations each.
 pub const UNIFORM_FITS: usize = 128;
+
+/// Share of the budget after which the uniform pass stops (with five vehicles whose lengths
+/// jump over their windows its 128 fits can cost more than a fifth of the hybrid's default
+/// budget, which is all the hybrid gives the placement search).
+pub const UNIFORM_SHARE: f64 = 0.3;
 
 /// Share of the budget after which best first stops, leaving the rest to the branch and
 /// bound and the polish.
@@ -840,11 +850,23 @@ impl PlacementSearch {
 
     /// The uniform pass (phase 2a): every s-th cell's centre fitted whatever its T(p), so
     /// that each feasible region wider than s cells is entered (the low T(p) of a region can
-    /// be all infeasible, and best first alone would spend the budget there).
+    /// be all infeasible, and best first alone would spend the budget there). For one
+    /// placement variable the centres go in van der Corput order (the bit-reversed index of
+    /// each: the range's two halves, then quarters, ...), so that a pass cut short at
+    /// [`UNIFORM_SHARE`] of the budget (the fits of many vehicles whose lengths jump over
+    /// their windows cost many queries) is still spread over the whole range. For more they
+    /// keep the grid's order, which did better on the wide bench population than the
+    /// bit-reversed order of the flat index (78 against 87 of 1,472 runs more than 2 % above
+    /// the reference over eight seed draws; why is not established).
     fn uniform(&self, cx: &Ctx<'_>, s: &mut Search, earliest_of: &mut [Option<EarliestArrivals>]) {
         let stride = (s.grid_earliest.len() / UNIFORM_FITS).max(1);
-        for g in (0..earliest_of.len()).step_by(stride) {
-            if s.exhausted {
+        let mut order: Vec<usize> = (0..earliest_of.len()).step_by(stride).collect();
+        if s.k == 1 {
+            order.sort_by_key(|&g| ((g / stride) as u64).reverse_bits());
+        }
+        let uniform_cap = (s.cap as f64 * UNIFORM_SHARE) as usize;
+        for g in order {
+            if s.exhausted || cx.run.evaluations() >= uniform_cap {
                 break;
             }
             let Some(e) = earliest_of[g].take() else { continue };
@@ -857,24 +879,36 @@ impl PlacementSearch {
         }
     }
 
-    /// Best first (phase 2b): centres in increasing T(p), while they could beat the best plan.
+    /// Best first (phase 2b): centres in increasing T(p), while they could beat the best plan;
+    /// first the grid's local minima of T(p) ([`grid_local_minima`]), then the other centres.
+    /// Centres next to a low minimum have nearly its T(p) and often its separation failures:
+    /// taken in plain T(p) order they can spend the whole share in the basin of one
+    /// infeasible minimum before the next basin is entered.
     fn best_first(&self, cx: &Ctx<'_>, s: &mut Search, earliest_of: &mut [Option<EarliestArrivals>]) {
-        let mut order: Vec<usize> = (0..earliest_of.len()).collect();
-        order.sort_by(|&a, &b| s.grid_earliest[a].total_cmp(&s.grid_earliest[b]).then(a.cmp(&b)));
+        let by_earliest =
+            |a: &usize, b: &usize| s.grid_earliest[*a].total_cmp(&s.grid_earliest[*b]).then(a.cmp(b));
+        let minimum = grid_local_minima(&s.grid_earliest, s.m, s.k, &cx.space.periodic);
+        let (mut minima, mut rest): (Vec<usize>, Vec<usize>) =
+            (0..earliest_of.len()).partition(|&g| minimum[g]);
+        minima.sort_by(by_earliest);
+        rest.sort_by(by_earliest);
         let best_first_cap = (s.cap as f64 * BEST_FIRST_SHARE) as usize;
-        for g in order {
-            if s.exhausted || cx.run.evaluations() >= best_first_cap {
-                break;
-            }
-            let Some(e) = earliest_of[g].take() else { continue };
-            if !s.could_beat(e.latest_s) {
-                break;
-            }
-            let u = s.cells[g].centre();
-            let f = s.solve(cx, &u, &e, None, &ATTEMPTS, true);
-            s.cells[g].feasible = Some(f.is_some_and(|f| f.is_feasible()));
-            if let Some(f) = f {
-                s.fitted.push((g, f));
+        for tier in [minima, rest] {
+            for g in tier {
+                if s.exhausted || cx.run.evaluations() >= best_first_cap {
+                    return;
+                }
+                let Some(e) = earliest_of[g].take() else { continue };
+                if !s.could_beat(e.latest_s) {
+                    // Sorted: no later centre of this tier can beat the best plan either.
+                    break;
+                }
+                let u = s.cells[g].centre();
+                let f = s.solve(cx, &u, &e, None, &ATTEMPTS, true);
+                s.cells[g].feasible = Some(f.is_some_and(|f| f.is_feasible()));
+                if let Some(f) = f {
+                    s.fitted.push((g, f));
+                }
             }
         }
     }
@@ -1189,6 +1223,36 @@ impl Solver for PlacementSearch {
     fn lower_bound(&self, s: &Search) -> Option<(f64, BoundKind)> {
         s.bound()
     }
+}
+
+/// Which cells of the `m^k` screening grid hold a local minimum of `T(p)`: a finite value no
+/// higher than at any of its neighbours along each variable (across the wrap of a periodic
+/// variable; `periodic[j]` for variable `j`, false where missing).
+fn grid_local_minima(t: &[f64], m: usize, k: usize, periodic: &[bool]) -> Vec<bool> {
+    (0..t.len())
+        .map(|g| {
+            t[g].is_finite()
+                && (0..k).all(|j| {
+                    let stride = m.pow(j as u32);
+                    let idx = (g / stride) % m;
+                    let wraps = periodic.get(j).copied().unwrap_or(false) && m > 2;
+                    let below = match idx {
+                        0 if wraps => Some(g + (m - 1) * stride),
+                        0 => None,
+                        _ => Some(g - stride),
+                    };
+                    let above = match idx + 1 {
+                        i if i < m => Some(g + stride),
+                        _ if wraps => Some(g - (m - 1) * stride),
+                        _ => None,
+                    };
+                    [below, above]
+                        .into_iter()
+                        .flatten()
+                        .all(|h| t.get(h).is_none_or(|&th| t[g] <= th))
+                })
+        })
+        .collect()
 }
 
 /// Estimated slopes of `T(p)` per unit coordinate along each variable of the `m^k` grid

@@ -1,0 +1,73 @@
+//! A basin trap of the placement search, kept as a regression: a five-vehicle circle problem
+//! of the bench (base seed 5000, problem 7) whose lowest earliest forming time `T(p)` lies in
+//! a range of slot angles where no fit meets the separation, while the second-lowest basin of
+//! `T(p)` holds the optimum in a band of about 0.05 rad. The placement search once spent its
+//! whole share on the uniform pass there and ended with no feasible plan; the hybrid then
+//! found the band with half of its seeds (125-144 % above it with the others).
+
+use reform_bench::generator::{random_problem, ProblemSpec};
+use reform_core::objective::ReconfigurationObjective;
+use reform_core::optimizer::{Budget, Objective};
+use reform_core::prelude::Minimizer;
+use reform_optimizers::fitted_swarm::FittedObjective;
+use reform_optimizers::{Hybrid, PlacementSearch};
+
+/// The hybrid's share of the default budget given to the placement search on a circle (its
+/// bound is proven): a fifth of 9,090 evaluations.
+const PLACEMENT_EVALUATIONS: usize = 1800;
+
+/// Brute-force angles over the slot angle's range (0.003 rad apart, a sixteenth of the band).
+const ANGLES: usize = 2000;
+
+/// How far above the brute force a search may stop: the brute force puts every vehicle at
+/// the end of its window on a grid of angles, the searches move both freely (0.5 %, the
+/// issue's gap goal).
+const GAP: f64 = 0.005;
+
+#[test]
+fn the_searches_leave_an_infeasible_basin_for_the_feasible_one() {
+    let spec = ProblemSpec {
+        vehicles: 5,
+        ..ProblemSpec::default()
+    };
+    let problem = random_problem(&spec, 5000, 7).unwrap();
+    let objective = ReconfigurationObjective::new(&problem).unwrap();
+    let space = objective.search_space().clone();
+
+    // Brute force, independent of both searches: every slot angle of a fine grid at the
+    // earliest T of its placement, every vehicle arriving at T at full speed (fraction 1).
+    let fitted = FittedObjective::new(&objective).unwrap();
+    let (lo, hi) = (space.lower[0], space.upper[0]);
+    let mut brute = f64::INFINITY;
+    for k in 0..ANGLES {
+        let angle = lo + (hi - lo) * (k as f64 + 0.5) / ANGLES as f64;
+        let mut z = vec![angle, 0.0];
+        z.extend(std::iter::repeat_n(1.0, problem.vehicles.len()));
+        let Some(x) = fitted.decision(&z) else { continue };
+        let f = objective.evaluate(&x);
+        if f.is_feasible() {
+            brute = brute.min(f.value);
+        }
+    }
+    assert!(brute.is_finite(), "the brute force found no feasible plan");
+
+    let placement = PlacementSearch::default()
+        .minimize(&objective, &space, Budget::Evaluations(PLACEMENT_EVALUATIONS), 0)
+        .unwrap();
+    assert!(
+        placement.best.is_feasible() && placement.best.value <= brute * (1.0 + GAP),
+        "placement search {:?}, brute force {brute} s",
+        placement.best
+    );
+
+    for seed in 0..4 {
+        let hybrid = Hybrid::default()
+            .minimize(&objective, &space, Budget::Iterations(100), seed)
+            .unwrap();
+        assert!(
+            hybrid.best.is_feasible() && hybrid.best.value <= brute * (1.0 + GAP),
+            "hybrid with seed {seed}: {:?}, brute force {brute} s",
+            hybrid.best
+        );
+    }
+}
