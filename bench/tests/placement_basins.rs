@@ -71,3 +71,39 @@ fn the_searches_leave_an_infeasible_basin_for_the_feasible_one() {
         );
     }
 }
+
+/// The largest gap the issue of the global optimum allows (2 %).
+const LARGEST_GAP: f64 = 0.02;
+
+/// A five-vehicle circle (base seed 5000, problem 41) whose optimum puts every vehicle at a
+/// window fraction of its own (about 0, 0.95, 1, 0.84, 0.7): no common aim and no repair of
+/// the placement search reaches it, so the search ends with no feasible plan; the hybrid
+/// then polishes its least-violation candidate (`hybrid::INFEASIBLE_POLISH_SHARE`). With
+/// these seeds it planned 31-67 % above the optimum before.
+#[test]
+fn an_infeasible_placement_search_is_polished_into_the_optimum_basin() {
+    let spec = ProblemSpec {
+        vehicles: 5,
+        ..ProblemSpec::default()
+    };
+    let problem = random_problem(&spec, 5000, 41).unwrap();
+    let objective = ReconfigurationObjective::new(&problem).unwrap();
+    let space = objective.search_space().clone();
+    // An independent search with more than three times the hybrid's budget: the paper's PSO
+    // over the radii, which finds this basin from the bench's seed.
+    let long = reform_optimizers::Pso::default()
+        .minimize(&objective, &space, Budget::Evaluations(30_000), 5041)
+        .unwrap();
+    assert!(long.best.is_feasible(), "{:?}", long.best);
+    for seed in [5048, 5082, 5094] {
+        let hybrid = Hybrid::default()
+            .minimize(&objective, &space, Budget::Iterations(100), seed)
+            .unwrap();
+        assert!(
+            hybrid.best.is_feasible() && hybrid.best.value <= long.best.value * (1.0 + LARGEST_GAP),
+            "hybrid with seed {seed}: {:?}, the long PSO {:?}",
+            hybrid.best,
+            long.best
+        );
+    }
+}

@@ -25,7 +25,10 @@
 //!    Skipped with step 2, and where step 1's bound is proven (a circle target under constant
 //!    speeds with every word and the fixed assignment): there the fits are exact and the
 //!    branch and bound covers the placement, the fitted swarm was neutral to slightly worse on
-//!    the bench's circles, and its share is left to step 3.
+//!    the bench's circles, and its share is left to step 3. There, when step 1 found no
+//!    feasible plan, a compass search ([`crate::fitted_polish`]) from step 1's least-violation
+//!    candidate takes [`INFEASIBLE_POLISH_SHARE`] of the budget first (the rest of the share
+//!    is step 3's).
 //! 3. [`Pso`] with the rest of the budget, its initial swarm holding the [`SEEDS`] best
 //!    candidates of step 1 whose placements lie in distinct screening cells and the
 //!    [`FREE_SEEDS`] best distinct ones of step 2's personal bests and step 2b's best plan
@@ -114,6 +117,17 @@ pub const FITTED_SHARE: f64 = 0.2;
 /// draws a share of 0.02 did as well, 0.1 worse, and the same share taken from the final swarm
 /// instead worse. On the circle population it was neutral (docs/bench.md).
 pub const POLISH_SHARE: f64 = 0.05;
+
+/// Share of the budget of the compass search ([`crate::fitted_polish`]) from the placement
+/// search's least-violation candidate, run in step 2b's place where step 1's bound is proven
+/// and it found no feasible plan (taken from step 3). Where every common aim and the repair
+/// fail, the separation can still be met by window fractions of their own for each vehicle
+/// (on a five-vehicle bench circle, 0, 0.95, 1, 0.84 and 0.7), which the compass search
+/// can reach from the candidate, moving them one at a time. On the circle population, over
+/// eight draws of every swarm's seed (1,544 runs), it lowered the runs more than 2 % above the
+/// reference from 25 to 20 and more than 10 % from 5 to 0; the wide population's runs were
+/// the same.
+pub const INFEASIBLE_POLISH_SHARE: f64 = 0.1;
 
 /// Offset of the fitted swarm's random streams from the run's seed.
 pub const FITTED_STREAM: u64 = 0x7f4a_7c15;
@@ -234,7 +248,9 @@ impl Hybrid {
     }
 
     /// Step 2b: the fitted swarm; its best plan joins `bests`, step 2's personal bests.
-    /// Skipped where step 1's bound is proven (module docs), its share left to step 3.
+    /// Skipped where step 1's bound is proven (module docs), its share left to step 3; there,
+    /// when step 1 found no feasible plan, the compass search from its least-violation
+    /// candidate takes [`INFEASIBLE_POLISH_SHARE`] of the budget first.
     fn fitted_swarm(
         &self,
         run: &Run<'_>,
@@ -242,6 +258,12 @@ impl Hybrid {
         bests: &mut Vec<(Vec<f64>, Fitness)>,
     ) -> Result<(), CoreError> {
         if matches!(self.placement.lower_bound(search), Some((_, BoundKind::Proven))) {
+            if search.best_feasible_s().is_none() {
+                if let Some((x, _)) = search.best() {
+                    let share = (self.cap(run.budget()) as f64 * INFEASIBLE_POLISH_SHARE) as usize;
+                    crate::fitted_polish::polish(run, x, run.evaluations() + share);
+                }
+            }
             return Ok(());
         }
         let evaluations = self.fitted_evaluations(run.budget());

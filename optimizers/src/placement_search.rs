@@ -391,6 +391,12 @@ impl Search {
         p
     }
 
+    /// The best candidate found so far, feasible or not (by the planner's feasibility rules:
+    /// the least violation first), with its fitness.
+    pub fn best(&self) -> Option<&(Vec<f64>, Fitness)> {
+        self.best.as_ref()
+    }
+
     /// The forming time of the best feasible plan found so far, seconds.
     pub fn best_feasible_s(&self) -> Option<f64> {
         self.best
