@@ -1,9 +1,11 @@
-//! A basin trap of the placement search, kept as a regression: a five-vehicle circle problem
-//! of the bench (base seed 5000, problem 7) whose lowest earliest forming time `T(p)` lies in
-//! a range of slot angles where no fit meets the separation, while the second-lowest basin of
-//! `T(p)` holds the optimum in a band of about 0.05 rad. The placement search once spent its
-//! whole share on the uniform pass there and ended with no feasible plan; the hybrid then
-//! found the band with half of its seeds (125-144 % above it with the others).
+//! Basin traps of five-vehicle bench circles (base seed 5000), kept as regressions.
+//!
+//! Problem 7: its lowest earliest forming time `T(p)` lies in a range of slot angles where no
+//! fit meets the separation, while the second-lowest basin of `T(p)` holds the optimum in a
+//! band of about 0.05 rad. A placement search whose uniform pass is not capped spends its
+//! whole share there and ends with no feasible plan, and one that takes the centres in plain
+//! `T(p)` order spends it in the infeasible basin; the hybrid then finds the band with some
+//! seeds only.
 
 use reform_bench::generator::{random_problem, ProblemSpec};
 use reform_core::objective::ReconfigurationObjective;
@@ -21,16 +23,40 @@ const ANGLES: usize = 2000;
 
 /// How far above the brute force a search may stop: the brute force puts every vehicle at
 /// the end of its window on a grid of angles, the searches move both freely (0.5 %, the
-/// issue's gap goal).
+/// bench's p95 gap goal).
 const GAP: f64 = 0.005;
 
-#[test]
-fn the_searches_leave_an_infeasible_basin_for_the_feasible_one() {
+/// The largest gap to an independent longer search that the bench aims at (2 %).
+const LARGEST_GAP: f64 = 0.02;
+
+/// Five-vehicle bench circle number `index` (base seed 5000, the paper's limits).
+fn bench_circle(index: u64) -> reform_core::problem::Problem {
     let spec = ProblemSpec {
         vehicles: 5,
         ..ProblemSpec::default()
     };
-    let problem = random_problem(&spec, 5000, 7).unwrap();
+    random_problem(&spec, 5000, index).unwrap()
+}
+
+/// The hybrid's plan under the planner's default budget with each of `seeds` is feasible and
+/// at most `gap` above `mark_s`.
+fn assert_hybrid_within(objective: &ReconfigurationObjective<'_>, seeds: &[u64], mark_s: f64, gap: f64) {
+    let space = objective.search_space().clone();
+    for &seed in seeds {
+        let hybrid = Hybrid::default()
+            .minimize(objective, &space, Budget::Iterations(100), seed)
+            .unwrap();
+        assert!(
+            hybrid.best.is_feasible() && hybrid.best.value <= mark_s * (1.0 + gap),
+            "hybrid with seed {seed}: {:?}, against {mark_s} s",
+            hybrid.best
+        );
+    }
+}
+
+#[test]
+fn the_searches_leave_an_infeasible_basin_for_the_feasible_one() {
+    let problem = bench_circle(7);
     let objective = ReconfigurationObjective::new(&problem).unwrap();
     let space = objective.search_space().clone();
 
@@ -60,33 +86,17 @@ fn the_searches_leave_an_infeasible_basin_for_the_feasible_one() {
         placement.best
     );
 
-    for seed in 0..4 {
-        let hybrid = Hybrid::default()
-            .minimize(&objective, &space, Budget::Iterations(100), seed)
-            .unwrap();
-        assert!(
-            hybrid.best.is_feasible() && hybrid.best.value <= brute * (1.0 + GAP),
-            "hybrid with seed {seed}: {:?}, brute force {brute} s",
-            hybrid.best
-        );
-    }
+    assert_hybrid_within(&objective, &[0, 1, 2, 3], brute, GAP);
 }
-
-/// The largest gap the issue of the global optimum allows (2 %).
-const LARGEST_GAP: f64 = 0.02;
 
 /// A five-vehicle circle (base seed 5000, problem 41) whose optimum puts every vehicle at a
 /// window fraction of its own (about 0, 0.95, 1, 0.84, 0.7): no common aim and no repair of
 /// the placement search reaches it, so the search ends with no feasible plan; the hybrid
-/// then polishes its least-violation candidate (`hybrid::INFEASIBLE_POLISH_SHARE`). With
-/// these seeds it planned 31-67 % above the optimum before.
+/// then polishes its least-violation candidate (`hybrid::INFEASIBLE_POLISH_SHARE`). Without
+/// that polish the hybrid plans 31-67 % above the optimum with these seeds.
 #[test]
 fn an_infeasible_placement_search_is_polished_into_the_optimum_basin() {
-    let spec = ProblemSpec {
-        vehicles: 5,
-        ..ProblemSpec::default()
-    };
-    let problem = random_problem(&spec, 5000, 41).unwrap();
+    let problem = bench_circle(41);
     let objective = ReconfigurationObjective::new(&problem).unwrap();
     let space = objective.search_space().clone();
     // An independent search with more than three times the hybrid's budget: the paper's PSO
@@ -95,15 +105,5 @@ fn an_infeasible_placement_search_is_polished_into_the_optimum_basin() {
         .minimize(&objective, &space, Budget::Evaluations(30_000), 5041)
         .unwrap();
     assert!(long.best.is_feasible(), "{:?}", long.best);
-    for seed in [5048, 5082, 5094] {
-        let hybrid = Hybrid::default()
-            .minimize(&objective, &space, Budget::Iterations(100), seed)
-            .unwrap();
-        assert!(
-            hybrid.best.is_feasible() && hybrid.best.value <= long.best.value * (1.0 + LARGEST_GAP),
-            "hybrid with seed {seed}: {:?}, the long PSO {:?}",
-            hybrid.best,
-            long.best
-        );
-    }
+    assert_hybrid_within(&objective, &[5048, 5082, 5094], long.best.value, LARGEST_GAP);
 }

@@ -247,23 +247,33 @@ impl Hybrid {
         (self.cap(budget) as f64 * FITTED_SHARE) as usize
     }
 
+    /// Whether step 1's bound is proven (step 2b is then skipped, module docs).
+    fn bound_proven(&self, search: &Search) -> bool {
+        matches!(self.placement.lower_bound(search), Some((_, BoundKind::Proven)))
+    }
+
+    /// In step 2b's place where step 1's bound is proven and it found no feasible plan: the
+    /// compass search from its least-violation candidate with [`INFEASIBLE_POLISH_SHARE`] of
+    /// the budget.
+    fn polish_infeasible(&self, run: &Run<'_>, search: &Search) {
+        if !self.bound_proven(search) || search.best_feasible_s().is_some() {
+            return;
+        }
+        if let Some((x, _)) = search.best() {
+            let share = (self.cap(run.budget()) as f64 * INFEASIBLE_POLISH_SHARE) as usize;
+            crate::fitted_polish::polish(run, x, run.evaluations() + share);
+        }
+    }
+
     /// Step 2b: the fitted swarm; its best plan joins `bests`, step 2's personal bests.
-    /// Skipped where step 1's bound is proven (module docs), its share left to step 3; there,
-    /// when step 1 found no feasible plan, the compass search from its least-violation
-    /// candidate takes [`INFEASIBLE_POLISH_SHARE`] of the budget first.
+    /// Skipped where step 1's bound is proven (module docs), its share left to step 3.
     fn fitted_swarm(
         &self,
         run: &Run<'_>,
         search: &Search,
         bests: &mut Vec<(Vec<f64>, Fitness)>,
     ) -> Result<(), CoreError> {
-        if matches!(self.placement.lower_bound(search), Some((_, BoundKind::Proven))) {
-            if search.best_feasible_s().is_none() {
-                if let Some((x, _)) = search.best() {
-                    let share = (self.cap(run.budget()) as f64 * INFEASIBLE_POLISH_SHARE) as usize;
-                    crate::fitted_polish::polish(run, x, run.evaluations() + share);
-                }
-            }
+        if self.bound_proven(search) {
             return Ok(());
         }
         let evaluations = self.fitted_evaluations(run.budget());
@@ -449,6 +459,7 @@ impl Solver for Hybrid {
                             Step::Continue,
                         ),
                         None => {
+                            self.polish_infeasible(run, &search);
                             self.fitted_swarm(run, &search, &mut bests)?;
                             (self.start_swarm(run, &search, &bests, 0)?, Step::Continue)
                         }
