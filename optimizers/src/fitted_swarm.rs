@@ -22,9 +22,9 @@
 //! evaluation and every Dubins query of the fits is counted in the run, and the run keeps the
 //! best plan.
 
-use crate::pso::Pso;
+use crate::pso::{Pso, Swarm};
 use reform_core::counted::EXHAUSTED;
-use reform_core::executor::Run;
+use reform_core::executor::{Run, Solver, Step};
 use reform_core::observer::{Observer, Progress};
 use reform_core::optimizer::{Budget, Fitness, Minimizer, Objective, SearchSpace};
 use reform_core::placement_fit::{FitAim, PlacementFit};
@@ -181,11 +181,44 @@ impl Observer for StopAt<'_> {
     }
 }
 
+/// The paper's swarm with some initial particles replaced by given points
+/// ([`Pso::init_seeded`]): the fitted swarm started from the earlier steps' best plans.
+#[derive(Debug)]
+struct SeededPso<'a> {
+    pso: &'a Pso,
+    /// Points of the swarm's own space.
+    seeds: &'a [Vec<f64>],
+}
+
+impl Solver for SeededPso<'_> {
+    type State = Swarm;
+
+    fn name(&self) -> String {
+        Solver::name(self.pso)
+    }
+
+    fn validate(&self, budget: Budget) -> Result<(), CoreError> {
+        Solver::validate(self.pso, budget)
+    }
+
+    fn init(&self, run: &Run<'_>) -> Result<Swarm, CoreError> {
+        let q_max = self.pso.iterations(run.budget())?;
+        self.pso.init_seeded(run, self.seeds, q_max)
+    }
+
+    fn next_iter(&self, run: &Run<'_>, state: &mut Swarm) -> Result<Step, CoreError> {
+        self.pso.next_iter(run, state)
+    }
+}
+
 /// Runs `pso` over the fitted view of `run`'s objective with about `evaluations` of the run's
-/// budget (it stops after the iteration that reaches them), its random streams from `seed`;
-/// returns the best decision vector it found and its fitness (`None`: the objective has no
-/// placement-level view, or the swarm found nothing a fit reaches). The run's counter sees
-/// every evaluation and query, and keeps the best plan like any other step's.
+/// budget (it stops after the iteration that reaches them), its random streams from `seed`,
+/// with the decision vectors `starts` (converted to the fitted parametrisation,
+/// [`FittedObjective::coordinates`]; those without a fitted point left out) in place of some
+/// of its initial particles; returns the best decision vector it found and its fitness
+/// (`None`: the objective has no placement-level view, or the swarm found nothing a fit
+/// reaches). The run's counter sees every evaluation and query, and keeps the best plan like
+/// any other step's.
 ///
 /// # Errors
 /// [`CoreError`] from the swarm's settings.
@@ -194,6 +227,7 @@ pub fn run_fitted_swarm(
     run: &Run<'_>,
     evaluations: usize,
     seed: u64,
+    starts: &[Vec<f64>],
 ) -> Result<Option<(Vec<f64>, Fitness)>, CoreError> {
     let inner: &dyn Objective = run.objective();
     let Some(fitted) = FittedObjective::new(inner) else {
@@ -205,7 +239,9 @@ pub fn run_fitted_swarm(
         run,
         at: run.evaluations().saturating_add(evaluations),
     };
-    let r = pso.minimize_observed(&fitted, &space, Budget::Evaluations(candidates), seed, &mut stop)?;
+    let seeds: Vec<Vec<f64>> = starts.iter().filter_map(|x| fitted.coordinates(x)).collect();
+    let solver = SeededPso { pso, seeds: &seeds };
+    let r = solver.minimize_observed(&fitted, &space, Budget::Evaluations(candidates), seed, &mut stop)?;
     let best = fitted.decision(&r.best_x).and_then(|x| {
         let f = run.evaluate(&x)?;
         (f.value < EXHAUSTED.value).then_some((x, f))

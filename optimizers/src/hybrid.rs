@@ -22,6 +22,9 @@
 //!    twice the placement's earliest and one window fraction per vehicle, the radii fitted
 //!    exactly. It reaches the optima that both searches above miss, plans that form far later
 //!    than `T(p)` with every vehicle at an end of its window and the separation at `d_min`.
+//!    Its initial swarm holds the [`FITTED_SEARCH_SEEDS`] best candidate of step 1 and the
+//!    [`FITTED_FREE_SEEDS`] best distinct personal bests of step 2, converted to the fitted
+//!    parametrisation, so that it also searches the basins found so far along the windows.
 //!    Skipped with step 2, and where step 1's bound is proven (a circle target under constant
 //!    speeds with every word and the fixed assignment): there the fits are exact and the
 //!    branch and bound covers the placement, the fitted swarm was neutral to slightly worse on
@@ -128,6 +131,20 @@ pub const POLISH_SHARE: f64 = 0.05;
 /// reference from 25 to 20 and more than 10 % from 5 to 0; the wide population's runs were
 /// the same.
 pub const INFEASIBLE_POLISH_SHARE: f64 = 0.1;
+
+/// Candidates of the placement search seeded into the fitted swarm (step 2b): its best one.
+/// Alone (no personal bests seeded) it was neutral on the wide bench population.
+pub const FITTED_SEARCH_SEEDS: usize = 1;
+
+/// Personal bests of the independent swarms seeded into the fitted swarm (step 2b), the best
+/// distinct ones. On the wide bench population, over eight draws of every swarm's seed (1,472
+/// runs), seeding these two and [`FITTED_SEARCH_SEEDS`] lowered the runs more than 0.5 %
+/// above the reference from 117 to 104, more than 2 % from 78 to 65 and the p95 gap from
+/// 2.3 % to 1.45 % (more than 10 %: 22 and 25, within the draws' noise); 3 + 3, 1 + 5 and
+/// 2 + 8 seeds did the same within that noise (63 to 67 runs above 2 %). On the circle
+/// population the fitted swarm does not run where the bound is proven, and the runs were the
+/// same.
+pub const FITTED_FREE_SEEDS: usize = 2;
 
 /// Offset of the fitted swarm's random streams from the run's seed.
 pub const FITTED_STREAM: u64 = 0x7f4a_7c15;
@@ -281,10 +298,42 @@ impl Hybrid {
             return Ok(());
         }
         let seed = run.seed().wrapping_add(FITTED_STREAM);
-        if let Some(best) = run_fitted_swarm(&self.pso, run, evaluations, seed)? {
+        let starts = self.seed_points(run, search, bests, FITTED_SEARCH_SEEDS, FITTED_FREE_SEEDS);
+        if let Some(best) = run_fitted_swarm(&self.pso, run, evaluations, seed, &starts)? {
             bests.push(best);
         }
         Ok(())
+    }
+
+    /// Start points for a swarm of `run`: the `from_search` best candidates of step 1 whose
+    /// placements lie in distinct screening cells, then the `from_bests` best distinct ones of
+    /// `free_bests`, at most one per particle. Feasible candidates only: an infeasible seed
+    /// would be the swarm's first global best and pull it into an infeasible basin that the
+    /// swarm's own start avoids.
+    fn seed_points(
+        &self,
+        run: &Run<'_>,
+        search: &Search,
+        free_bests: &[(Vec<f64>, Fitness)],
+        from_search: usize,
+        from_bests: usize,
+    ) -> Vec<Vec<f64>> {
+        let particles = self.pso.particles.max(1);
+        let mut seeds = search.seeds(from_search.min(particles), run.space());
+        let mut bests: Vec<&(Vec<f64>, Fitness)> =
+            free_bests.iter().filter(|(_, f)| f.is_feasible()).collect();
+        bests.sort_by(|a, b| a.1.compare(&b.1));
+        let mut taken = 0;
+        for (x, _) in bests {
+            if taken >= from_bests || seeds.len() >= particles {
+                break;
+            }
+            if seeds.iter().all(|s| s != x) {
+                seeds.push(x.clone());
+                taken += 1;
+            }
+        }
+        seeds
     }
 
     /// Whether step 1 has proven its plan close enough to the optimum to skip step 2.
@@ -346,22 +395,7 @@ impl Hybrid {
         if left < 2 * particles {
             return Ok(HybridState::Finished(bound));
         }
-        // Feasible candidates only: an infeasible seed would be the swarm's first global
-        // best and pull it into an infeasible basin that the swarm's own start avoids.
-        let mut seeds = search.seeds(SEEDS.min(particles), run.space());
-        let mut bests: Vec<&(Vec<f64>, Fitness)> =
-            free_bests.iter().filter(|(_, f)| f.is_feasible()).collect();
-        bests.sort_by(|a, b| a.1.compare(&b.1));
-        let mut taken = 0;
-        for (x, _) in bests {
-            if taken >= FREE_SEEDS || seeds.len() >= particles {
-                break;
-            }
-            if seeds.iter().all(|s| s != x) {
-                seeds.push(x.clone());
-                taken += 1;
-            }
-        }
+        let seeds = self.seed_points(run, search, free_bests, SEEDS, FREE_SEEDS);
         let seed = run.seed().wrapping_add(FINAL_STREAM);
         let swarm = self
             .pso

@@ -120,7 +120,7 @@ impl Pso {
     }
 
     /// Number of iterations after the initial evaluation that `budget` allows.
-    fn iterations(&self, budget: Budget) -> Result<usize, CoreError> {
+    pub(crate) fn iterations(&self, budget: Budget) -> Result<usize, CoreError> {
         match budget {
             Budget::Iterations(q) => Ok(q),
             Budget::Evaluations(e) if e < self.particles => Err(CoreError::invalid(

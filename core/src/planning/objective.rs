@@ -47,7 +47,7 @@ use crate::placement_fit::{
 use crate::plan::{MinSeparation, PlannedPath};
 use crate::pose::Pose;
 use crate::problem::{Elongation, Problem, SlotAssignment, SpeedModel};
-use crate::separation::{min_separation_until, PreparedTrack, SegmentTrack};
+use crate::separation::{min_separation_certified_until, PreparedTrack, SegmentTrack};
 use crate::wind::{forming_time_search, Wind};
 use std::sync::Mutex;
 
@@ -652,8 +652,10 @@ impl<'a> ReconfigurationObjective<'a> {
         }
     }
 
-    /// Adds the separation to a timed candidate, stopping early below `stop_below_m`.
-    fn add_separation(&self, e: &mut Evaluation, stop_below_m: f64) {
+    /// Adds the separation to a timed candidate, the scan stopping early below `stop_below_m`
+    /// and its certificate refined where it is below `need_m` (`0.0` and infinity: the exact
+    /// minimum, certified to [`crate::separation::SEPARATION_CERTIFICATE_TOL_M`]).
+    fn add_separation(&self, e: &mut Evaluation, stop_below_m: f64, need_m: f64) {
         if e.paths.iter().any(|p| !p.length().is_finite()) {
             // A stand-in path (no usable path for a vehicle): no separation to scan, and the
             // candidate cannot be a plan.
@@ -672,7 +674,7 @@ impl<'a> ReconfigurationObjective<'a> {
                 .zip(&e.speeds_mps)
                 .map(|(path, &speed_mps)| PreparedTrack::new(path, speed_mps))
                 .collect();
-            min_separation_until(&tracks, e.formation_time_s, stop_below_m)
+            min_separation_certified_until(&tracks, e.formation_time_s, stop_below_m, need_m)
         } else {
             // Elongated or clothoid paths: their segments.
             let tracks: Vec<SegmentTrack> = (0..e.paths.len())
@@ -681,7 +683,7 @@ impl<'a> ReconfigurationObjective<'a> {
                     SegmentTrack::new(&path, e.speeds_mps[i])
                 })
                 .collect();
-            min_separation_until(&tracks, e.formation_time_s, stop_below_m)
+            min_separation_certified_until(&tracks, e.formation_time_s, stop_below_m, need_m)
         };
         let d_min = self.d_min_m;
         let total_length: f64 = (0..e.paths.len()).map(|i| e.length_m(i)).sum();
@@ -702,8 +704,9 @@ impl<'a> ReconfigurationObjective<'a> {
 
     /// Times `assignment` and, unless the timing alone shows that it cannot beat `bound`
     /// (`None` then), scans its separation; the scan stops early once `bound` is out of reach,
-    /// so the separation of the evaluation is exact only against no bound or an infeasible
-    /// one. The evaluation is returned whether or not it beats `bound`.
+    /// so the separation of the evaluation is exact only against no bound, and its fitness
+    /// exact whenever it beats `bound`. The evaluation is returned whether or not it beats
+    /// `bound`.
     fn assess(
         &self,
         c: &Candidate,
@@ -712,14 +715,16 @@ impl<'a> ReconfigurationObjective<'a> {
         bound: Option<&Fitness>,
     ) -> Option<Evaluation> {
         let mut e = self.timing(c, radii, assignment, bound);
-        let stop_below_m = match bound {
-            None => 0.0,
+        // The level below which the scan may stop, and the one below which its certificate
+        // is refined.
+        let (stop_below_m, need_m) = match bound {
+            None => (0.0, f64::INFINITY),
             Some(b) if b.is_feasible() => {
                 // Must be feasible and no later than the bound.
                 if e.speed_violation_s > 0.0 || e.fitness.value > b.value {
                     return None;
                 }
-                if e.fitness.value == b.value {
+                let level = if e.fitness.value == b.value {
                     // As late as the bound: only as many separation steps as the bound's can
                     // win the tie-break (module docs), so the scan may stop below them.
                     let bound_steps = -b.tie_break.floor();
@@ -727,17 +732,23 @@ impl<'a> ReconfigurationObjective<'a> {
                         .max(bound_steps * SEPARATION_TIE_RESOLUTION_M - TIE_STOP_MARGIN_M)
                 } else {
                     self.d_min_m
-                }
+                };
+                (level, level)
             }
             Some(b) => {
                 // The separation shortfall only adds to the violation.
                 if e.speed_violation_s > b.violation {
                     return None;
                 }
-                0.0
+                // A separation below `d_min - (b.violation - speed violation)` leaves a
+                // violation above the bound's, so the scan may stop there (the candidate then
+                // has the whole `d_min` as shortfall and loses); the certificate stays tight
+                // above it, so that the violation of a candidate that is not stopped is exact.
+                let level = (self.d_min_m - (b.violation - e.speed_violation_s)).max(0.0);
+                (level, f64::INFINITY)
             }
         };
-        self.add_separation(&mut e, stop_below_m);
+        self.add_separation(&mut e, stop_below_m, need_m);
         Some(e)
     }
 
@@ -758,7 +769,7 @@ impl<'a> ReconfigurationObjective<'a> {
             return e;
         }
         // The scan may have stopped at the first pair below d_min: the exact minimum and pair.
-        self.add_separation(&mut e, 0.0);
+        self.add_separation(&mut e, 0.0, f64::INFINITY);
         for _ in 0..CONFLICT_REPAIR_SWAPS {
             let Some(s) = e.separation.filter(|_| self.separation_conflict(&e)) else {
                 break;
@@ -769,7 +780,7 @@ impl<'a> ReconfigurationObjective<'a> {
             if t.speed_violation_s >= e.fitness.violation {
                 break;
             }
-            self.add_separation(&mut t, 0.0);
+            self.add_separation(&mut t, 0.0, f64::INFINITY);
             if t.fitness.violation < e.fitness.violation {
                 e = t;
             } else {
@@ -804,8 +815,22 @@ impl<'a> ReconfigurationObjective<'a> {
                 let (optimal, _) = self.placement_assignment(&c.placement, &c.slots);
                 // Starting from the identity, the repair only keeps improvements over it.
                 let same = optimal == identity;
+                // The conflict repair can move T either way (a swap changes two paths), so the
+                // candidate it starts from is not pruned by a feasible bound's T: against such a
+                // bound it is assessed as against one as late as can be, which still stops the
+                // scan below `d_min` (a conflict, which the repair rescans exactly).
+                let repair_bound = bound.map(|b| {
+                    if b.is_feasible() {
+                        Fitness {
+                            value: f64::INFINITY,
+                            ..*b
+                        }
+                    } else {
+                        *b
+                    }
+                });
                 let mut best = self
-                    .assess(&c, radii, optimal, bound)
+                    .assess(&c, radii, optimal, repair_bound.as_ref())
                     .map(|e| self.repair_conflicts(&c, radii, e))
                     .filter(|e| beats(e, bound));
                 if !same {

@@ -702,6 +702,24 @@ pub fn min_separation_until<T: Track>(
     horizon_s: f64,
     stop_below_m: f64,
 ) -> Option<MinSeparation> {
+    // Where a bound clears the level asked for, no finer certificate is needed.
+    let need_m = if stop_below_m > 0.0 {
+        stop_below_m
+    } else {
+        f64::INFINITY
+    };
+    min_separation_certified_until(tracks, horizon_s, stop_below_m, need_m)
+}
+
+/// [`min_separation_until`] with the certificate refined where it is below `need_m` (instead
+/// of `stop_below_m`): pass infinity for the tightest certificate
+/// ([`SEPARATION_CERTIFICATE_TOL_M`]) of a scan that still stops early below `stop_below_m`.
+pub fn min_separation_certified_until<T: Track>(
+    tracks: &[T],
+    horizon_s: f64,
+    stop_below_m: f64,
+    need_m: f64,
+) -> Option<MinSeparation> {
     if tracks.len() < 2 {
         return None;
     }
@@ -718,12 +736,6 @@ pub fn min_separation_until<T: Track>(
     if best.0 < stop_below_m {
         return Some(result(best, 0.0, pair));
     }
-    // Where a bound clears the level asked for, no finer certificate is needed.
-    let need_m = if stop_below_m > 0.0 {
-        stop_below_m
-    } else {
-        f64::INFINITY
-    };
     let mut lower = f64::INFINITY;
     let n = tracks.len();
     // Only the pairs that the broad phase cannot keep above the coarse minimum, in index
