@@ -191,3 +191,49 @@ fn the_fitted_swarm_reaches_a_late_corner_optimum() {
         "fitted {best_fitted} s, radii {best_radii} s"
     );
 }
+
+/// A four-vehicle problem of the wide population (base seed 9000, problem 41) with three
+/// basins: about 72 s, where the free swarms settle with most seeds (the paper's PSO with the
+/// seeds below ends at 68.9-79.0 s), 67.9 s (the bench's reference) and 64.1 s (the
+/// independent search here). A fitted swarm that started from its own random particles alone
+/// left the default in the first, 12-13 % above the independent search, with six of eight
+/// seeds; seeded with the free swarms' best personal bests it searches their basins along the
+/// windows and reaches one of the two lower ones.
+const THREE_BASINS: u64 = 9041;
+
+/// Seeds of the default: the problem's own and two more (the bench's seed and offsets of the
+/// eight-draw measurement, docs/bench.md).
+const THREE_BASIN_SEEDS: [u64; 3] = [9041, 9048, 9054];
+
+/// The goal for the largest gap, met here with two of the three seeds (the third
+/// stops in the 67.9 s basin, 5.9 % above).
+const BASIN_GAP: f64 = 0.02;
+
+#[test]
+fn the_seeded_fitted_swarm_leaves_the_free_swarms_basin() {
+    let mut spec = wide_spec();
+    spec.vehicles = 4;
+    let problem = random_problem(&spec, THREE_BASINS, 0).unwrap();
+    let reference = independent(&problem);
+    assert!(reference.is_finite(), "the independent search found no plan");
+    let mut within_goal = 0;
+    for seed in THREE_BASIN_SEEDS {
+        let planner = Planner::new(clone_problem(&problem)).unwrap();
+        let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, seed).unwrap();
+        assert!(plan.success(), "seed {seed}: {:?}", plan.violations());
+        let gap = (plan.formation_time_s - reference) / reference;
+        println!(
+            "seed {seed}: default {:.3} s, independent {reference:.3} s, gap {:.2} %",
+            plan.formation_time_s,
+            100.0 * gap
+        );
+        assert!(
+            gap <= TRAP_LEFT,
+            "seed {seed}: the default's {:.3} s is {:.2} % above the independent {reference:.3} s",
+            plan.formation_time_s,
+            100.0 * gap
+        );
+        within_goal += usize::from(gap <= BASIN_GAP);
+    }
+    assert!(within_goal >= 2, "{within_goal} of 3 seeds within {BASIN_GAP}");
+}
