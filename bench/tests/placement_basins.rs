@@ -1,4 +1,5 @@
-//! Basin traps of five-vehicle bench circles (base seed 5000), kept as regressions.
+//! Basin traps of five-vehicle bench circles (base seed 5000) and of the paper's circle ->
+//! triangle case, kept as regressions.
 //!
 //! Problem 7: its lowest earliest forming time `T(p)` lies in a range of slot angles where no
 //! fit meets the separation, while the second-lowest basin of `T(p)` holds the optimum in a
@@ -106,4 +107,32 @@ fn an_infeasible_placement_search_is_polished_into_the_optimum_basin() {
         .unwrap();
     assert!(long.best.is_feasible(), "{:?}", long.best);
     assert_hybrid_within(&objective, &[5048, 5082, 5094], long.best.value, LARGEST_GAP);
+}
+
+/// The paper's circle -> triangle case: its optimum (about 42.19 s, radii at `R_min`) has the
+/// leader on the upper edge of its box (y = 800 m), at the end of a feasible band of leader
+/// positions narrower than the screening grid's cells (45 m). No cell centre lies on the edge;
+/// the placement search's face pass fits the outermost centres moved onto it, and its
+/// candidates there seed the swarms, which reach the optimum. Without the pass the hybrid
+/// stopped at 44.39 s, in another basin, with the bench's seed (2018) and with 2031 and 2059.
+#[test]
+fn the_face_pass_leads_to_an_optimum_on_the_edge_of_the_placement_box() {
+    let problem = reform_scenario::paper_cases::PaperCase::CircleToTriangle.problem();
+    let objective = ReconfigurationObjective::new(&problem).unwrap();
+    let space = objective.search_space().clone();
+    // An independent search: the paper's PSO over the radii with three seeds, each with more
+    // than three times the hybrid's budget (it reaches the edge optimum with some seeds).
+    let independent = [2u64, 3, 5]
+        .iter()
+        .map(|&seed| {
+            reform_optimizers::Pso::default()
+                .minimize(&objective, &space, Budget::Evaluations(30_000), seed)
+                .unwrap()
+        })
+        .filter(|r| r.best.is_feasible())
+        .min_by(|a, b| a.best.compare(&b.best))
+        .unwrap();
+    // The independent optimum has the leader on the box's upper edge.
+    assert_eq!(independent.best_x[1], space.upper[1], "{:?}", independent.best_x);
+    assert_hybrid_within(&objective, &[2018, 2025, 2031, 2059], independent.best.value, GAP);
 }

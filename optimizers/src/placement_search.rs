@@ -32,6 +32,9 @@
 //!    `T(p)` exceeds the best plan found (no later centre can beat it: a plan's T is at least
 //!    `T(p)`). The lowest basin of `T(p)` can be all infeasible: the minima first enter every
 //!    basin before the budget is spent in one;
+//!    then the face pass: the outermost cells' centres moved onto the box's faces, fitted in
+//!    increasing `T(p)` while they could beat the best plan (an optimum beyond the user's box
+//!    lies on a face, which no cell centre reaches);
 //! 3. branch and bound: each cell has a lower bound of `T` over it; the cell of lowest bound
 //!    is trisected along its longest side while its bound is below the best plan, and the
 //!    new centres are fitted when their `T(p)` could beat it;
@@ -190,6 +193,13 @@ pub const UNIFORM_SHARE: f64 = 0.3;
 /// Share of the budget after which best first stops, leaving the rest to the branch and
 /// bound and the polish.
 pub const BEST_FIRST_SHARE: f64 = 0.6;
+
+/// Share of the budget after which the face pass (after best first) stops. On the paper's
+/// circle -> triangle case the optimum lies on the upper edge of the leader's box (y = 800 m),
+/// at the end of a feasible band too thin for the grid's cells: with the face pass's
+/// candidates among its seeds the hybrid reached it (42.19-42.36 s) with every one of eight
+/// seed draws, where it had stopped 5.2 % above in six.
+pub const FACE_SHARE: f64 = 0.7;
 
 /// Default number of distinct starts of the final compass search.
 pub const DEFAULT_POLISH_STARTS: usize = 3;
@@ -919,6 +929,47 @@ impl PlacementSearch {
         }
     }
 
+    /// The face pass (phase 2c): the centres of the grid's outermost cells moved onto the
+    /// box's faces (each bounded, non-periodic placement variable at its lower and its upper
+    /// end), screened by `T(p)` and fitted in increasing `T(p)` while they could beat the best
+    /// plan, to [`FACE_SHARE`] of the budget. The box is the user's range of the placement, and
+    /// where the unconstrained optimum lies beyond it the optimum is on a face, which no cell
+    /// centre reaches and a feasible band thinner than the cells hides from the branch and
+    /// bound. The points join the candidates (the hybrid's seeds, the polish's best start),
+    /// not the cells.
+    fn faces(&self, cx: &Ctx<'_>, s: &mut Search) {
+        let (k, m) = (s.k, s.m);
+        let face_cap = (s.cap as f64 * FACE_SHARE) as usize;
+        let mut points: Vec<(f64, Vec<f64>, EarliestArrivals)> = vec![];
+        for j in 0..k {
+            if cx.space.periodic[j] || cx.space.upper[j] <= cx.space.lower[j] {
+                continue;
+            }
+            let stride = m.pow(j as u32);
+            for (side, index) in [(0.0, 0), (1.0, m - 1)] {
+                // The cells whose index along variable j is `index` (the grid's flat index
+                // holds variable j's at stride m^j).
+                for g in (0..s.grid_earliest.len()).filter(|g| (g / stride) % m == index) {
+                    let mut u = s.cells[g].centre();
+                    u[j] = side;
+                    if let Some(e) = s.earliest(cx, &u) {
+                        points.push((e.latest_s, u, e));
+                    }
+                    if s.exhausted {
+                        return;
+                    }
+                }
+            }
+        }
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (t, u, e) in points {
+            if s.exhausted || cx.run.evaluations() >= face_cap || !s.could_beat(t) {
+                return;
+            }
+            s.solve(cx, &u, &e, None, &ATTEMPTS, true);
+        }
+    }
+
     /// The slack of the cell bounds once the screening grid covers the box: proven with a
     /// drift, else estimated slopes.
     fn set_slack(&self, cx: &Ctx<'_>, s: &mut Search) {
@@ -1190,6 +1241,7 @@ impl Solver for PlacementSearch {
             Phase::BestFirst(mut earliest_of) => {
                 self.best_first(&cx, s, &mut earliest_of);
                 drop(earliest_of);
+                self.faces(&cx, s);
                 Phase::Branch(self.start_branch(s))
             }
             Phase::Branch(mut queue) => {
