@@ -132,7 +132,8 @@ fn the_face_pass_leads_to_an_optimum_on_the_edge_of_the_placement_box() {
         .filter(|r| r.best.is_feasible())
         .min_by(|a, b| a.best.compare(&b.best))
         .unwrap();
-    // The independent optimum has the leader on the box's upper edge.
+    // The independent optimum has the leader on the box's upper edge (exactly: the swarm
+    // projects its particles onto the box).
     assert_eq!(independent.best_x[1], space.upper[1], "{:?}", independent.best_x);
     assert_hybrid_within(&objective, &[2018, 2025, 2031, 2059], independent.best.value, GAP);
 }

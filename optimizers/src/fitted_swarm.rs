@@ -209,6 +209,10 @@ impl Solver for SeededPso<'_> {
     fn next_iter(&self, run: &Run<'_>, state: &mut Swarm) -> Result<Step, CoreError> {
         self.pso.next_iter(run, state)
     }
+
+    fn within<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        Solver::within(self.pso, f)
+    }
 }
 
 /// Runs `pso` over the fitted view of `run`'s objective with about `evaluations` of the run's

@@ -70,6 +70,26 @@ fn independent(problem: &Problem) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// The default's plan of `problem` with `seed` under the planner's default budget: it must
+/// succeed and come within [`TRAP_LEFT`] of `reference_s`; returns its gap to it.
+fn default_gap(problem: &Problem, seed: u64, reference_s: f64, label: &str) -> f64 {
+    let planner = Planner::new(clone_problem(problem)).unwrap();
+    let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, seed).unwrap();
+    assert!(plan.success(), "{label}: {:?}", plan.violations());
+    let t = plan.formation_time_s;
+    let gap = (t - reference_s) / reference_s;
+    println!(
+        "{label}: default {t:.3} s, independent {reference_s:.3} s, gap {:.2} %",
+        100.0 * gap
+    );
+    assert!(
+        gap <= TRAP_LEFT,
+        "{label}: the default's {t:.3} s is {:.2} % above the independent {reference_s:.3} s",
+        100.0 * gap
+    );
+    gap
+}
+
 #[test]
 fn the_default_leaves_the_basin_traps_of_the_wide_population() {
     for (seed, previous_s) in TRAPPED {
@@ -85,21 +105,8 @@ fn the_default_leaves_the_basin_traps_of_the_wide_population() {
             reference < 0.9 * previous_s,
             "problem {seed}: {reference} vs {previous_s}"
         );
-        let planner = Planner::new(clone_problem(&problem)).unwrap();
-        let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, seed).unwrap();
-        assert!(plan.success(), "problem {seed}: {:?}", plan.violations());
-        let gap = (plan.formation_time_s - reference) / reference;
-        println!(
-            "problem {seed} ({target}): default {:.3} s, independent {reference:.3} s, gap {:.2} %, previous default {previous_s} s",
-            plan.formation_time_s,
-            100.0 * gap
-        );
-        assert!(
-            gap <= TRAP_LEFT,
-            "problem {seed} ({target}): the default's {:.3} s is {:.2} % above the independent {reference:.3} s",
-            plan.formation_time_s,
-            100.0 * gap
-        );
+        let label = format!("problem {seed} ({target}, previous default {previous_s} s)");
+        default_gap(&problem, seed, reference, &label);
     }
 }
 
@@ -196,7 +203,7 @@ fn the_fitted_swarm_reaches_a_late_corner_optimum() {
 /// basins: about 72 s, where the free swarms settle with most seeds (the paper's PSO with the
 /// seeds below ends at 68.9-79.0 s), 67.9 s (the bench's reference) and 64.1 s (the
 /// independent search here). A fitted swarm that started from its own random particles alone
-/// left the default in the first, 12-13 % above the independent search, with six of eight
+/// left the default in the first, 12-17 % above the independent search, with six of eight
 /// seeds; seeded with the free swarms' best personal bests it searches their basins along the
 /// windows and reaches one of the two lower ones.
 const THREE_BASINS: u64 = 9041;
@@ -206,7 +213,7 @@ const THREE_BASINS: u64 = 9041;
 const THREE_BASIN_SEEDS: [u64; 3] = [9041, 9048, 9054];
 
 /// The goal for the largest gap, met here with two of the three seeds (the third
-/// stops in the 67.9 s basin, 5.9 % above).
+/// stops in the 67.9 s basin, about 6 % above).
 const BASIN_GAP: f64 = 0.02;
 
 #[test]
@@ -218,21 +225,7 @@ fn the_seeded_fitted_swarm_leaves_the_free_swarms_basin() {
     assert!(reference.is_finite(), "the independent search found no plan");
     let mut within_goal = 0;
     for seed in THREE_BASIN_SEEDS {
-        let planner = Planner::new(clone_problem(&problem)).unwrap();
-        let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, seed).unwrap();
-        assert!(plan.success(), "seed {seed}: {:?}", plan.violations());
-        let gap = (plan.formation_time_s - reference) / reference;
-        println!(
-            "seed {seed}: default {:.3} s, independent {reference:.3} s, gap {:.2} %",
-            plan.formation_time_s,
-            100.0 * gap
-        );
-        assert!(
-            gap <= TRAP_LEFT,
-            "seed {seed}: the default's {:.3} s is {:.2} % above the independent {reference:.3} s",
-            plan.formation_time_s,
-            100.0 * gap
-        );
+        let gap = default_gap(&problem, seed, reference, &format!("seed {seed}"));
         within_goal += usize::from(gap <= BASIN_GAP);
     }
     assert!(within_goal >= 2, "{within_goal} of 3 seeds within {BASIN_GAP}");
