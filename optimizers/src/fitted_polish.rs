@@ -24,7 +24,7 @@
 //! move of the final step improves (with the separation active a better point may need a
 //! diagonal move), and it never leaves the basin of its start.
 
-use crate::fitted_swarm::{FittedObjective, UNFIT};
+use crate::fitted_swarm::{FittedObjective, MAX_DELAY, UNFIT};
 use reform_core::executor::Run;
 use reform_core::optimizer::{Fitness, Objective};
 
@@ -45,6 +45,10 @@ pub const MIN_STEP: f64 = INITIAL_STEP / 64.0;
 pub fn polish(run: &Run<'_>, x: &[f64], stop_at: usize) -> Option<(Vec<f64>, Fitness)> {
     let inner: &dyn Objective = run.objective();
     let fitted = FittedObjective::new(inner)?;
+    // The delay box reaches the start's own delay (a plan found by a swarm over the radii can
+    // form later than the fitted swarm's box allows).
+    let start_delay = fitted.delay(x)?;
+    let fitted = fitted.with_max_delay(start_delay.max(MAX_DELAY)).ok()?;
     let space = fitted.search_space(run.space()).ok()?;
     let spent = |run: &Run<'_>| run.evaluations() >= stop_at || run.exhausted();
     let mut z = fitted.coordinates(x)?;

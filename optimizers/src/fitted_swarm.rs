@@ -27,14 +27,16 @@ use reform_core::counted::EXHAUSTED;
 use reform_core::executor::{Run, Solver, Step};
 use reform_core::observer::{Observer, Progress};
 use reform_core::optimizer::{Budget, Fitness, Minimizer, Objective, SearchSpace};
-use reform_core::placement_fit::{FitAim, PlacementFit};
+use reform_core::placement_fit::{FitAim, PlacementFit, WindowFractions};
 use reform_core::CoreError;
 use std::ops::ControlFlow;
 
-/// Largest delay `s`: the forming time aimed at is at most twice the placement's earliest. The
-/// optima of the wide population that need a later T than the placement search's aims lie at
-/// 1.4 to 2.2 times `T(p)`; a box up to 2.5 times was measured as well and did worse (the
-/// swarm spreads over later times that never win).
+/// Largest delay `s` of the view's default box ([`FittedObjective::new`]): the forming time
+/// aimed at is at most twice the placement's earliest. The optima of the wide population that
+/// need a later T than the placement search's aims lie at 1.4 to 2.2 times `T(p)`. The hybrid
+/// sets a box of its own ([`FittedObjective::with_max_delay`], [`crate::hybrid::fitted_max_delay`]):
+/// up to the best plan found so far, where a fixed box up to 2.5 times did worse (the swarm
+/// spread over later times that never win).
 pub const MAX_DELAY: f64 = 1.0;
 
 /// How close each vehicle's fit comes to its fraction, as a fraction of its window: 0.3 %, so
@@ -65,6 +67,8 @@ pub struct FittedObjective<'a> {
     k: usize,
     /// Vehicles.
     n: usize,
+    /// Largest delay `s` of the box ([`FittedObjective::with_max_delay`]).
+    max_delay: f64,
 }
 
 impl<'a> FittedObjective<'a> {
@@ -76,11 +80,32 @@ impl<'a> FittedObjective<'a> {
             fit,
             k: fit.placement_dimension(),
             n: fit.vehicle_count(),
+            max_delay: MAX_DELAY,
         })
     }
 
+    /// The same view with the delay box `[0, max_delay]` instead of `[0, MAX_DELAY]`.
+    ///
+    /// # Errors
+    /// [`CoreError`] naming `max_delay` when it is not finite and positive.
+    pub fn with_max_delay(self, max_delay: f64) -> Result<Self, CoreError> {
+        if !(max_delay.is_finite() && max_delay > 0.0) {
+            return Err(CoreError::invalid(
+                "max_delay",
+                max_delay,
+                "must be finite and positive",
+            ));
+        }
+        Ok(FittedObjective { max_delay, ..self })
+    }
+
+    /// The largest delay `s` of the box.
+    pub fn max_delay(&self) -> f64 {
+        self.max_delay
+    }
+
     /// The box of `z`: the placement's part of `outer` (the objective's own space), the delay in
-    /// `[0, MAX_DELAY]`, each fraction in `[0, 1]`.
+    /// `[0, max_delay]` ([`FittedObjective::max_delay`]), each fraction in `[0, 1]`.
     ///
     /// # Errors
     /// [`CoreError`] when `outer` is shorter than the placement.
@@ -97,7 +122,7 @@ impl<'a> FittedObjective<'a> {
         let mut upper = outer.upper[..k].to_vec();
         let mut periodic = outer.periodic[..k].to_vec();
         lower.extend(std::iter::repeat_n(0.0, 1 + self.n));
-        upper.push(MAX_DELAY);
+        upper.push(self.max_delay);
         upper.extend(std::iter::repeat_n(1.0, self.n));
         periodic.extend(std::iter::repeat_n(false, 1 + self.n));
         SearchSpace::new(lower, upper, periodic)
@@ -124,21 +149,31 @@ impl<'a> FittedObjective<'a> {
 
     /// The point `z` of the fitted parametrisation that the decision vector `x` corresponds to
     /// (its placement, delay and window fractions, [`PlacementFit::window_fractions`]; the
-    /// delay clamped to `[0, MAX_DELAY]`), so that `decision(z)` is `x` up to the fit's
+    /// delay clamped to `[0, max_delay]`), so that `decision(z)` is `x` up to the fit's
     /// tolerance. `None` when `x` has no finite forming time or its placement no finite
     /// earliest one.
     pub fn coordinates(&self, x: &[f64]) -> Option<Vec<f64>> {
+        let (delay, w) = self.delay_and_fractions(x)?;
+        let mut z = x[..self.k].to_vec();
+        z.push(delay.clamp(0.0, self.max_delay));
+        z.extend(w.fractions);
+        Some(z)
+    }
+
+    /// The delay of the decision vector `x`, its forming time over its placement's earliest
+    /// less one, not clamped to the box (`None` as for [`FittedObjective::coordinates`]).
+    pub fn delay(&self, x: &[f64]) -> Option<f64> {
+        self.delay_and_fractions(x).map(|(d, _)| d)
+    }
+
+    fn delay_and_fractions(&self, x: &[f64]) -> Option<(f64, WindowFractions)> {
         let placement = x.get(..self.k)?;
         let w = self.fit.window_fractions(x)?;
         let earliest = self.fit.earliest(placement)?.latest_s;
         if !(earliest.is_finite() && earliest > 0.0) {
             return None;
         }
-        let delay = (w.formation_time_s / earliest - 1.0).clamp(0.0, MAX_DELAY);
-        let mut z = placement.to_vec();
-        z.push(delay);
-        z.extend(w.fractions);
-        Some(z)
+        Some((w.formation_time_s / earliest - 1.0, w))
     }
 }
 
@@ -232,11 +267,13 @@ pub fn run_fitted_swarm(
     evaluations: usize,
     seed: u64,
     starts: &[Vec<f64>],
+    max_delay: f64,
 ) -> Result<Option<(Vec<f64>, Fitness)>, CoreError> {
     let inner: &dyn Objective = run.objective();
     let Some(fitted) = FittedObjective::new(inner) else {
         return Ok(None);
     };
+    let fitted = fitted.with_max_delay(max_delay)?;
     let space = fitted.search_space(run.space())?;
     let candidates = ((evaluations as f64 / FIT_COST) as usize).max(2 * pso.particles.max(1));
     let mut stop = StopAt {

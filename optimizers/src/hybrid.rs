@@ -19,8 +19,8 @@
 //!
 //!    2b. One swarm over the fitted parametrisation ([`crate::fitted_swarm`]) with
 //!    [`FITTED_SHARE`] of the budget: its particles are a placement, a forming time up to
-//!    twice the placement's earliest and one window fraction per vehicle, the radii fitted
-//!    exactly. It reaches the optima that both searches above miss, plans that form far later
+//!    the best plan's so far ([`fitted_max_delay`]) and one window fraction per vehicle, the
+//!    radii fitted exactly. It reaches the optima that both searches above miss, plans that form far later
 //!    than `T(p)` with every vehicle at an end of its window and the separation at `d_min`.
 //!    Its initial swarm holds the [`FITTED_SEARCH_SEEDS`] best candidate of step 1 and the
 //!    [`FITTED_FREE_SEEDS`] best distinct personal bests of step 2, converted to the fitted
@@ -145,6 +145,17 @@ pub const FITTED_SEARCH_SEEDS: usize = 1;
 /// population the fitted swarm does not run where the bound is proven, and the runs were the
 /// same.
 pub const FITTED_FREE_SEEDS: usize = 2;
+
+/// The fitted swarm's largest delay when no feasible plan is known yet ([`fitted_max_delay`]):
+/// forming times up to 2.5 times the placement's earliest. On the wide bench population, over
+/// eight draws of every swarm's seed, it found a plan in one run more than a box up to twice
+/// `T(p)` (10 of 1,472 runs missed instead of 11), and 3.5 times did no better.
+pub const UNPLANNED_MAX_DELAY: f64 = 1.5;
+
+/// The least delay box of the fitted swarm ([`fitted_max_delay`]), where the best plan forms
+/// almost at the lowest `T(p)`: 2 % of the forming time, the placement search's own latest
+/// aim but one. Floors of 0.5 % and 10 % gave the same runs within the draws' noise.
+pub const MIN_FITTED_MAX_DELAY: f64 = 0.02;
 
 /// Offset of the fitted swarm's random streams from the run's seed.
 pub const FITTED_STREAM: u64 = 0x7f4a_7c15;
@@ -299,7 +310,9 @@ impl Hybrid {
         }
         let seed = run.seed().wrapping_add(FITTED_STREAM);
         let starts = self.seed_points(run, search, bests, FITTED_SEARCH_SEEDS, FITTED_FREE_SEEDS);
-        if let Some(best) = run_fitted_swarm(&self.pso, run, evaluations, seed, &starts)? {
+        let best_s = run.best().filter(|(_, f)| f.is_feasible()).map(|(_, f)| f.value);
+        let max_delay = fitted_max_delay(best_s, search.lowest_screened_s());
+        if let Some(best) = run_fitted_swarm(&self.pso, run, evaluations, seed, &starts, max_delay)? {
             bests.push(best);
         }
         Ok(())
@@ -405,6 +418,21 @@ impl Hybrid {
             bound,
             polish: true,
         })
+    }
+}
+
+/// The fitted swarm's delay box (step 2b), `[0, s_max]`: up to the best plan found so far,
+/// `s_max = T_best / T_lo - 1` with `T_lo` the lowest earliest forming time `T(p)` of step 1's
+/// screening grid (a candidate of delay `s` forms at `T(p) (1 + s) >= T_lo (1 + s)`, so none
+/// beyond `s_max` beats `T_best` wherever its placement), at least [`MIN_FITTED_MAX_DELAY`];
+/// [`UNPLANNED_MAX_DELAY`] when no feasible plan is known (`best_feasible_s` `None`) or step 1
+/// screened no finite `T(p)`.
+pub fn fitted_max_delay(best_feasible_s: Option<f64>, lowest_earliest_s: Option<f64>) -> f64 {
+    match (best_feasible_s, lowest_earliest_s) {
+        (Some(t), Some(lo)) if t.is_finite() && lo.is_finite() && lo > 0.0 => {
+            (t / lo - 1.0).max(MIN_FITTED_MAX_DELAY)
+        }
+        _ => UNPLANNED_MAX_DELAY,
     }
 }
 

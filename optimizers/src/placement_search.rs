@@ -415,6 +415,19 @@ impl Search {
             .map(|(_, f)| f.value)
     }
 
+    /// The lowest earliest forming time `T(p)` of the screening grid's centres, seconds
+    /// (`None` before the screening, or when no centre has a finite one): close to the
+    /// lowest over the box, not a bound of it.
+    pub fn lowest_screened_s(&self) -> Option<f64> {
+        let t = self
+            .grid_earliest
+            .iter()
+            .copied()
+            .filter(|t| t.is_finite())
+            .fold(f64::INFINITY, f64::min);
+        t.is_finite().then_some(t)
+    }
+
     /// Whether a placement of earliest forming time `t` could still beat the best plan
     /// (rounded to the objective's resolution it is no later).
     fn could_beat(&self, t: f64) -> bool {

@@ -230,3 +230,34 @@ fn the_seeded_fitted_swarm_leaves_the_free_swarms_basin() {
     }
     assert!(within_goal >= 2, "{within_goal} of 3 seeds within {BASIN_GAP}");
 }
+
+/// A four-vehicle problem of the wide population (base seed 9000, problem 1) whose plans form
+/// at about 20 s, a few percent above the earliest its placements allow: a fitted swarm over
+/// delays up to twice `T(p)` spreads its particles over forming times that cannot win. With
+/// that box the default stopped 0.4-3.1 % above the bench's reference over eight draws of the
+/// swarms' seeds, and 0.38-0.76 % above the independent search here with the seeds below; with
+/// the box up to the best plan found ([`reform_optimizers::hybrid::fitted_max_delay`]),
+/// 0.05-0.26 %.
+const BEST_PLAN_BOX: u64 = 9001;
+
+/// Seeds of the default: the problem's own and offsets 7, 13 and 29 of the eight-draw
+/// measurement (docs/bench.md).
+const BEST_PLAN_BOX_SEEDS: [u64; 4] = [9001, 9008, 9014, 9030];
+
+/// The goal for the p95 gap.
+const P95_GOAL: f64 = 0.005;
+
+#[test]
+fn the_fitted_swarms_box_reaches_the_best_plan_found() {
+    let mut spec = wide_spec();
+    spec.vehicles = 4;
+    let problem = random_problem(&spec, BEST_PLAN_BOX, 0).unwrap();
+    let reference = independent(&problem);
+    assert!(reference.is_finite(), "the independent search found no plan");
+    let mut within_goal = 0;
+    for seed in BEST_PLAN_BOX_SEEDS {
+        let gap = default_gap(&problem, seed, reference, &format!("seed {seed}"));
+        within_goal += usize::from(gap <= P95_GOAL);
+    }
+    assert_eq!(within_goal, BEST_PLAN_BOX_SEEDS.len(), "seeds within {P95_GOAL}");
+}
