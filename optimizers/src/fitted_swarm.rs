@@ -99,6 +99,16 @@ impl<'a> FittedObjective<'a> {
         Ok(FittedObjective { max_delay, ..self })
     }
 
+    /// Free placement variables (the first entries of `z` and of a decision vector).
+    pub fn placement_dimension(&self) -> usize {
+        self.k
+    }
+
+    /// Vehicles (one window fraction each in `z`).
+    pub fn vehicle_count(&self) -> usize {
+        self.n
+    }
+
     /// The largest delay `s` of the box.
     pub fn max_delay(&self) -> f64 {
         self.max_delay

@@ -25,6 +25,11 @@
 //!    Its initial swarm holds the [`FITTED_SEARCH_SEEDS`] best candidate of step 1 and the
 //!    [`FITTED_FREE_SEEDS`] best distinct personal bests of step 2, converted to the fitted
 //!    parametrisation, so that it also searches the basins found so far along the windows.
+//!    When no step before has found a feasible plan, the vertex ladder
+//!    ([`crate::fitted_ladder`]) runs first, with up to [`LADDER_SHARE`] of the budget out of
+//!    the fitted swarm's: every vehicle at an end of its window, on a ladder of forming times,
+//!    at the corners of the placement box and at step 1's best candidate; its first feasible
+//!    plan joins the fitted swarm's start points.
 //!    Skipped with step 2, and where step 1's bound is proven (a circle target under constant
 //!    speeds with every word and the fixed assignment): there the fits are exact and the
 //!    branch and bound covers the placement, the fitted swarm was neutral to slightly worse on
@@ -69,6 +74,7 @@
 //! iterations, `CAP_FACTOR * 30 (q + 1)` evaluations. The planner's default budget (100
 //! iterations) is thus 9,090 evaluations.
 
+use crate::fitted_ladder::vertex_ladder;
 use crate::fitted_swarm::run_fitted_swarm;
 use crate::placement_search::{PlacementSearch, Search};
 use crate::pso::{Pso, Swarm};
@@ -156,6 +162,13 @@ pub const UNPLANNED_MAX_DELAY: f64 = 1.5;
 /// almost at the lowest `T(p)`: 2 % of the forming time, the placement search's own latest
 /// aim but one. Floors of 0.5 % and 10 % gave the same runs within the draws' noise.
 pub const MIN_FITTED_MAX_DELAY: f64 = 0.02;
+
+/// Share of the budget the vertex ladder ([`crate::fitted_ladder`]) may take at the start of
+/// step 2b when no step before found a feasible plan, out of the fitted swarm's share (which
+/// keeps what it leaves): up to all of it. On the wide bench population, over eight draws of
+/// every swarm's seed, the ladder lowered the runs that found no plan where the reference did
+/// from 10 of 1,472 to 4, with this share or a tenth of the budget (then 5).
+pub const LADDER_SHARE: f64 = 0.2;
 
 /// Offset of the fitted swarm's random streams from the run's seed.
 pub const FITTED_STREAM: u64 = 0x7f4a_7c15;
@@ -304,7 +317,17 @@ impl Hybrid {
         if self.bound_proven(search) {
             return Ok(());
         }
-        let evaluations = self.fitted_evaluations(run.budget());
+        let mut evaluations = self.fitted_evaluations(run.budget());
+        if run.best().is_none_or(|(_, f)| !f.is_feasible()) {
+            // No feasible plan yet: the vertex ladder first, within the fitted swarm's share.
+            let start = run.evaluations();
+            let cap = (self.cap(run.budget()) as f64 * LADDER_SHARE) as usize;
+            let placements = ladder_placements(run, search);
+            if let Some(best) = vertex_ladder(run, &placements, UNPLANNED_MAX_DELAY, start + cap) {
+                bests.push(best);
+            }
+            evaluations = evaluations.saturating_sub(run.evaluations() - start);
+        }
         if evaluations < 2 * self.pso.particles.max(1) {
             return Ok(());
         }
@@ -434,6 +457,43 @@ pub fn fitted_max_delay(best_feasible_s: Option<f64>, lowest_earliest_s: Option<
         }
         _ => UNPLANNED_MAX_DELAY,
     }
+}
+
+/// The placements of the vertex ladder: the corners of the placement box over its bounded,
+/// non-periodic variables (periodic ones at the placement search's best candidate's value) in
+/// increasing `T(p)`, then that candidate's own placement.
+fn ladder_placements(run: &Run<'_>, search: &Search) -> Vec<Vec<f64>> {
+    let Some(fit) = run.objective().placement_fit() else {
+        return vec![];
+    };
+    let k = fit.placement_dimension();
+    let space = run.space();
+    let base: Vec<f64> = search
+        .best()
+        .map(|(x, _)| x[..k].to_vec())
+        .unwrap_or_else(|| space.lower[..k].to_vec());
+    let free: Vec<usize> = (0..k)
+        .filter(|&j| !space.periodic[j] && space.upper[j] > space.lower[j])
+        .collect();
+    let mut corners: Vec<(f64, Vec<f64>)> = vec![];
+    if !free.is_empty() {
+        for c in 0..(1usize << free.len()) {
+            let mut p = base.clone();
+            for (b, &j) in free.iter().enumerate() {
+                p[j] = if (c >> b) & 1 == 1 {
+                    space.upper[j]
+                } else {
+                    space.lower[j]
+                };
+            }
+            let t = fit.earliest(&p).map_or(f64::INFINITY, |e| e.latest_s);
+            corners.push((t, p));
+        }
+    }
+    corners.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out: Vec<Vec<f64>> = corners.into_iter().map(|(_, p)| p).collect();
+    out.push(base);
+    out
 }
 
 #[typetag::serde(name = "hybrid")]

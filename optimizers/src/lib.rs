@@ -15,6 +15,7 @@
 pub mod argmin_cost;
 pub mod argmin_pso;
 pub mod argmin_step;
+pub mod fitted_ladder;
 pub mod fitted_polish;
 pub mod fitted_swarm;
 pub mod grid_search;

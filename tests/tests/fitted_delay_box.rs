@@ -8,7 +8,9 @@
 //! loops to keep their separation). Its plan here is the paper's PSO's with its radii started
 //! uniformly, a search independent of the fitted one.
 
-use reform_bench::generator::{random_problem, ProblemSpec, Spread, TargetKind};
+#[path = "common/wide_problem.rs"]
+mod wide_problem;
+
 use reform_core::executor::{Executor, Run, Solver, Step};
 use reform_core::objective::ReconfigurationObjective;
 use reform_core::optimizer::{Budget, Minimizer, Objective};
@@ -19,6 +21,7 @@ use reform_optimizers::fitted_polish::polish;
 use reform_optimizers::fitted_swarm::{FittedObjective, FIT_TOLERANCE, MAX_DELAY};
 use reform_optimizers::hybrid::{fitted_max_delay, MIN_FITTED_MAX_DELAY, UNPLANNED_MAX_DELAY};
 use reform_optimizers::{BoundedInit, Pso};
+use wide_problem::wide_problem;
 
 /// The wide three-vehicle sweep's problem 8006 (base seed 8000, index 6).
 const LATE_PROBLEM: u64 = 8006;
@@ -28,13 +31,7 @@ const PLAN_SEED: u64 = 8008;
 const PLAN_EVALUATIONS: usize = 30_000;
 
 fn late_problem() -> Problem {
-    let spec = ProblemSpec {
-        vehicles: 3,
-        target: TargetKind::All,
-        spread: Some(Spread::wide()),
-        ..ProblemSpec::default()
-    };
-    random_problem(&spec, LATE_PROBLEM, 0).unwrap()
+    wide_problem(3, LATE_PROBLEM)
 }
 
 /// The independent search's plan of `objective`.

@@ -1,0 +1,90 @@
+//! A deterministic search for a first feasible plan over the vertices of the fitted
+//! parametrisation ([`crate::fitted_swarm`]): at a few placements, every vehicle at an end of
+//! its window (window fraction 0 or 1, `2^n` combinations) on a ladder of forming times.
+//!
+//! Why: on the wide bench population the plans that the swarms rarely find put every vehicle
+//! at an end of its window (flying at `v_min`, or arriving at T at `v_max`) and form far later
+//! than the placement's earliest `T(p)`; the optimum of a problem that lies beyond the
+//! placement's box lies on its faces, often in a corner. On a five-vehicle problem whose only
+//! plans form at 1.7-2.2 times `T(p)` at a corner of the box, with the fractions
+//! `(0, 1, 0, 0, 1)` or `(1, 1, 0, 0, 1)`, a swarm over `z` reached them with one seed of
+//! eight: 2 of the 32 vertices of the fractions, a band of a quarter of the delays and a
+//! corner of the placement are too small a target for 30 particles, while a ladder of the
+//! vertices at the corners holds a few thousand fits at most.
+//!
+//! The ladder: for each delay of [`ladder_delays`] (coarse to fine over `(0, max_delay]`, so
+//! that a wide band of feasible delays is met early wherever it lies; delay 0 is left to the
+//! placement search's aims), at each placement in the order given, every vertex of the
+//! fractions in binary order. It stops at the first feasible candidate (the run keeps it, and
+//! the hybrid's fitted swarm and polish refine it) or when the run has counted `stop_at`
+//! evaluations. Every fit and evaluation goes through the run's counted objective. On the
+//! five-vehicle problem above the first delay, 0.75, finds a plan at the corner after 61
+//! counted evaluations.
+//!
+//! **Where it can fail.** It finds only plans whose vehicles sit at the ends of their windows
+//! at one of the placements tried, at one of the ladder's delays; with more
+//! than [`MAX_LADDER_VEHICLES`] vehicles it does nothing (the vertices are too many).
+
+use crate::fitted_swarm::{FittedObjective, UNFIT};
+use reform_core::executor::Run;
+use reform_core::optimizer::{Fitness, Objective};
+
+/// The finest spacing of the ladder's delays, at most: a tenth of the placement's `T(p)` (the
+/// band of delays of the five-vehicle corner plans above is 0.48 wide).
+pub const LADDER_STEP: f64 = 0.1;
+
+/// The most vehicles the ladder runs for: `2^6 = 64` vertices of the fractions per rung.
+pub const MAX_LADDER_VEHICLES: usize = 6;
+
+/// Searches the vertices of the fitted parametrisation of `run`'s objective at each of
+/// `placements` (free placement variables) on a ladder of delays up to `max_delay`, until a
+/// candidate is feasible or the run has counted `stop_at` evaluations (module docs). Returns
+/// the first feasible decision vector and its fitness (`None`: none found, the objective has
+/// no placement-level view, or there are more than [`MAX_LADDER_VEHICLES`] vehicles).
+pub fn vertex_ladder(
+    run: &Run<'_>,
+    placements: &[Vec<f64>],
+    max_delay: f64,
+    stop_at: usize,
+) -> Option<(Vec<f64>, Fitness)> {
+    let inner: &dyn Objective = run.objective();
+    let fitted = FittedObjective::new(inner)?.with_max_delay(max_delay).ok()?;
+    let (k, n) = (fitted.placement_dimension(), fitted.vehicle_count());
+    if n > MAX_LADDER_VEHICLES {
+        return None;
+    }
+    let mut z = vec![0.0; k + 1 + n];
+    for delay in ladder_delays(max_delay) {
+        z[k] = delay;
+        for placement in placements.iter().filter(|p| p.len() == k) {
+            z[..k].copy_from_slice(placement);
+            for vertex in 0..(1usize << n) {
+                if run.evaluations() >= stop_at || run.exhausted() {
+                    return None;
+                }
+                for (i, f) in z[k + 1..].iter_mut().enumerate() {
+                    *f = ((vertex >> i) & 1) as f64;
+                }
+                let f = fitted.evaluate(&z);
+                if f != UNFIT && f.is_feasible() {
+                    return fitted.decision(&z).map(|x| (x, f));
+                }
+            }
+        }
+    }
+    None
+}
+
+/// The ladder's delays in `(0, max_delay]`, coarse to fine: `max_delay` times `1/2`, then `1/4,
+/// 3/4`, then `1/8, 3/8, ..`, each level halving the spacing while it stays at least half of
+/// [`LADDER_STEP`], then `max_delay` itself (16 delays for `max_delay` 1.5).
+pub fn ladder_delays(max_delay: f64) -> Vec<f64> {
+    let mut delays = vec![];
+    let mut parts = 2usize;
+    while max_delay / parts as f64 >= LADDER_STEP * 0.5 && parts <= 1 << 10 {
+        delays.extend((1..parts).step_by(2).map(|i| max_delay * i as f64 / parts as f64));
+        parts *= 2;
+    }
+    delays.push(max_delay);
+    delays
+}

@@ -1,0 +1,156 @@
+//! The vertex ladder (`reform_optimizers::fitted_ladder`) and the hybrid's use of it where no
+//! step before its fitted swarm found a feasible plan.
+//!
+//! The problem is the wide population's five-vehicle problem 10019 (a triangle whose leader is
+//! searched in a 200 m box). Its only plans known form at 1.7-2.2 times the placement's
+//! earliest `T(p)`, at the box's corner of lowest `T(p)`, with the vehicles at the ends of
+//! their windows (fractions `(0, 1, 0, 0, 1)` or `(1, 1, 0, 0, 1)`). The default without the
+//! ladder found a plan with one seed draw of eight, the bench's reference (eight searches of
+//! 30,000 evaluations) at 82.2 s.
+
+#[path = "common/wide_problem.rs"]
+mod wide_problem;
+
+use reform_core::executor::{Executor, Run, Solver, Step};
+use reform_core::objective::ReconfigurationObjective;
+use reform_core::optimizer::{Budget, Minimizer, Objective};
+use reform_core::placement_fit::PlacementFit;
+use reform_core::planner::{Planner, DEFAULT_BUDGET};
+use reform_core::problem::Problem;
+use reform_core::CoreError;
+use reform_optimizers::fitted_ladder::{ladder_delays, vertex_ladder, LADDER_STEP};
+use reform_optimizers::fitted_swarm::{FittedObjective, FIT_TOLERANCE};
+use reform_optimizers::hybrid::{LADDER_SHARE, UNPLANNED_MAX_DELAY};
+use reform_optimizers::{Hybrid, Pso};
+use wide_problem::wide_problem;
+
+/// The wide five-vehicle sweep's problem 10019 (base seed 10000, index 19).
+const CORNER_PROBLEM: u64 = 10019;
+
+/// Seeds of the default: the problem's own and offsets 7 and 13 of the eight-draw
+/// measurement (docs/bench.md); without the ladder it found no plan with any of them.
+const DEFAULT_SEEDS: [u64; 3] = [10019, 10026, 10032];
+
+/// Evaluations the ladder may take in the test: the hybrid's share of its default budget.
+const LADDER_EVALUATIONS: usize = (LADDER_SHARE * 9_090.0) as usize;
+
+fn corner_problem() -> Problem {
+    wide_problem(5, CORNER_PROBLEM)
+}
+
+/// The corner of the placement box of lowest `T(p)`.
+fn lowest_corner(objective: &ReconfigurationObjective) -> Vec<f64> {
+    let space = objective.search_space();
+    let mut best = (f64::INFINITY, vec![]);
+    for c in 0..4 {
+        let p: Vec<f64> = (0..2)
+            .map(|j| {
+                if (c >> j) & 1 == 1 {
+                    space.upper[j]
+                } else {
+                    space.lower[j]
+                }
+            })
+            .collect();
+        let t = objective.earliest(&p).unwrap().latest_s;
+        if t < best.0 {
+            best = (t, p);
+        }
+    }
+    best.1
+}
+
+/// A solver that runs the ladder alone and checks what it returns against the run's
+/// objective.
+#[derive(Debug)]
+struct LadderOnly {
+    placements: Vec<Vec<f64>>,
+}
+
+impl Solver for LadderOnly {
+    type State = ();
+
+    fn name(&self) -> String {
+        "ladder-only".into()
+    }
+
+    fn init(&self, _run: &Run<'_>) -> Result<(), CoreError> {
+        Ok(())
+    }
+
+    fn next_iter(&self, run: &Run<'_>, _state: &mut ()) -> Result<Step, CoreError> {
+        let found = vertex_ladder(run, &self.placements, UNPLANNED_MAX_DELAY, LADDER_EVALUATIONS);
+        let (x, f) = found.expect("the ladder found no feasible plan at the corner");
+        assert!(f.is_feasible(), "{f:?}");
+        assert_eq!(run.objective().evaluate(&x), f);
+        Ok(Step::Done)
+    }
+}
+
+#[test]
+fn the_ladder_finds_the_corner_plan_that_the_swarms_miss() {
+    let problem = corner_problem();
+    let objective = ReconfigurationObjective::new(&problem).unwrap();
+    let space = objective.search_space().clone();
+    // The paper's PSO under the planner's default budget finds nothing with these seeds.
+    for seed in [1, 2, 3] {
+        let r = Pso::default()
+            .minimize(&objective, &space, DEFAULT_BUDGET, seed)
+            .unwrap();
+        assert!(!r.best.is_feasible(), "seed {seed}: the PSO found {:?}", r.best);
+    }
+    let corner = lowest_corner(&objective);
+    let solver = LadderOnly {
+        placements: vec![corner.clone()],
+    };
+    let r = Executor::new(
+        &solver,
+        &objective,
+        &space,
+        Budget::Evaluations(10 * LADDER_EVALUATIONS),
+        0,
+    )
+    .run()
+    .unwrap();
+    assert!(r.best.is_feasible(), "{:?}", r.best);
+    assert!(
+        r.evaluations <= LADDER_EVALUATIONS + 10,
+        "{} evaluations",
+        r.evaluations
+    );
+    // The plan sits at the corner, every vehicle at an end of its window, on a rung.
+    let x = &r.best_x;
+    assert_eq!(&x[..2], &corner[..]);
+    let fitted = FittedObjective::new(&objective).unwrap();
+    let w = objective.window_fractions(x).unwrap();
+    for (i, f) in w.fractions.iter().enumerate() {
+        assert!(
+            f.min(1.0 - f) <= 2.0 * FIT_TOLERANCE,
+            "vehicle {i} at fraction {f}"
+        );
+    }
+    // It forms far later than the corner's earliest: at one of the ladder's delays.
+    let delay = fitted.delay(x).unwrap();
+    assert!(
+        ladder_delays(UNPLANNED_MAX_DELAY)
+            .iter()
+            .any(|d| (d - delay).abs() <= LADDER_STEP * 0.5 && *d >= 0.6),
+        "delay {delay}"
+    );
+    println!(
+        "ladder: {:.3} s at delay {delay:.3}, fractions {:?}",
+        r.best.value, w.fractions
+    );
+}
+
+#[test]
+fn the_default_plans_the_corner_problem() {
+    let problem = corner_problem();
+    for seed in DEFAULT_SEEDS {
+        let planner =
+            Planner::new(serde_json::from_value(serde_json::to_value(&problem).unwrap()).unwrap()).unwrap();
+        let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, seed).unwrap();
+        assert!(plan.success(), "seed {seed}: {:?}", plan.violations());
+        println!("seed {seed}: {:.3} s", plan.formation_time_s);
+    }
+}
