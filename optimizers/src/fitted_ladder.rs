@@ -1,6 +1,8 @@
-//! A deterministic search for a first feasible plan over the vertices of the fitted
-//! parametrisation ([`crate::fitted_swarm`]): at a few placements, every vehicle at an end of
-//! its window (window fraction 0 or 1, `2^n` combinations) on a ladder of forming times.
+//! A deterministic search for a first feasible plan, or for one better than a given plan,
+//! over the vertices of the fitted parametrisation ([`crate::fitted_swarm`]): at a few
+//! placements, every vehicle at an end of its window (window fraction 0 or 1, `2^n`
+//! combinations) on a ladder of forming times ([`vertex_ladder`],
+//! [`vertex_ladder_against`]).
 //!
 //! Why: on the wide bench population the plans that the swarms rarely find put every vehicle
 //! at an end of its window (flying at `v_min`, or arriving at T at `v_max`) and form far later
@@ -15,7 +17,8 @@
 //! The ladder: for each delay of [`ladder_delays`] (coarse to fine over `(0, max_delay]`, so
 //! that a wide band of feasible delays is met early wherever it lies; delay 0 is left to the
 //! placement search's aims), at each placement in the order given, every vertex of the
-//! fractions in binary order. It stops at the first feasible candidate (the run keeps it, and
+//! fractions in binary order. It stops at the first feasible candidate (better than the plan
+//! given, if one is: a placement and delay whose aimed T is not below it are skipped; the run keeps it, and
 //! the hybrid's fitted swarm and polish refine it) or when the run has counted `stop_at`
 //! evaluations. Every fit and evaluation goes through the run's counted objective. On the
 //! five-vehicle problem above the first delay, 0.75, finds a plan at the corner after 61
@@ -47,16 +50,43 @@ pub fn vertex_ladder(
     max_delay: f64,
     stop_at: usize,
 ) -> Option<(Vec<f64>, Fitness)> {
+    vertex_ladder_against(run, placements, max_delay, stop_at, None)
+}
+
+/// [`vertex_ladder`] for a candidate better than `beat` (feasible and earlier; `None`: any
+/// feasible one): a placement and delay whose aimed forming time is not below `beat`'s is
+/// skipped, and each candidate is evaluated against it.
+pub fn vertex_ladder_against(
+    run: &Run<'_>,
+    placements: &[Vec<f64>],
+    max_delay: f64,
+    stop_at: usize,
+    beat: Option<&Fitness>,
+) -> Option<(Vec<f64>, Fitness)> {
     let inner: &dyn Objective = run.objective();
+    let fit = inner.placement_fit()?;
     let fitted = FittedObjective::new(inner)?.with_max_delay(max_delay).ok()?;
     let (k, n) = (fitted.placement_dimension(), fitted.vehicle_count());
     if n > MAX_LADDER_VEHICLES {
         return None;
     }
+    let earliest: Vec<f64> = placements
+        .iter()
+        .map(|p| {
+            if beat.is_some() && p.len() == k {
+                fit.earliest(p).map_or(f64::INFINITY, |e| e.latest_s)
+            } else {
+                0.0
+            }
+        })
+        .collect();
     let mut z = vec![0.0; k + 1 + n];
     for delay in ladder_delays(max_delay) {
         z[k] = delay;
-        for placement in placements.iter().filter(|p| p.len() == k) {
+        for (placement, t) in placements.iter().zip(&earliest) {
+            if placement.len() != k || beat.is_some_and(|b| t * (1.0 + delay) >= b.value) {
+                continue;
+            }
             z[..k].copy_from_slice(placement);
             for vertex in 0..(1usize << n) {
                 if run.evaluations() >= stop_at || run.exhausted() {
@@ -65,9 +95,10 @@ pub fn vertex_ladder(
                 for (i, f) in z[k + 1..].iter_mut().enumerate() {
                     *f = ((vertex >> i) & 1) as f64;
                 }
-                let f = fitted.evaluate(&z);
-                if f != UNFIT && f.is_feasible() {
-                    return fitted.decision(&z).map(|x| (x, f));
+                if let Some(f) = fitted.evaluate_against(&z, beat) {
+                    if f != UNFIT && f.is_feasible() && beat.is_none_or(|b| f.better_than(b)) {
+                        return fitted.decision(&z).map(|x| (x, f));
+                    }
                 }
             }
         }

@@ -25,11 +25,12 @@
 //!    Its initial swarm holds the [`FITTED_SEARCH_SEEDS`] best candidate of step 1 and the
 //!    [`FITTED_FREE_SEEDS`] best distinct personal bests of step 2, converted to the fitted
 //!    parametrisation, so that it also searches the basins found so far along the windows.
-//!    When no step before has found a feasible plan, the vertex ladder
-//!    ([`crate::fitted_ladder`]) runs first, with up to [`LADDER_SHARE`] of the budget out of
-//!    the fitted swarm's: every vehicle at an end of its window, on a ladder of forming times,
-//!    at the corners of the placement box and at step 1's best candidate; its first feasible
-//!    plan joins the fitted swarm's start points.
+//!    The vertex ladder ([`crate::fitted_ladder`]) runs first, out of the fitted swarm's
+//!    share: every vehicle at an end of its window, on a ladder of forming times, at the
+//!    corners of the placement box and at step 1's best candidate, until a first feasible plan
+//!    (with up to [`LADDER_SHARE`] of the budget when no step before found one) or one better
+//!    than the best (with up to [`IMPROVING_LADDER_SHARE`]); that plan joins the fitted
+//!    swarm's start points.
 //!    Skipped with step 2, and where step 1's bound is proven (a circle target under constant
 //!    speeds with every word and the fixed assignment): there the fits are exact and the
 //!    branch and bound covers the placement, the fitted swarm was neutral to slightly worse on
@@ -74,7 +75,7 @@
 //! iterations, `CAP_FACTOR * 30 (q + 1)` evaluations. The planner's default budget (100
 //! iterations) is thus 9,090 evaluations.
 
-use crate::fitted_ladder::vertex_ladder;
+use crate::fitted_ladder::vertex_ladder_against;
 use crate::fitted_swarm::run_fitted_swarm;
 use crate::placement_search::{PlacementSearch, Search};
 use crate::pso::{Pso, Swarm};
@@ -169,6 +170,17 @@ pub const MIN_FITTED_MAX_DELAY: f64 = 0.02;
 /// every swarm's seed, the ladder lowered the runs that found no plan where the reference did
 /// from 10 of 1,472 to 4, with this share or a tenth of the budget (then 5).
 pub const LADDER_SHARE: f64 = 0.2;
+
+/// Share of the budget the vertex ladder may take at the start of step 2b when a feasible plan
+/// is known, for one better than it (its delays up to [`fitted_max_delay`]), out of the fitted
+/// swarm's share. On the wide bench population, over eight draws of every swarm's seed, it
+/// lowered the runs more than 0.5 % above the reference from 90 of 1,472 to 86, more than 10 %
+/// from 17 to 16 and the p95 gap from 0.81 % to 0.76 %, and the mean gap from +0.06 % to
+/// -0.26 % (the runs more than 1 % below the reference from 35 to 49: on a three-vehicle
+/// problem whose optimum lies in a corner of the placement box, 6-9 % above the reference in
+/// every draw before, 1.7-2.7 % after; on two four-vehicle ones 10 % and 44 % below it in
+/// six and seven draws of eight). Half of it did the same within the draws' noise.
+pub const IMPROVING_LADDER_SHARE: f64 = 0.1;
 
 /// Offset of the fitted swarm's random streams from the run's seed.
 pub const FITTED_STREAM: u64 = 0x7f4a_7c15;
@@ -318,16 +330,23 @@ impl Hybrid {
             return Ok(());
         }
         let mut evaluations = self.fitted_evaluations(run.budget());
-        if run.best().is_none_or(|(_, f)| !f.is_feasible()) {
-            // No feasible plan yet: the vertex ladder first, within the fitted swarm's share.
-            let start = run.evaluations();
-            let cap = (self.cap(run.budget()) as f64 * LADDER_SHARE) as usize;
-            let placements = ladder_placements(run, search);
-            if let Some(best) = vertex_ladder(run, &placements, UNPLANNED_MAX_DELAY, start + cap) {
-                bests.push(best);
-            }
-            evaluations = evaluations.saturating_sub(run.evaluations() - start);
+        // The vertex ladder first, within the fitted swarm's share: for a first feasible plan,
+        // or for one better than the best.
+        let best = run.best().map(|(_, f)| f).filter(Fitness::is_feasible);
+        let (share, max_delay) = match best {
+            None => (LADDER_SHARE, UNPLANNED_MAX_DELAY),
+            Some(f) => (
+                IMPROVING_LADDER_SHARE,
+                fitted_max_delay(Some(f.value), search.lowest_screened_s()),
+            ),
+        };
+        let start = run.evaluations();
+        let cap = (self.cap(run.budget()) as f64 * share) as usize;
+        let placements = ladder_placements(run, search);
+        if let Some(found) = vertex_ladder_against(run, &placements, max_delay, start + cap, best.as_ref()) {
+            bests.push(found);
         }
+        evaluations = evaluations.saturating_sub(run.evaluations() - start);
         if evaluations < 2 * self.pso.particles.max(1) {
             return Ok(());
         }

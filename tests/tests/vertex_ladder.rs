@@ -154,3 +154,59 @@ fn the_default_plans_the_corner_problem() {
         println!("seed {seed}: {:.3} s", plan.formation_time_s);
     }
 }
+
+/// The wide three-vehicle problem 8032: its best plans known lie in a corner of the placement
+/// box with the separation active, where the default stopped 5.3-9.4 % above the bench's
+/// reference in every one of eight seed draws; with the ladder run for a better plan than
+/// the best found, 1.7-2.7 %.
+const BETTER_AT_CORNER: u64 = 8032;
+
+/// Seeds of the default: the problem's own and offsets 7 and 13 of the eight-draw measurement.
+const BETTER_AT_CORNER_SEEDS: [u64; 3] = [8032, 8039, 8045];
+
+/// The independent search of that problem: the paper's PSO with these seeds, each with ten
+/// times the planner's default PSO budget.
+const INDEPENDENT_SEEDS: [u64; 4] = [1, 2, 3, 4];
+const INDEPENDENT_EVALUATIONS: usize = 30_300;
+
+/// How far above the independent search the default may stop: the goal for the
+/// largest gap (2 %) plus the ladder's spacing left to the polish, about 1 %.
+const CORNER_GAP: f64 = 0.03;
+
+#[test]
+fn the_ladder_improves_a_corner_plan() {
+    let problem = wide_problem(3, BETTER_AT_CORNER);
+    let objective = ReconfigurationObjective::new(&problem).unwrap();
+    let space = objective.search_space().clone();
+    let independent = INDEPENDENT_SEEDS
+        .iter()
+        .map(|&s| {
+            let r = Pso::default()
+                .minimize(
+                    &objective,
+                    &space,
+                    Budget::Evaluations(INDEPENDENT_EVALUATIONS),
+                    s,
+                )
+                .unwrap();
+            if r.best.is_feasible() {
+                r.best.value
+            } else {
+                f64::INFINITY
+            }
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(independent.is_finite(), "the independent search found no plan");
+    for seed in BETTER_AT_CORNER_SEEDS {
+        let planner =
+            Planner::new(serde_json::from_value(serde_json::to_value(&problem).unwrap()).unwrap()).unwrap();
+        let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, seed).unwrap();
+        assert!(plan.success(), "seed {seed}: {:?}", plan.violations());
+        let t = plan.formation_time_s;
+        println!("seed {seed}: {t:.3} s, independent {independent:.3} s");
+        assert!(
+            t <= independent * (1.0 + CORNER_GAP),
+            "seed {seed}: {t:.3} s against the independent {independent:.3} s"
+        );
+    }
+}
