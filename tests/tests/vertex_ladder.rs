@@ -22,7 +22,7 @@ use reform_optimizers::fitted_ladder::{ladder_delays, vertex_ladder, LADDER_STEP
 use reform_optimizers::fitted_swarm::{FittedObjective, FIT_TOLERANCE};
 use reform_optimizers::hybrid::{LADDER_SHARE, UNPLANNED_MAX_DELAY};
 use reform_optimizers::{Hybrid, Pso};
-use wide_problem::wide_problem;
+use wide_problem::{independent_best_s, wide_problem};
 
 /// The wide five-vehicle sweep's problem 10019 (base seed 10000, index 19).
 const CORNER_PROBLEM: u64 = 10019;
@@ -155,7 +155,7 @@ fn the_default_plans_the_corner_problem() {
     }
 }
 
-/// The wide three-vehicle problem 8032: its best plans known lie in a corner of the placement
+/// The wide three-vehicle problem 8032 (checked against [`independent_best_s`]): its best plans known lie in a corner of the placement
 /// box with the separation active, where the default stopped 5.3-9.4 % above the bench's
 /// reference in every one of eight seed draws; with the ladder run for a better plan than
 /// the best found, 1.7-2.7 %.
@@ -164,11 +164,6 @@ const BETTER_AT_CORNER: u64 = 8032;
 /// Seeds of the default: the problem's own and offsets 7 and 13 of the eight-draw measurement.
 const BETTER_AT_CORNER_SEEDS: [u64; 3] = [8032, 8039, 8045];
 
-/// The independent search of that problem: the paper's PSO with these seeds, each with ten
-/// times the planner's default PSO budget.
-const INDEPENDENT_SEEDS: [u64; 4] = [1, 2, 3, 4];
-const INDEPENDENT_EVALUATIONS: usize = 30_300;
-
 /// How far above the independent search the default may stop: the goal for the
 /// largest gap (2 %) plus the ladder's spacing left to the polish, about 1 %.
 const CORNER_GAP: f64 = 0.03;
@@ -176,26 +171,7 @@ const CORNER_GAP: f64 = 0.03;
 #[test]
 fn the_ladder_improves_a_corner_plan() {
     let problem = wide_problem(3, BETTER_AT_CORNER);
-    let objective = ReconfigurationObjective::new(&problem).unwrap();
-    let space = objective.search_space().clone();
-    let independent = INDEPENDENT_SEEDS
-        .iter()
-        .map(|&s| {
-            let r = Pso::default()
-                .minimize(
-                    &objective,
-                    &space,
-                    Budget::Evaluations(INDEPENDENT_EVALUATIONS),
-                    s,
-                )
-                .unwrap();
-            if r.best.is_feasible() {
-                r.best.value
-            } else {
-                f64::INFINITY
-            }
-        })
-        .fold(f64::INFINITY, f64::min);
+    let independent = independent_best_s(&problem);
     assert!(independent.is_finite(), "the independent search found no plan");
     for seed in BETTER_AT_CORNER_SEEDS {
         let planner =

@@ -3,71 +3,34 @@
 //! per problem): problems on which the previous default (the placement search, then one
 //! swarm seeded with its candidates) stopped 34-107 % above a plan that the paper's PSO finds
 //! with another seed (the bench's run of each at 6,000 evaluations). The default must now come
-//! within [`TRAP_LEFT`] of an independent search run here: the best of the paper's PSO with
-//! [`INDEPENDENT_SEEDS`] seeds, each with ten times the planner's default PSO budget, over the
-//! same objective. That search is not exhaustive (a feasible T, so an upper bound of the
+//! within [`TRAP_LEFT`] of an independent search run here (`wide_problem::independent_best_s`):
+//! the best of the paper's PSO with four seeds, each with ten times the planner's default PSO
+//! budget, over the same objective. That search is not exhaustive (a feasible T, so an upper bound of the
 //! optimum): the check is that the default has left the trap, not that it is optimal. The
 //! issue's goal of 2 % is not met on all of them (one line stays 6 % above, docs/bench.md).
 
-use reform_bench::generator::{random_problem, ProblemSpec, Spread, TargetKind};
+#[path = "common/wide_problem.rs"]
+mod wide_problem;
+
 use reform_core::objective::ReconfigurationObjective;
-use reform_core::optimizer::{Budget, Minimizer, Objective};
+use reform_core::optimizer::{Minimizer, Objective};
 use reform_core::placement_fit::PlacementFit;
 use reform_core::planner::{Planner, DEFAULT_BUDGET};
 use reform_core::problem::Problem;
 use reform_optimizers::fitted_swarm::FittedObjective;
 use reform_optimizers::{Hybrid, Pso};
+use wide_problem::{independent_best_s, wide_problem};
 
 /// Within 10 % of the independent search: out of the traps (the previous default was 34-107 %
 /// above), not yet at the 2 % (one of the three is 6 % above).
 const TRAP_LEFT: f64 = 0.10;
 
-/// Seeds of the independent search.
-const INDEPENDENT_SEEDS: [u64; 4] = [1, 2, 3, 4];
-
-/// Evaluations of each independent run: ten times the paper's PSO under the planner's default
-/// budget (30 particles, 101 evaluations each).
-const INDEPENDENT_EVALUATIONS: usize = 30_300;
-
 /// The trapped problems: (base seed of the wide three-vehicle sweep + index, the previous
 /// default's T with that seed, seconds).
 const TRAPPED: [(u64, f64); 3] = [(8004, 51.102), (8024, 111.342), (8039, 104.617)];
 
-fn wide_spec() -> ProblemSpec {
-    ProblemSpec {
-        vehicles: 3,
-        target: TargetKind::All,
-        spread: Some(Spread::wide()),
-        ..ProblemSpec::default()
-    }
-}
-
 fn clone_problem(problem: &Problem) -> Problem {
     serde_json::from_value(serde_json::to_value(problem).unwrap()).unwrap()
-}
-
-/// The independent search's best feasible T, seconds (infinite when none is feasible).
-fn independent(problem: &Problem) -> f64 {
-    let objective = ReconfigurationObjective::new(problem).unwrap();
-    let space = objective.search_space().clone();
-    INDEPENDENT_SEEDS
-        .iter()
-        .map(|&s| {
-            let r = Pso::default()
-                .minimize(
-                    &objective,
-                    &space,
-                    Budget::Evaluations(INDEPENDENT_EVALUATIONS),
-                    s,
-                )
-                .unwrap();
-            if r.best.is_feasible() {
-                r.best.value
-            } else {
-                f64::INFINITY
-            }
-        })
-        .fold(f64::INFINITY, f64::min)
 }
 
 /// The default's plan of `problem` with `seed` under the planner's default budget: it must
@@ -93,9 +56,9 @@ fn default_gap(problem: &Problem, seed: u64, reference_s: f64, label: &str) -> f
 #[test]
 fn the_default_leaves_the_basin_traps_of_the_wide_population() {
     for (seed, previous_s) in TRAPPED {
-        let problem = random_problem(&wide_spec(), seed, 0).unwrap();
+        let problem = wide_problem(3, seed);
         let target = serde_json::to_value(&problem.target).unwrap()["type"].clone();
-        let reference = independent(&problem);
+        let reference = independent_best_s(&problem);
         assert!(
             reference.is_finite(),
             "problem {seed}: the independent search found no plan"
@@ -119,9 +82,7 @@ const COSTLY_FITS: u64 = 9002;
 
 #[test]
 fn the_placement_search_keeps_to_its_share_and_the_swarms_run() {
-    let mut spec = wide_spec();
-    spec.vehicles = 4;
-    let problem = random_problem(&spec, COSTLY_FITS, 0).unwrap();
+    let problem = wide_problem(4, COSTLY_FITS);
     let objective = ReconfigurationObjective::new(&problem).unwrap();
     let space = objective.search_space().clone();
     // The trap is real: the paper's PSO finds a plan here with the default budget.
@@ -157,7 +118,7 @@ const CORNER_SEEDS: [u64; 4] = [1, 2, 3, 4];
 
 #[test]
 fn the_fitted_swarm_reaches_a_late_corner_optimum() {
-    let problem = random_problem(&wide_spec(), LATE_CORNER, 0).unwrap();
+    let problem = wide_problem(3, LATE_CORNER);
     let objective = ReconfigurationObjective::new(&problem).unwrap();
     let space = objective.search_space().clone();
     let fitted = FittedObjective::new(&objective).unwrap();
@@ -218,10 +179,8 @@ const BASIN_GAP: f64 = 0.02;
 
 #[test]
 fn the_seeded_fitted_swarm_leaves_the_free_swarms_basin() {
-    let mut spec = wide_spec();
-    spec.vehicles = 4;
-    let problem = random_problem(&spec, THREE_BASINS, 0).unwrap();
-    let reference = independent(&problem);
+    let problem = wide_problem(4, THREE_BASINS);
+    let reference = independent_best_s(&problem);
     assert!(reference.is_finite(), "the independent search found no plan");
     let mut within_goal = 0;
     for seed in THREE_BASIN_SEEDS {
@@ -249,10 +208,8 @@ const P95_GOAL: f64 = 0.005;
 
 #[test]
 fn the_fitted_swarms_box_reaches_the_best_plan_found() {
-    let mut spec = wide_spec();
-    spec.vehicles = 4;
-    let problem = random_problem(&spec, BEST_PLAN_BOX, 0).unwrap();
-    let reference = independent(&problem);
+    let problem = wide_problem(4, BEST_PLAN_BOX);
+    let reference = independent_best_s(&problem);
     assert!(reference.is_finite(), "the independent search found no plan");
     let mut within_goal = 0;
     for seed in BEST_PLAN_BOX_SEEDS {

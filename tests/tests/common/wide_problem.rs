@@ -1,8 +1,23 @@
 //! The problems of the bench's wide population (`reform bench --wide --target all`): circle,
-//! triangle and line targets, R_min, speed range and d_min drawn per problem.
+//! triangle and line targets, R_min, speed range and d_min drawn per problem, and an
+//! independent search of them.
+#![allow(
+    dead_code,
+    reason = "each test file that includes this module uses a part of it"
+)]
 
 use reform_bench::generator::{random_problem, ProblemSpec, Spread, TargetKind};
+use reform_core::objective::ReconfigurationObjective;
+use reform_core::optimizer::{Budget, Minimizer};
 use reform_core::problem::Problem;
+use reform_optimizers::Pso;
+
+/// Seeds of the independent search ([`independent_best_s`]).
+pub const INDEPENDENT_SEEDS: [u64; 4] = [1, 2, 3, 4];
+
+/// Evaluations of each independent run: ten times the paper's PSO under the planner's default
+/// budget (30 particles, 101 evaluations each).
+pub const INDEPENDENT_EVALUATIONS: usize = 30_300;
 
 /// The spec of the wide sweep with `vehicles` vehicles.
 pub fn wide_spec(vehicles: usize) -> ProblemSpec {
@@ -18,4 +33,31 @@ pub fn wide_spec(vehicles: usize) -> ProblemSpec {
 /// its problem `i` at `seed = b + i` (`reform_bench::generator`).
 pub fn wide_problem(vehicles: usize, seed: u64) -> Problem {
     random_problem(&wide_spec(vehicles), seed, 0).unwrap()
+}
+
+/// The best feasible T of an independent search of `problem`, seconds (infinite when none is
+/// feasible): the paper's PSO with each of [`INDEPENDENT_SEEDS`] and
+/// [`INDEPENDENT_EVALUATIONS`], over the planner's objective. Not exhaustive: an upper bound
+/// of the optimum.
+pub fn independent_best_s(problem: &Problem) -> f64 {
+    let objective = ReconfigurationObjective::new(problem).unwrap();
+    let space = objective.search_space().clone();
+    INDEPENDENT_SEEDS
+        .iter()
+        .map(|&s| {
+            let r = Pso::default()
+                .minimize(
+                    &objective,
+                    &space,
+                    Budget::Evaluations(INDEPENDENT_EVALUATIONS),
+                    s,
+                )
+                .unwrap();
+            if r.best.is_feasible() {
+                r.best.value
+            } else {
+                f64::INFINITY
+            }
+        })
+        .fold(f64::INFINITY, f64::min)
 }
