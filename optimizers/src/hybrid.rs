@@ -318,7 +318,8 @@ impl Hybrid {
         }
     }
 
-    /// Step 2b: the fitted swarm; its best plan joins `bests`, step 2's personal bests.
+    /// Step 2b: the vertex ladder, then the fitted swarm with what the ladder left of its
+    /// share; the ladder's plan and the swarm's best join `bests`, step 2's personal bests.
     /// Skipped where step 1's bound is proven (module docs), its share left to step 3.
     fn fitted_swarm(
         &self,
