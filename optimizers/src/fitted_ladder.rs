@@ -10,7 +10,7 @@
 //! placement's box lies on its faces, often in a corner. On a five-vehicle problem whose only
 //! plans form at 1.7-2.2 times `T(p)` at a corner of the box, with the fractions
 //! `(0, 1, 0, 0, 1)` or `(1, 1, 0, 0, 1)`, a swarm over `z` reached them with one seed of
-//! eight: 2 of the 32 vertices of the fractions, a band of a quarter of the delays and a
+//! eight: 2 of the 32 vertices of the fractions, a band of a third of the delays and a
 //! corner of the placement are too small a target for 30 particles, while a ladder of the
 //! vertices at the corners holds a few thousand fits at most.
 //!
@@ -18,15 +18,15 @@
 //! that a wide band of feasible delays is met early wherever it lies; delay 0 is left to the
 //! placement search's aims), at each placement in the order given, every vertex of the
 //! fractions in binary order. It stops at the first feasible candidate (better than the plan
-//! given, if one is: a placement and delay whose aimed T is not below it are skipped; the run keeps it, and
-//! the hybrid's fitted swarm and polish refine it) or when the run has counted `stop_at`
-//! evaluations. Every fit and evaluation goes through the run's counted objective. On the
+//! given, if one is: a placement and delay whose aimed T is not below it are skipped; the run
+//! keeps it, and the hybrid's fitted swarm and polish refine it) or when the run has counted
+//! `stop_at` evaluations. Every fit and evaluation goes through the run's counted objective. On the
 //! five-vehicle problem above the first delay, 0.75, finds a plan at the corner after 61
 //! counted evaluations.
 //!
 //! **Where it can fail.** It finds only plans whose vehicles sit at the ends of their windows
-//! at one of the placements tried, at one of the ladder's delays; with more
-//! than [`MAX_LADDER_VEHICLES`] vehicles it does nothing (the vertices are too many).
+//! at one of the placements tried, at one of the ladder's delays; with more than
+//! [`MAX_LADDER_VEHICLES`] vehicles it does nothing (the vertices are too many).
 
 use crate::fitted_swarm::{FittedObjective, UNFIT};
 use reform_core::executor::Run;
@@ -35,6 +35,11 @@ use reform_core::optimizer::{Fitness, Objective};
 /// The finest spacing of the ladder's delays, at most: a tenth of the placement's `T(p)` (the
 /// band of delays of the five-vehicle corner plans above is 0.48 wide).
 pub const LADDER_STEP: f64 = 0.1;
+
+/// The finest division of the delay box (`1024` parts): it bounds the ladder's delays (1,024 at
+/// most) for a box wider than 102, T beyond a hundred times `T(p)`, where the spacing alone
+/// would not.
+pub const MAX_LADDER_PARTS: usize = 1 << 10;
 
 /// The most vehicles the ladder runs for: `2^6 = 64` vertices of the fractions per rung.
 pub const MAX_LADDER_VEHICLES: usize = 6;
@@ -112,7 +117,8 @@ pub fn vertex_ladder_against(
 pub fn ladder_delays(max_delay: f64) -> Vec<f64> {
     let mut delays = vec![];
     let mut parts = 2usize;
-    while max_delay / parts as f64 >= LADDER_STEP * 0.5 && parts <= 1 << 10 {
+    // The spacing ends the loop first for any box below MAX_LADDER_PARTS * LADDER_STEP.
+    while max_delay / parts as f64 >= LADDER_STEP * 0.5 && parts <= MAX_LADDER_PARTS {
         delays.extend((1..parts).step_by(2).map(|i| max_delay * i as f64 / parts as f64));
         parts *= 2;
     }

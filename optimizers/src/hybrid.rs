@@ -20,8 +20,9 @@
 //!    2b. One swarm over the fitted parametrisation ([`crate::fitted_swarm`]) with
 //!    [`FITTED_SHARE`] of the budget: its particles are a placement, a forming time up to
 //!    the best plan's so far ([`fitted_max_delay`]) and one window fraction per vehicle, the
-//!    radii fitted exactly. It reaches the optima that both searches above miss, plans that form far later
-//!    than `T(p)` with every vehicle at an end of its window and the separation at `d_min`.
+//!    radii fitted exactly. It reaches the optima that both searches above miss, plans that
+//!    form far later than `T(p)` with every vehicle at an end of its window and the separation
+//!    at `d_min`.
 //!    Its initial swarm holds the [`FITTED_SEARCH_SEEDS`] best candidate of step 1 and the
 //!    [`FITTED_FREE_SEEDS`] best distinct personal bests of step 2, converted to the fitted
 //!    parametrisation, so that it also searches the basins found so far along the windows.
@@ -333,7 +334,7 @@ impl Hybrid {
         let mut evaluations = self.fitted_evaluations(run.budget());
         // The vertex ladder first, within the fitted swarm's share: for a first feasible plan,
         // or for one better than the best.
-        let best = run.best().map(|(_, f)| f).filter(Fitness::is_feasible);
+        let best = best_feasible(run);
         let (share, max_delay) = match best {
             None => (LADDER_SHARE, UNPLANNED_MAX_DELAY),
             Some(f) => (
@@ -353,7 +354,7 @@ impl Hybrid {
         }
         let seed = run.seed().wrapping_add(FITTED_STREAM);
         let starts = self.seed_points(run, search, bests, FITTED_SEARCH_SEEDS, FITTED_FREE_SEEDS);
-        let best_s = run.best().filter(|(_, f)| f.is_feasible()).map(|(_, f)| f.value);
+        let best_s = best_feasible(run).map(|f| f.value);
         let max_delay = fitted_max_delay(best_s, search.lowest_screened_s());
         if let Some(best) = run_fitted_swarm(&self.pso, run, evaluations, seed, &starts, max_delay)? {
             bests.push(best);
@@ -477,6 +478,11 @@ pub fn fitted_max_delay(best_feasible_s: Option<f64>, lowest_earliest_s: Option<
         }
         _ => UNPLANNED_MAX_DELAY,
     }
+}
+
+/// The fitness of the run's best plan when it is feasible.
+fn best_feasible(run: &Run<'_>) -> Option<Fitness> {
+    run.best().map(|(_, f)| f).filter(Fitness::is_feasible)
 }
 
 /// The placements of the vertex ladder: the corners of the placement box over its bounded,

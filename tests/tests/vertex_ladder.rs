@@ -15,14 +15,14 @@ use reform_core::executor::{Executor, Run, Solver, Step};
 use reform_core::objective::ReconfigurationObjective;
 use reform_core::optimizer::{Budget, Minimizer, Objective};
 use reform_core::placement_fit::PlacementFit;
-use reform_core::planner::{Planner, DEFAULT_BUDGET};
+use reform_core::planner::DEFAULT_BUDGET;
 use reform_core::problem::Problem;
 use reform_core::CoreError;
 use reform_optimizers::fitted_ladder::{ladder_delays, vertex_ladder, LADDER_STEP};
 use reform_optimizers::fitted_swarm::{FittedObjective, FIT_TOLERANCE};
 use reform_optimizers::hybrid::{LADDER_SHARE, UNPLANNED_MAX_DELAY};
-use reform_optimizers::{Hybrid, Pso};
-use wide_problem::{independent_best_s, wide_problem};
+use reform_optimizers::Pso;
+use wide_problem::{default_plan, independent_best_s, wide_problem};
 
 /// The wide five-vehicle sweep's problem 10019 (base seed 10000, index 19).
 const CORNER_PROBLEM: u64 = 10019;
@@ -37,6 +37,11 @@ const LADDER_EVALUATIONS: usize = (LADDER_SHARE * 9_090.0) as usize;
 fn corner_problem() -> Problem {
     wide_problem(5, CORNER_PROBLEM)
 }
+
+/// How far past its cap the ladder may count: it checks the cap before each candidate, so the
+/// last one's fit and evaluation can run past it, about 5 counted evaluations with five
+/// vehicles (a ladder of some 270 candidates counted 1,408); twice that with margin.
+const ONE_CANDIDATE: usize = 10;
 
 /// The corner of the placement box of lowest `T(p)`.
 fn lowest_corner(objective: &ReconfigurationObjective) -> Vec<f64> {
@@ -114,7 +119,7 @@ fn the_ladder_finds_the_corner_plan_that_the_swarms_miss() {
     .unwrap();
     assert!(r.best.is_feasible(), "{:?}", r.best);
     assert!(
-        r.evaluations <= LADDER_EVALUATIONS + 10,
+        r.evaluations <= LADDER_EVALUATIONS + ONE_CANDIDATE,
         "{} evaluations",
         r.evaluations
     );
@@ -123,6 +128,8 @@ fn the_ladder_finds_the_corner_plan_that_the_swarms_miss() {
     assert_eq!(&x[..2], &corner[..]);
     let fitted = FittedObjective::new(&objective).unwrap();
     let w = objective.window_fractions(x).unwrap();
+    // The fit comes within FIT_TOLERANCE of each vertex; the fractions recomputed from the
+    // path lengths add rounding and the arrival at T of the stretched vehicles, hence twice.
     for (i, f) in w.fractions.iter().enumerate() {
         assert!(
             f.min(1.0 - f) <= 2.0 * FIT_TOLERANCE,
@@ -147,16 +154,13 @@ fn the_ladder_finds_the_corner_plan_that_the_swarms_miss() {
 fn the_default_plans_the_corner_problem() {
     let problem = corner_problem();
     for seed in DEFAULT_SEEDS {
-        let planner =
-            Planner::new(serde_json::from_value(serde_json::to_value(&problem).unwrap()).unwrap()).unwrap();
-        let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, seed).unwrap();
-        assert!(plan.success(), "seed {seed}: {:?}", plan.violations());
+        let plan = default_plan(&problem, seed);
         println!("seed {seed}: {:.3} s", plan.formation_time_s);
     }
 }
 
-/// The wide three-vehicle problem 8032 (checked against [`independent_best_s`]): its best plans known lie in a corner of the placement
-/// box with the separation active, where the default stopped 5.3-9.4 % above the bench's
+/// The wide three-vehicle problem 8032 (checked against [`independent_best_s`]): its best
+/// plans known lie in a corner of the placement box with the separation active, where the default stopped 5.3-9.4 % above the bench's
 /// reference in every one of eight seed draws; with the ladder run for a better plan than
 /// the best found, 1.7-2.7 %.
 const BETTER_AT_CORNER: u64 = 8032;
@@ -174,11 +178,7 @@ fn the_ladder_improves_a_corner_plan() {
     let independent = independent_best_s(&problem);
     assert!(independent.is_finite(), "the independent search found no plan");
     for seed in BETTER_AT_CORNER_SEEDS {
-        let planner =
-            Planner::new(serde_json::from_value(serde_json::to_value(&problem).unwrap()).unwrap()).unwrap();
-        let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, seed).unwrap();
-        assert!(plan.success(), "seed {seed}: {:?}", plan.violations());
-        let t = plan.formation_time_s;
+        let t = default_plan(&problem, seed).formation_time_s;
         println!("seed {seed}: {t:.3} s, independent {independent:.3} s");
         assert!(
             t <= independent * (1.0 + CORNER_GAP),

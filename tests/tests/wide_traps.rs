@@ -15,11 +15,11 @@ mod wide_problem;
 use reform_core::objective::ReconfigurationObjective;
 use reform_core::optimizer::{Minimizer, Objective};
 use reform_core::placement_fit::PlacementFit;
-use reform_core::planner::{Planner, DEFAULT_BUDGET};
+use reform_core::planner::DEFAULT_BUDGET;
 use reform_core::problem::Problem;
 use reform_optimizers::fitted_swarm::FittedObjective;
-use reform_optimizers::{Hybrid, Pso};
-use wide_problem::{independent_best_s, wide_problem};
+use reform_optimizers::Pso;
+use wide_problem::{default_plan, independent_best_s, wide_problem};
 
 /// Within 10 % of the independent search: out of the traps (the previous default was 34-107 %
 /// above), not yet at the 2 % (one of the three is 6 % above).
@@ -29,17 +29,10 @@ const TRAP_LEFT: f64 = 0.10;
 /// default's T with that seed, seconds).
 const TRAPPED: [(u64, f64); 3] = [(8004, 51.102), (8024, 111.342), (8039, 104.617)];
 
-fn clone_problem(problem: &Problem) -> Problem {
-    serde_json::from_value(serde_json::to_value(problem).unwrap()).unwrap()
-}
-
 /// The default's plan of `problem` with `seed` under the planner's default budget: it must
 /// succeed and come within [`TRAP_LEFT`] of `reference_s`; returns its gap to it.
 fn default_gap(problem: &Problem, seed: u64, reference_s: f64, label: &str) -> f64 {
-    let planner = Planner::new(clone_problem(problem)).unwrap();
-    let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, seed).unwrap();
-    assert!(plan.success(), "{label}: {:?}", plan.violations());
-    let t = plan.formation_time_s;
+    let t = default_plan(problem, seed).formation_time_s;
     let gap = (t - reference_s) / reference_s;
     println!(
         "{label}: default {t:.3} s, independent {reference_s:.3} s, gap {:.2} %",
@@ -95,9 +88,7 @@ fn the_placement_search_keeps_to_its_share_and_the_swarms_run() {
         pso.best
     );
     for seed in [1, 2, 3] {
-        let planner = Planner::new(clone_problem(&problem)).unwrap();
-        let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, seed).unwrap();
-        assert!(plan.success(), "seed {seed}: {:?}", plan.violations());
+        let plan = default_plan(&problem, seed);
         println!(
             "seed {seed}: default {:.3} s, the paper's PSO {:.3} s",
             plan.formation_time_s, pso.best.value
@@ -177,16 +168,21 @@ const THREE_BASIN_SEEDS: [u64; 3] = [9041, 9048, 9054];
 /// stops in the 67.9 s basin, about 6 % above).
 const BASIN_GAP: f64 = 0.02;
 
+/// How many of `seeds` bring the default within `goal` of the independent search of
+/// `problem` (each within [`TRAP_LEFT`], [`default_gap`]).
+fn seeds_within(problem: &Problem, seeds: &[u64], goal: f64) -> usize {
+    let reference = independent_best_s(problem);
+    assert!(reference.is_finite(), "the independent search found no plan");
+    seeds
+        .iter()
+        .filter(|&&seed| default_gap(problem, seed, reference, &format!("seed {seed}")) <= goal)
+        .count()
+}
+
 #[test]
 fn the_seeded_fitted_swarm_leaves_the_free_swarms_basin() {
     let problem = wide_problem(4, THREE_BASINS);
-    let reference = independent_best_s(&problem);
-    assert!(reference.is_finite(), "the independent search found no plan");
-    let mut within_goal = 0;
-    for seed in THREE_BASIN_SEEDS {
-        let gap = default_gap(&problem, seed, reference, &format!("seed {seed}"));
-        within_goal += usize::from(gap <= BASIN_GAP);
-    }
+    let within_goal = seeds_within(&problem, &THREE_BASIN_SEEDS, BASIN_GAP);
     assert!(within_goal >= 2, "{within_goal} of 3 seeds within {BASIN_GAP}");
 }
 
@@ -209,12 +205,6 @@ const P95_GOAL: f64 = 0.005;
 #[test]
 fn the_fitted_swarms_box_reaches_the_best_plan_found() {
     let problem = wide_problem(4, BEST_PLAN_BOX);
-    let reference = independent_best_s(&problem);
-    assert!(reference.is_finite(), "the independent search found no plan");
-    let mut within_goal = 0;
-    for seed in BEST_PLAN_BOX_SEEDS {
-        let gap = default_gap(&problem, seed, reference, &format!("seed {seed}"));
-        within_goal += usize::from(gap <= P95_GOAL);
-    }
+    let within_goal = seeds_within(&problem, &BEST_PLAN_BOX_SEEDS, P95_GOAL);
     assert_eq!(within_goal, BEST_PLAN_BOX_SEEDS.len(), "seeds within {P95_GOAL}");
 }

@@ -9,8 +9,10 @@
 use reform_bench::generator::{random_problem, ProblemSpec, Spread, TargetKind};
 use reform_core::objective::ReconfigurationObjective;
 use reform_core::optimizer::{Budget, Minimizer};
+use reform_core::plan::Plan;
+use reform_core::planner::{Planner, DEFAULT_BUDGET};
 use reform_core::problem::Problem;
-use reform_optimizers::Pso;
+use reform_optimizers::{Hybrid, Pso};
 
 /// Seeds of the independent search ([`independent_best_s`]).
 pub const INDEPENDENT_SEEDS: [u64; 4] = [1, 2, 3, 4];
@@ -60,4 +62,14 @@ pub fn independent_best_s(problem: &Problem) -> f64 {
             }
         })
         .fold(f64::INFINITY, f64::min)
+}
+
+/// The default's plan of `problem` with `seed` under the planner's default budget, which must
+/// succeed (the planner takes its own copy of the problem).
+pub fn default_plan(problem: &Problem, seed: u64) -> Plan {
+    let copy: Problem = serde_json::from_value(serde_json::to_value(problem).unwrap()).unwrap();
+    let planner = Planner::new(copy).unwrap();
+    let plan = planner.plan(&Hybrid::default(), DEFAULT_BUDGET, seed).unwrap();
+    assert!(plan.success(), "seed {seed}: {:?}", plan.violations());
+    plan
 }
