@@ -16,7 +16,8 @@
 //!
 //! The ladder: for each delay of [`ladder_delays`] (coarse to fine over `(0, max_delay]`, so
 //! that a wide band of feasible delays is met early wherever it lies; delay 0 is left to the
-//! placement search's aims), at each placement in the order given, every vertex of the
+//! placement search's aims; [`improving_ladder_delays`], down to eighths of the box, where a
+//! plan is to be beaten), at each placement in the order given, every vertex of the
 //! fractions in binary order. It stops at the first feasible candidate (better than the plan
 //! given, if one is: a placement and delay whose aimed T is not below it are skipped; the run
 //! keeps it, and the hybrid's fitted swarm and polish refine it) or when the run has counted
@@ -86,7 +87,11 @@ pub fn vertex_ladder_against(
         })
         .collect();
     let mut z = vec![0.0; k + 1 + n];
-    for delay in ladder_delays(max_delay) {
+    let delays = match beat {
+        None => ladder_delays(max_delay),
+        Some(_) => improving_ladder_delays(max_delay),
+    };
+    for delay in delays {
         z[k] = delay;
         for (placement, t) in placements.iter().zip(&earliest) {
             if placement.len() != k || beat.is_some_and(|b| t * (1.0 + delay) >= b.value) {
@@ -115,10 +120,34 @@ pub fn vertex_ladder_against(
 /// 3/4`, then `1/8, 3/8, ..`, each level halving the spacing while it stays at least half of
 /// [`LADDER_STEP`], then `max_delay` itself (16 delays for `max_delay` 1.5).
 pub fn ladder_delays(max_delay: f64) -> Vec<f64> {
+    delays_down_to(max_delay, LADDER_STEP * 0.5)
+}
+
+/// The delays of the ladder for a better plan ([`vertex_ladder_against`] with a plan to
+/// beat): as [`ladder_delays`], but always down to a spacing of `max_delay /`
+/// [`IMPROVING_DELAY_PARTS`] at least (8 delays for a box below 0.4).
+///
+/// Why: that ladder's box ends at the best plan's delay ([`crate::hybrid::fitted_max_delay`]),
+/// often a few hundredths (0.07 on the three-vehicle problem of
+/// [`crate::hybrid::LADDER_FACE_POINTS`]), where [`ladder_delays`] gives the box's end alone,
+/// whose candidates aim no earlier than the best and are all skipped.
+pub fn improving_ladder_delays(max_delay: f64) -> Vec<f64> {
+    delays_down_to(
+        max_delay,
+        (LADDER_STEP * 0.5).min(max_delay / IMPROVING_DELAY_PARTS as f64),
+    )
+}
+
+/// The finest division of the improving ladder's box ([`improving_ladder_delays`]).
+pub const IMPROVING_DELAY_PARTS: usize = 8;
+
+/// The delays in `(0, max_delay]` coarse to fine, halving the spacing while it stays at least
+/// `spacing` (and the parts at most [`MAX_LADDER_PARTS`]), then `max_delay` itself.
+fn delays_down_to(max_delay: f64, spacing: f64) -> Vec<f64> {
     let mut delays = vec![];
     let mut parts = 2usize;
-    // The spacing ends the loop first for any box below MAX_LADDER_PARTS * LADDER_STEP.
-    while max_delay / parts as f64 >= LADDER_STEP * 0.5 && parts <= MAX_LADDER_PARTS {
+    // The spacing ends the loop first for any box below MAX_LADDER_PARTS * 2 * spacing.
+    while max_delay / parts as f64 >= spacing && parts <= MAX_LADDER_PARTS {
         delays.extend((1..parts).step_by(2).map(|i| max_delay * i as f64 / parts as f64));
         parts *= 2;
     }

@@ -28,7 +28,8 @@
 //!    parametrisation, so that it also searches the basins found so far along the windows.
 //!    The vertex ladder ([`crate::fitted_ladder`]) runs first, out of the fitted swarm's
 //!    share: every vehicle at an end of its window, on a ladder of forming times, at the
-//!    corners of the placement box and at step 1's best candidate, until a first feasible plan
+//!    corners of the placement box, at points along its edges ([`LADDER_FACE_POINTS`], for a
+//!    box of two variables) and at step 1's best candidate, until a first feasible plan
 //!    (with up to [`LADDER_SHARE`] of the budget when no step before found one) or one better
 //!    than the best (with up to [`IMPROVING_LADDER_SHARE`]); that plan joins the fitted
 //!    swarm's start points.
@@ -182,6 +183,19 @@ pub const LADDER_SHARE: f64 = 0.2;
 /// every draw before, 1.7-2.7 % after; on two four-vehicle ones 10 % and 44 % below it in
 /// six and seven draws of eight). Half of it did the same within the draws' noise.
 pub const IMPROVING_LADDER_SHARE: f64 = 0.1;
+
+/// Where the vertex ladder tries each edge of a two-variable placement box, as fractions along
+/// it (its ends are the corners, tried before): a placement whose optimum lies on an edge, at
+/// the lowest `T(p)`, is otherwise left to the fitted swarm. On a three-vehicle line target of
+/// the wide bench population (problem 51 of base seed 8000) the optimum, 19.84 s, lies on the
+/// edge x = upper about half way along y, with the fractions near `(0.9, 1, 1)`; every seed
+/// draw of the default stopped at 20.65 s (y at its lower end), 3.5 % above the reference,
+/// and with these points every draw comes within 0.6 % below it. Over eight seed draws of the
+/// wide population (with the improving ladder's finer delays,
+/// [`crate::fitted_ladder::improving_ladder_delays`]) the runs more than 2 % above the
+/// reference went from 50 to 43 and the p95 from 0.76 % to 0.61 % (three vehicles: 24 to 17,
+/// 0.58 % to 0.20 %); the circles' figures stayed the same (docs/bench.md).
+pub const LADDER_FACE_POINTS: [f64; 3] = [0.25, 0.5, 0.75];
 
 /// Offset of the fitted swarm's random streams from the run's seed.
 pub const FITTED_STREAM: u64 = 0x7f4a_7c15;
@@ -487,7 +501,8 @@ fn best_feasible(run: &Run<'_>) -> Option<Fitness> {
 
 /// The placements of the vertex ladder: the corners of the placement box over its bounded,
 /// non-periodic variables (periodic ones at the placement search's best candidate's value) in
-/// increasing `T(p)`, then that candidate's own placement.
+/// increasing `T(p)`; with two such variables, the [`LADDER_FACE_POINTS`] of each of the
+/// box's four edges, in increasing `T(p)`; then that candidate's own placement.
 fn ladder_placements(run: &Run<'_>, search: &Search) -> Vec<Vec<f64>> {
     let Some(fit) = run.objective().placement_fit() else {
         return vec![];
@@ -505,8 +520,8 @@ fn ladder_placements(run: &Run<'_>, search: &Search) -> Vec<Vec<f64>> {
     if !free.is_empty() {
         for c in 0..(1usize << free.len()) {
             let mut p = base.clone();
-            for (b, &j) in free.iter().enumerate() {
-                p[j] = if (c >> b) & 1 == 1 {
+            for (bit, &j) in free.iter().enumerate() {
+                p[j] = if (c >> bit) & 1 == 1 {
                     space.upper[j]
                 } else {
                     space.lower[j]
@@ -516,8 +531,26 @@ fn ladder_placements(run: &Run<'_>, search: &Search) -> Vec<Vec<f64>> {
             corners.push((t, p));
         }
     }
-    corners.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut out: Vec<Vec<f64>> = corners.into_iter().map(|(_, p)| p).collect();
+    let by_earliest = |mut points: Vec<(f64, Vec<f64>)>| {
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        points.into_iter().map(|(_, p)| p)
+    };
+    let mut out: Vec<Vec<f64>> = by_earliest(corners).collect();
+    if let [a, b] = free[..] {
+        let mut edges: Vec<(f64, Vec<f64>)> = vec![];
+        for (j, along) in [(a, b), (b, a)] {
+            for side in [space.lower[j], space.upper[j]] {
+                for q in LADDER_FACE_POINTS {
+                    let mut p = base.clone();
+                    p[j] = side;
+                    p[along] = space.lower[along] + (space.upper[along] - space.lower[along]) * q;
+                    let t = fit.earliest(&p).map_or(f64::INFINITY, |e| e.latest_s);
+                    edges.push((t, p));
+                }
+            }
+        }
+        out.extend(by_earliest(edges));
+    }
     out.push(base);
     out
 }

@@ -18,7 +18,9 @@ use reform_core::placement_fit::PlacementFit;
 use reform_core::planner::DEFAULT_BUDGET;
 use reform_core::problem::Problem;
 use reform_core::CoreError;
-use reform_optimizers::fitted_ladder::{ladder_delays, vertex_ladder, LADDER_STEP};
+use reform_optimizers::fitted_ladder::{
+    improving_ladder_delays, ladder_delays, vertex_ladder, IMPROVING_DELAY_PARTS, LADDER_STEP,
+};
 use reform_optimizers::fitted_swarm::{FittedObjective, FIT_TOLERANCE};
 use reform_optimizers::hybrid::{LADDER_SHARE, UNPLANNED_MAX_DELAY};
 use reform_optimizers::Pso;
@@ -185,4 +187,69 @@ fn the_ladder_improves_a_corner_plan() {
             "seed {seed}: {t:.3} s against the independent {independent:.3} s"
         );
     }
+}
+
+/// The wide three-vehicle problem 8051 (a line abreast whose leader is searched in a 200 m
+/// box): its optimum lies on the box's edge x = upper, about half way along y. The default
+/// stopped at 20.648 s, with y at its lower end, in every one of eight seed draws (3.5 % above
+/// the bench's reference), and the ladder's edge points and finer delays reach that edge.
+const OPTIMUM_ON_AN_EDGE: u64 = 8051;
+
+/// A plan of 8051 found by the bench's reference (its PSO with uniformly started radii, seed
+/// 8053, 30,000 evaluations), rounded to a millimetre: leader (x, y), then the three radii.
+/// The test re-evaluates it, so it is a feasible T that an independent search reached.
+const REFERENCE_PLAN: [f64; 5] = [22.661, 394.922, 89.853, 89.853, 108.604];
+
+/// Seeds of the default: the problem's own and offsets 7 and 13 of the eight-draw measurement.
+const ON_AN_EDGE_SEEDS: [u64; 3] = [8051, 8058, 8064];
+
+/// How far above the reference's plan the default may stop: the p95 goal (0.5 %).
+const EDGE_GAP: f64 = 0.005;
+
+#[test]
+fn the_ladder_reaches_an_optimum_on_an_edge_of_the_box() {
+    let problem = wide_problem(3, OPTIMUM_ON_AN_EDGE);
+    let objective = ReconfigurationObjective::new(&problem).unwrap();
+    let reference = objective.evaluate(&REFERENCE_PLAN);
+    assert!(reference.is_feasible(), "the reference's plan: {reference:?}");
+    let space = objective.search_space();
+    assert_eq!(
+        REFERENCE_PLAN[0],
+        (space.upper[0] * 1e3).round() / 1e3,
+        "on the edge"
+    );
+    for seed in ON_AN_EDGE_SEEDS {
+        let t = default_plan(&problem, seed).formation_time_s;
+        println!(
+            "seed {seed}: {t:.3} s, the reference's plan {:.3} s",
+            reference.value
+        );
+        assert!(
+            t <= reference.value * (1.0 + EDGE_GAP),
+            "seed {seed}: {t:.3} s against the reference's {:.3} s",
+            reference.value
+        );
+    }
+}
+
+#[test]
+fn the_improving_ladder_divides_a_small_box() {
+    // A box of 0.072 (problem 8051's): eighths, coarse to fine, where the plain ladder gives
+    // the box's end alone.
+    let max_delay = 0.072;
+    assert_eq!(ladder_delays(max_delay), vec![max_delay]);
+    let delays = improving_ladder_delays(max_delay);
+    let parts = IMPROVING_DELAY_PARTS as f64;
+    assert_eq!(delays.len(), IMPROVING_DELAY_PARTS);
+    assert!((delays[0] - max_delay / 2.0).abs() < 1e-15, "{delays:?}");
+    let mut sorted = delays.clone();
+    sorted.sort_by(f64::total_cmp);
+    for (i, d) in sorted.iter().enumerate() {
+        let want = max_delay * (i + 1) as f64 / parts;
+        assert!((d - want).abs() < 1e-12, "{delays:?}");
+    }
+    // A wide box keeps the plain ladder's spacing.
+    assert_eq!(improving_ladder_delays(1.5), ladder_delays(1.5));
+    assert!(improving_ladder_delays(1.5).len() > IMPROVING_DELAY_PARTS);
+    assert!(LADDER_STEP * 0.5 <= 1.5 / parts);
 }
