@@ -19,8 +19,10 @@
 //! placement search's aims; [`improving_ladder_delays`], down to eighths of the box, where a
 //! plan is to be beaten), at each placement in the order given, every vertex of the
 //! fractions in binary order. It stops at the first feasible candidate (better than the plan
-//! given, if one is: a placement and delay whose aimed T is not below it are skipped; the run
-//! keeps it, and the hybrid's fitted swarm and polish refine it) or when the run has counted
+//! given, if one is: a placement and delay whose aimed T is not below it are skipped), whose
+//! delay it then bisects towards 0 at the same placement and vertex
+//! ([`earliest_feasible_delay`]; the run keeps the plan, and the hybrid's fitted swarm and
+//! polish refine it), or when the run has counted
 //! `stop_at` evaluations. Every fit and evaluation goes through the run's counted objective. On the
 //! five-vehicle problem above the first delay, 0.75, finds a plan at the corner after 61
 //! counted evaluations.
@@ -107,6 +109,7 @@ pub fn vertex_ladder_against(
                 }
                 if let Some(f) = fitted.evaluate_against(&z, beat) {
                     if f != UNFIT && f.is_feasible() && beat.is_none_or(|b| f.better_than(b)) {
+                        let (z, f) = earliest_feasible_delay(run, &fitted, z, f, stop_at);
                         return fitted.decision(&z).map(|x| (x, f));
                     }
                 }
@@ -114,6 +117,47 @@ pub fn vertex_ladder_against(
         }
     }
     None
+}
+
+/// Bisection steps of the delay of the ladder's plan ([`earliest_feasible_delay`]): 12 halve
+/// the bracket `[0, rung]` to a 4,096th of the rung (a hundredth of a second at a rung of
+/// 0.75 and `T(p)` of 60 s), for about 30 counted evaluations with three vehicles. On the wide
+/// bench population (eight seed draws) the runs more than 2 % above the reference went from 43
+/// to 41 with them (a three-vehicle corner problem 1.4-2.6 % above it instead of 1.8-3.1 %);
+/// 6 steps did the same.
+pub const DELAY_BISECTIONS: usize = 12;
+
+/// The earliest feasible delay of the ladder's plan `z` (fitness `f`) at its placement and
+/// vertex, by bisection of `[0, rung]` ([`DELAY_BISECTIONS`] steps; the rung is `z`'s delay,
+/// feasible): each midpoint that is feasible and earlier becomes the plan. Feasibility need not
+/// be monotone in the delay, so this is the lower end of a bracket, not the least feasible
+/// delay; the plan returned is never worse than `z`. Stops early at `stop_at` counted
+/// evaluations.
+pub fn earliest_feasible_delay(
+    run: &Run<'_>,
+    fitted: &FittedObjective<'_>,
+    mut z: Vec<f64>,
+    mut f: Fitness,
+    stop_at: usize,
+) -> (Vec<f64>, Fitness) {
+    let k = fitted.placement_dimension();
+    let (mut lo, mut hi) = (0.0, z[k]);
+    let mut trial = z.clone();
+    for _ in 0..DELAY_BISECTIONS {
+        if run.evaluations() >= stop_at || run.exhausted() {
+            break;
+        }
+        trial[k] = 0.5 * (lo + hi);
+        match fitted.evaluate_against(&trial, Some(&f)) {
+            Some(g) if g != UNFIT && g.is_feasible() => {
+                hi = trial[k];
+                f = g;
+                z.copy_from_slice(&trial);
+            }
+            _ => lo = trial[k],
+        }
+    }
+    (z, f)
 }
 
 /// The ladder's delays in `(0, max_delay]`, coarse to fine: `max_delay` times `1/2`, then `1/4,

@@ -19,7 +19,8 @@ use reform_core::planner::DEFAULT_BUDGET;
 use reform_core::problem::Problem;
 use reform_core::CoreError;
 use reform_optimizers::fitted_ladder::{
-    improving_ladder_delays, ladder_delays, vertex_ladder, IMPROVING_DELAY_PARTS, LADDER_STEP,
+    improving_ladder_delays, ladder_delays, vertex_ladder, DELAY_BISECTIONS, IMPROVING_DELAY_PARTS,
+    LADDER_STEP,
 };
 use reform_optimizers::fitted_swarm::{FittedObjective, FIT_TOLERANCE};
 use reform_optimizers::hybrid::{LADDER_SHARE, UNPLANNED_MAX_DELAY};
@@ -138,13 +139,31 @@ fn the_ladder_finds_the_corner_plan_that_the_swarms_miss() {
             "vehicle {i} at fraction {f}"
         );
     }
-    // It forms far later than the corner's earliest: at one of the ladder's delays.
+    // It forms far later than the corner's earliest: found at the ladder's first delay, then
+    // bisected towards 0 (fitted_ladder::earliest_feasible_delay).
     let delay = fitted.delay(x).unwrap();
+    let rung = ladder_delays(UNPLANNED_MAX_DELAY)[0];
+    assert!((0.6..=rung).contains(&delay), "delay {delay}, first rung {rung}");
+    // The bracket's lower end, a 2^-DELAY_BISECTIONS of the rung below, is no feasible plan as
+    // early at the same vertex (the bisection tried it, and its delay is above 0).
+    let mut z = fitted.coordinates(x).unwrap();
+    for f in &mut z[3..] {
+        *f = f.round();
+    }
+    z[2] = delay - rung / (1u64 << DELAY_BISECTIONS) as f64;
+    let earlier = fitted.evaluate(&z);
     assert!(
-        ladder_delays(UNPLANNED_MAX_DELAY)
-            .iter()
-            .any(|d| (d - delay).abs() <= LADDER_STEP * 0.5 && *d >= 0.6),
-        "delay {delay}"
+        !(earlier.is_feasible() && earlier.value < r.best.value),
+        "{earlier:?} against {:?}",
+        r.best
+    );
+    // And the bisection moved: the same vertex at the rung itself forms later.
+    z[2] = rung;
+    let at_rung = fitted.evaluate(&z);
+    assert!(
+        at_rung.is_feasible() && r.best.value < at_rung.value * (1.0 - FIT_TOLERANCE),
+        "{at_rung:?} against {:?}",
+        r.best
     );
     println!(
         "ladder: {:.3} s at delay {delay:.3}, fractions {:?}",
