@@ -132,7 +132,7 @@ pub const DELAY_BISECTIONS: usize = 12;
 /// feasible): each midpoint that is feasible and earlier becomes the plan. Feasibility need not
 /// be monotone in the delay, so this is the lower end of a bracket, not the least feasible
 /// delay; the plan returned is never worse than `z`. Stops early at `stop_at` counted
-/// evaluations.
+/// evaluations; a `z` of another dimension than `fitted`'s is returned as it is.
 pub fn earliest_feasible_delay(
     run: &Run<'_>,
     fitted: &FittedObjective<'_>,
@@ -141,6 +141,9 @@ pub fn earliest_feasible_delay(
     stop_at: usize,
 ) -> (Vec<f64>, Fitness) {
     let k = fitted.placement_dimension();
+    if z.len() != fitted.dimension() {
+        return (z, f);
+    }
     let (mut lo, mut hi) = (0.0, z[k]);
     let mut trial = z.clone();
     for _ in 0..DELAY_BISECTIONS {

@@ -190,9 +190,10 @@ pub const IMPROVING_LADDER_SHARE: f64 = 0.1;
 /// the wide bench population (problem 51 of base seed 8000) the optimum, 19.84 s, lies on the
 /// edge x = upper about half way along y, with the fractions near `(0.9, 1, 1)`; every seed
 /// draw of the default stopped at 20.65 s (y at its lower end), 3.5 % above the reference,
-/// and with these points every draw comes within 0.6 % below it. Over eight seed draws of the
-/// wide population (with the improving ladder's finer delays,
-/// [`crate::fitted_ladder::improving_ladder_delays`]) the runs more than 2 % above the
+/// and with these points and the improving ladder's finer delays
+/// ([`crate::fitted_ladder::improving_ladder_delays`], either alone does not reach it) every
+/// draw comes within 0.6 % below it. Over eight seed draws of the wide population (with both)
+/// the runs more than 2 % above the
 /// reference went from 50 to 43 and the p95 from 0.76 % to 0.61 % (three vehicles: 24 to 17,
 /// 0.58 % to 0.20 %); the circles' figures stayed the same (docs/bench.md).
 pub const LADDER_FACE_POINTS: [f64; 3] = [0.25, 0.5, 0.75];
