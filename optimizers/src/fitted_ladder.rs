@@ -122,9 +122,9 @@ pub fn vertex_ladder_against(
 /// Bisection steps of the delay of the ladder's plan ([`earliest_feasible_delay`]): 12 halve
 /// the bracket `[0, rung]` to a 4,096th of the rung (a hundredth of a second at a rung of
 /// 0.75 and `T(p)` of 60 s), for about 30 counted evaluations with three vehicles. On the wide
-/// bench population (eight seed draws) the runs more than 2 % above the reference went from 43
-/// to 41 with them (a three-vehicle corner problem 1.4-2.6 % above it instead of 1.8-3.1 %);
-/// 6 steps did the same.
+/// bench population (eight seed draws) 41 runs of 1,472 are more than 2 % above the reference
+/// with them, 43 without (a three-vehicle corner problem 1.4-2.6 % above it, against
+/// 1.8-3.1 %); 6 steps do the same.
 pub const DELAY_BISECTIONS: usize = 12;
 
 /// The earliest feasible delay of the ladder's plan `z` (fitness `f`) at its placement and

@@ -175,13 +175,13 @@ pub const LADDER_SHARE: f64 = 0.2;
 
 /// Share of the budget the vertex ladder may take at the start of step 2b when a feasible plan
 /// is known, for one better than it (its delays up to [`fitted_max_delay`]), out of the fitted
-/// swarm's share. On the wide bench population, over eight draws of every swarm's seed, it
-/// lowered the runs more than 0.5 % above the reference from 90 of 1,472 to 86, more than 10 %
-/// from 17 to 16 and the p95 gap from 0.81 % to 0.76 %, and the mean gap from +0.06 % to
-/// -0.26 % (the runs more than 1 % below the reference from 35 to 49: on a three-vehicle
-/// problem whose optimum lies in a corner of the placement box, 6-9 % above the reference in
-/// every draw before, 1.7-2.7 % after; on two four-vehicle ones 10 % and 44 % below it in
-/// six and seven draws of eight). Half of it did the same within the draws' noise.
+/// swarm's share. On the wide bench population, over eight draws of every swarm's seed (with
+/// the ladder at the corners and the placement search's best candidate only), with it 86 of
+/// 1,472 runs are more than 0.5 % above the reference, 16 more than 10 %, the p95 gap is
+/// 0.76 % and the mean gap -0.26 %; without it 90, 17, 0.81 % and +0.06 %. A three-vehicle
+/// problem whose optimum lies in a corner of the placement box is 1.7-2.7 % above the
+/// reference in every draw with it, 6-9 % without. Half of it does the same within the
+/// draws' noise.
 pub const IMPROVING_LADDER_SHARE: f64 = 0.1;
 
 /// Where the vertex ladder tries each edge of a two-variable placement box, as fractions along
@@ -189,13 +189,13 @@ pub const IMPROVING_LADDER_SHARE: f64 = 0.1;
 /// the lowest `T(p)`, is otherwise left to the fitted swarm. On a three-vehicle line target of
 /// the wide bench population (problem 51 of base seed 8000) the optimum, 19.84 s, lies on the
 /// edge x = upper about half way along y, with the fractions near `(0.9, 1, 1)`; every seed
-/// draw of the default stopped at 20.65 s (y at its lower end), 3.5 % above the reference,
-/// and with these points and the improving ladder's finer delays
+/// draw of the default without these points stops at 20.65 s (y at its lower end), 3.5 % above
+/// the reference; with them and the improving ladder's finer delays
 /// ([`crate::fitted_ladder::improving_ladder_delays`], either alone does not reach it) every
-/// draw comes within 0.6 % below it. Over eight seed draws of the wide population (with both)
-/// the runs more than 2 % above the
-/// reference went from 50 to 43 and the p95 from 0.76 % to 0.61 % (three vehicles: 24 to 17,
-/// 0.58 % to 0.20 %); the circles' figures stayed the same (docs/bench.md).
+/// draw comes within 0.6 % below it. Over eight seed draws of the wide population, with both
+/// 43 runs of 1,472 are more than 2 % above the reference and the p95 is 0.61 % (three
+/// vehicles: 17 and 0.20 %), without them 50 and 0.76 % (24 and 0.58 %); the circles' figures
+/// are the same either way (docs/bench.md).
 pub const LADDER_FACE_POINTS: [f64; 3] = [0.25, 0.5, 0.75];
 
 /// Offset of the fitted swarm's random streams from the run's seed.
@@ -350,13 +350,12 @@ impl Hybrid {
         // The vertex ladder first, within the fitted swarm's share: for a first feasible plan,
         // or for one better than the best.
         let best = best_feasible(run);
-        let (share, max_delay) = match best {
-            None => (LADDER_SHARE, UNPLANNED_MAX_DELAY),
-            Some(f) => (
-                IMPROVING_LADDER_SHARE,
-                fitted_max_delay(Some(f.value), search.lowest_screened_s()),
-            ),
+        let share = if best.is_some() {
+            IMPROVING_LADDER_SHARE
+        } else {
+            LADDER_SHARE
         };
+        let max_delay = fitted_max_delay(best.map(|f| f.value), search.lowest_screened_s());
         let start = run.evaluations();
         let cap = (self.cap(run.budget()) as f64 * share) as usize;
         let placements = ladder_placements(run, search);
@@ -517,6 +516,7 @@ fn ladder_placements(run: &Run<'_>, search: &Search) -> Vec<Vec<f64>> {
     let free: Vec<usize> = (0..k)
         .filter(|&j| !space.periodic[j] && space.upper[j] > space.lower[j])
         .collect();
+    let earliest_s = |p: &[f64]| fit.earliest(p).map_or(f64::INFINITY, |e| e.latest_s);
     let mut corners: Vec<(f64, Vec<f64>)> = vec![];
     if !free.is_empty() {
         for c in 0..(1usize << free.len()) {
@@ -528,8 +528,7 @@ fn ladder_placements(run: &Run<'_>, search: &Search) -> Vec<Vec<f64>> {
                     space.lower[j]
                 };
             }
-            let t = fit.earliest(&p).map_or(f64::INFINITY, |e| e.latest_s);
-            corners.push((t, p));
+            corners.push((earliest_s(&p), p));
         }
     }
     let by_earliest = |mut points: Vec<(f64, Vec<f64>)>| {
@@ -545,8 +544,7 @@ fn ladder_placements(run: &Run<'_>, search: &Search) -> Vec<Vec<f64>> {
                     let mut p = base.clone();
                     p[j] = side;
                     p[along] = space.lower[along] + (space.upper[along] - space.lower[along]) * q;
-                    let t = fit.earliest(&p).map_or(f64::INFINITY, |e| e.latest_s);
-                    edges.push((t, p));
+                    edges.push((earliest_s(&p), p));
                 }
             }
         }

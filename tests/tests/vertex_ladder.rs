@@ -189,8 +189,8 @@ const BETTER_AT_CORNER: u64 = 8032;
 /// Seeds of the default: the problem's own and offsets 7 and 13 of the eight-draw measurement.
 const BETTER_AT_CORNER_SEEDS: [u64; 3] = [8032, 8039, 8045];
 
-/// How far above the independent search the default may stop: the goal for the
-/// largest gap (2 %) plus the ladder's spacing left to the polish, about 1 %.
+/// How far above the independent search the default may stop: the goal for the largest gap
+/// (2 %, docs/bench.md) plus the ladder's spacing left to the polish, about 1 %.
 const CORNER_GAP: f64 = 0.03;
 
 #[test]
@@ -222,7 +222,8 @@ const REFERENCE_PLAN: [f64; 5] = [22.661, 394.922, 89.853, 89.853, 108.604];
 /// Seeds of the default: the problem's own and offsets 7 and 13 of the eight-draw measurement.
 const ON_AN_EDGE_SEEDS: [u64; 3] = [8051, 8058, 8064];
 
-/// How far above the reference's plan the default may stop: the p95 goal (0.5 %).
+/// How far above the reference's plan the default may stop: the goal for the p95 gap (0.5 %,
+/// docs/bench.md).
 const EDGE_GAP: f64 = 0.005;
 
 #[test]

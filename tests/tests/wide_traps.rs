@@ -2,12 +2,12 @@
 //! triangle targets whose leader is searched in a 200 m box, R_min, speed range and d_min drawn
 //! per problem): problems on which the previous default (the placement search, then one
 //! swarm seeded with its candidates) stopped 34-107 % above a plan that the paper's PSO finds
-//! with another seed (the bench's run of each at 6,000 evaluations). The default must now come
+//! with another seed (the bench's run of each at 6,000 evaluations). The default must come
 //! within [`TRAP_LEFT`] of an independent search run here (`wide_problem::independent_best_s`):
 //! the best of the paper's PSO with four seeds, each with ten times the planner's default PSO
 //! budget, over the same objective. That search is not exhaustive (a feasible T, so an upper bound of the
 //! optimum): the check is that the default has left the trap, not that it is optimal. The
-//! issue's goal of 2 % is not met on all of them (one line stays 6 % above, docs/bench.md).
+//! goal of 2 % for the largest gap (docs/bench.md) is not met on all of them (one line stays 6 % above, docs/bench.md).
 
 #[path = "common/wide_problem.rs"]
 mod wide_problem;
@@ -22,7 +22,7 @@ use reform_optimizers::Pso;
 use wide_problem::{default_plan, independent_best_s, wide_problem};
 
 /// Within 10 % of the independent search: out of the traps (the previous default was 34-107 %
-/// above), not yet at the 2 % (one of the three is 6 % above).
+/// above), not yet at the goal of 2 % (one of the three is 6 % above).
 const TRAP_LEFT: f64 = 0.10;
 
 /// The trapped problems: (base seed of the wide three-vehicle sweep + index, the previous
@@ -164,7 +164,7 @@ const THREE_BASINS: u64 = 9041;
 /// eight-draw measurement, docs/bench.md).
 const THREE_BASIN_SEEDS: [u64; 3] = [9041, 9048, 9054];
 
-/// The goal for the largest gap, met here with two of the three seeds (the third
+/// The goal for the largest gap (docs/bench.md), met here with two of the three seeds (the third
 /// stops in the 67.9 s basin, about 6 % above).
 const BASIN_GAP: f64 = 0.02;
 
@@ -199,7 +199,7 @@ const BEST_PLAN_BOX: u64 = 9001;
 /// measurement (docs/bench.md).
 const BEST_PLAN_BOX_SEEDS: [u64; 4] = [9001, 9008, 9014, 9030];
 
-/// The goal for the p95 gap.
+/// The goal for the p95 gap (docs/bench.md).
 const P95_GOAL: f64 = 0.005;
 
 #[test]
