@@ -16,13 +16,33 @@
 //! ([`FittedObjective::coordinates`]); it polls `z +- step e_j` for each coordinate in turn
 //! (each step a fraction of the coordinate's range, [`INITIAL_STEP`]), moves to the first
 //! point that is better by the planner's feasibility rules and keeps stepping that way while
-//! it improves; after a poll of every coordinate without a move it halves the step, and it
-//! stops below [`MIN_STEP`] or when its evaluations are spent. Every evaluation goes through
-//! the run's counted objective, so it is counted and the run keeps the best plan.
+//! it improves; after a poll of every coordinate without a move it polls the `2 d` orthogonal
+//! directions of OrthoMADS ([`householder_directions`]; Abramson, Audet, Dennis and Le
+//! Digabel 2009), turned at every step size, the same way, and only when none of them moves
+//! either it halves the step. It stops below [`MIN_STEP`] or when its evaluations are spent.
+//! Every evaluation goes through the run's counted objective, so it is counted and the run
+//! keeps the best plan.
 //!
-//! **Where it can fail.** It is a local method: it converges to a point where no coordinate
-//! move of the final step improves (with the separation active a better point may need a
-//! diagonal move), and it never leaves the basin of its start.
+//! **Each fit stays near the plan it moves from** ([`FittedObjective::decision_near`]): one
+//! point `z` can be met by more than one plan (a vehicle on a radius whose path has the aimed
+//! length, or on a shorter radius with its path elongated, docs/model.md (13b)), and a fit over
+//! the whole radius interval can give another plan than the start. On a four-vehicle problem
+//! of the wide bench population (problem 28 of base seed 9000) the default's 37.400 s plan
+//! elongates one vehicle at `R_min`; the fit of the plan's own coordinates meets a jump of
+//! that vehicle's length instead and moves T to 73.8 s, a plan infeasible by 18 m, with radii
+//! of 162-243 m where the plan's are 84-120 m. The polish started from that plan and never
+//! improved the run's; near the start's radii it reaches 37.18 s within 1,500 evaluations
+//! (the bench reference's plan: 37.133 s).
+//!
+//! Why the turned directions: with the separation active along a diagonal of `z` (a placement
+//! move that needs a vehicle's speed to move with it), no coordinate step improves, and the
+//! compass search stops at a point of the separation's boundary that is not a local optimum
+//! along it: the reason MADS polls directions that grow dense (Audet and Dennis, "Mesh
+//! adaptive direct search algorithms for constrained optimization", SIAM J. Optim. 17(1),
+//! 2006).
+//!
+//! **Where it can fail.** It is a local method: it converges to a point where no poll
+//! direction of the final step improves, and it never leaves the basin of its start.
 
 use crate::fitted_swarm::{FittedObjective, MAX_DELAY, UNFIT};
 use reform_core::executor::Run;
@@ -38,7 +58,7 @@ pub const INITIAL_STEP: f64 = 1.0 / 64.0;
 /// of a window).
 pub const MIN_STEP: f64 = INITIAL_STEP / 64.0;
 
-/// Polishes `x` by compass search over the fitted view of `run`'s objective until the run has
+/// Polishes `x` by a compass search with turned polls over the fitted view of `run`'s objective until the run has
 /// counted `stop_at` evaluations or the step is below [`MIN_STEP`] (module docs). Returns the
 /// best decision vector it reached and its fitness when that is better than the fitted start
 /// (`None` also when the objective has no placement-level view or `x` no fitted point).
@@ -51,48 +71,119 @@ pub fn polish(run: &Run<'_>, x: &[f64], stop_at: usize) -> Option<(Vec<f64>, Fit
     let fitted = fitted.with_max_delay(start_delay.max(MAX_DELAY)).ok()?;
     let space = fitted.search_space(run.space()).ok()?;
     let spent = |run: &Run<'_>| run.evaluations() >= stop_at || run.exhausted();
-    let mut z = fitted.coordinates(x)?;
-    let start = fitted.evaluate(&z);
+    let z = fitted.coordinates(x)?;
+    // Each fit stays near the plan it moves from (FittedObjective::decision_near): the start's
+    // own radii reproduce it, where a fit of the whole radius interval can land on another
+    // branch of the lengths.
+    let (start, at) = fitted.evaluate_near(&z, Some(x), None)?;
     if start == UNFIT {
         // No fit reaches the start (it sits on a jump of a length, say): nothing to polish.
         return None;
     }
-    let mut best = start;
+    let mut poll = Poll { z, best: start, at };
     let ranges: Vec<f64> = space.lower.iter().zip(&space.upper).map(|(l, u)| u - l).collect();
+    let d = poll.z.len();
     let mut step = INITIAL_STEP;
+    let mut level = 0;
     while step >= MIN_STEP && !spent(run) {
         let mut moved = false;
-        for j in 0..z.len() {
+        for j in 0..d {
             for sign in [1.0, -1.0] {
-                // The line move: keep stepping along (j, sign) while it improves.
-                loop {
-                    if spent(run) {
-                        break;
-                    }
-                    let mut trial = z.clone();
-                    trial[j] += sign * step * ranges[j];
-                    space.project(&mut trial);
-                    if trial[j] == z[j] {
-                        break;
-                    }
-                    match fitted.evaluate_against(&trial, Some(&best)) {
-                        Some(f) if f.better_than(&best) => {
-                            z = trial;
-                            best = f;
-                            moved = true;
-                        }
-                        _ => break,
-                    }
+                let mut dir = vec![0.0; d];
+                dir[j] = sign;
+                moved |= poll.line(&fitted, &space, &dir, step, &ranges, || spent(run));
+            }
+        }
+        if !moved {
+            // The coordinates' poll failed: the turned directions before the step halves.
+            for dir in householder_directions(d, level) {
+                moved |= poll.line(&fitted, &space, &dir, step, &ranges, || spent(run));
+                if moved {
+                    break;
                 }
             }
         }
         if !moved {
             step *= 0.5;
+            level += 1;
         }
     }
+    let Poll { best, at, .. } = poll;
     if best.better_than(&start) {
-        fitted.decision(&z).map(|x| (x, best))
+        at.map(|x| (x, best))
     } else {
         None
     }
+}
+
+/// Where the search is: the point, its fitness and its decision vector.
+struct Poll {
+    z: Vec<f64>,
+    best: Fitness,
+    at: Option<Vec<f64>>,
+}
+
+impl Poll {
+    /// The line move along `dir` (scaled by `step` of each range): keep stepping while it
+    /// improves; whether it moved.
+    fn line(
+        &mut self,
+        fitted: &FittedObjective<'_>,
+        space: &reform_core::optimizer::SearchSpace,
+        dir: &[f64],
+        step: f64,
+        ranges: &[f64],
+        spent: impl Fn() -> bool,
+    ) -> bool {
+        let mut moved = false;
+        loop {
+            if spent() {
+                return moved;
+            }
+            let mut trial = self.z.clone();
+            for ((t, d), r) in trial.iter_mut().zip(dir).zip(ranges) {
+                *t += d * step * r;
+            }
+            space.project(&mut trial);
+            if trial == self.z {
+                return moved;
+            }
+            match fitted.evaluate_near(&trial, self.at.as_deref(), Some(&self.best)) {
+                Some((f, Some(moved_to))) if f.better_than(&self.best) => {
+                    self.z = trial;
+                    self.best = f;
+                    self.at = Some(moved_to);
+                    moved = true;
+                }
+                _ => return moved,
+            }
+        }
+    }
+}
+
+/// The `2 d` poll directions of OrthoMADS (Abramson, Audet, Dennis and Le Digabel,
+/// "OrthoMADS: a deterministic MADS instance with orthogonal directions", SIAM J. Optim.
+/// 20(2), 2009) at poll `level`: the columns of the Householder matrix `H = I - 2 v v^T / |v|^2`
+/// and their negatives, `v` a point of the additive recurrence `frac(0.5 + i a_1 + level a_2)`
+/// mapped to `[-1, 1]^d`, so that the directions turn from one level to the next.
+pub fn householder_directions(d: usize, level: usize) -> Vec<Vec<f64>> {
+    // The R2 sequence's constants (the plastic number's powers), a low-discrepancy recurrence.
+    const A1: f64 = 0.754_877_666_246_692_7;
+    const A2: f64 = 0.569_840_290_998_053_2;
+    let v: Vec<f64> = (0..d)
+        .map(|i| 2.0 * (0.5 + (i + 1) as f64 * A1 + level as f64 * A2).fract() - 1.0)
+        .collect();
+    let norm2: f64 = v.iter().map(|x| x * x).sum();
+    if norm2 <= 0.0 {
+        return vec![];
+    }
+    let mut out = Vec::with_capacity(2 * d);
+    for j in 0..d {
+        let col: Vec<f64> = (0..d)
+            .map(|i| f64::from(u8::from(i == j)) - 2.0 * v[i] * v[j] / norm2)
+            .collect();
+        out.push(col.iter().map(|x| -x).collect());
+        out.push(col);
+    }
+    out
 }

@@ -141,7 +141,18 @@ impl<'a> FittedObjective<'a> {
     /// The decision vector `(placement, radii)` of `z`, fitted (`None`: no fit, a slot that
     /// cannot be reached or a vehicle that cannot arrive as late as T on any radius).
     pub fn decision(&self, z: &[f64]) -> Option<Vec<f64>> {
+        self.decision_near(z, None)
+    }
+
+    /// [`FittedObjective::decision`] with each vehicle's radius fitted near the radius of the
+    /// decision vector `near` where its aim can be met there ([`FitAim::near_radii_m`]; `None`,
+    /// or `near` of another dimension: as `decision`). `decision_near(coordinates(x), x)` is
+    /// `x` itself up to the fit's tolerance, where `decision(coordinates(x))` can be another
+    /// plan: a vehicle that `x` elongates at its radius (often `R_min`) is fitted to another
+    /// radius, or its fit meets a jump of the length with no elongation and moves T later.
+    pub fn decision_near(&self, z: &[f64], near: Option<&[f64]>) -> Option<Vec<f64>> {
         let k = self.k;
+        let near_radii_m = near.filter(|x| x.len() == k + self.n).map(|x| &x[k..]);
         let placement = &z[..k];
         let earliest = self.fit.earliest(placement)?;
         if !earliest.latest_s.is_finite() {
@@ -153,6 +164,7 @@ impl<'a> FittedObjective<'a> {
             vehicle_fractions: Some(&z[k + 1..]),
             tolerance: FIT_TOLERANCE,
             elongate: true,
+            near_radii_m,
         };
         self.fit.fit(placement, &earliest, aim)?.x
     }
@@ -184,6 +196,23 @@ impl<'a> FittedObjective<'a> {
             return None;
         }
         Some((w.formation_time_s / earliest - 1.0, w))
+    }
+}
+
+impl FittedObjective<'_> {
+    /// The inner objective's fitness of `decision_near(z, near)` against `bound`
+    /// ([`Objective::evaluate_against`]), with that decision vector; a `z` without a fit is
+    /// the fitness of no fit (infeasible, worse than any candidate) with no decision vector.
+    pub fn evaluate_near(
+        &self,
+        z: &[f64],
+        near: Option<&[f64]>,
+        bound: Option<&Fitness>,
+    ) -> Option<(Fitness, Option<Vec<f64>>)> {
+        match self.decision_near(z, near) {
+            Some(x) => self.inner.evaluate_against(&x, bound).map(|f| (f, Some(x))),
+            None => Some((UNFIT, None)),
+        }
     }
 }
 

@@ -591,6 +591,7 @@ impl Search {
                             vehicle_fractions: Some(&g),
                             tolerance: REPAIR_TOLERANCE,
                             elongate: start_aim.elongate,
+                            near_radii_m: None,
                         };
                         let Some(fitted) = cx.fit.fit(p, e, aim) else {
                             self.exhausted = true;

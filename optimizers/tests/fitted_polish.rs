@@ -6,7 +6,7 @@ use reform_core::objective::ReconfigurationObjective;
 use reform_core::optimizer::{Budget, Objective};
 use reform_core::placement_fit::PlacementFit;
 use reform_core::CoreError;
-use reform_optimizers::fitted_polish::polish;
+use reform_optimizers::fitted_polish::{householder_directions, polish};
 use reform_optimizers::fitted_swarm::{FittedObjective, FIT_TOLERANCE, MAX_DELAY};
 use reform_scenario::paper_cases::triangle_to_circle;
 
@@ -134,4 +134,37 @@ fn the_polish_climbs_back_to_the_paper_optimum() {
     // It is the planner's own plan: feasible and of that forming time when evaluated afresh.
     let again = objective.evaluation(&result.best_x).unwrap();
     assert!((again.formation_time_s - t).abs() < 1e-2);
+}
+
+#[test]
+fn the_turned_poll_directions_are_an_orthonormal_basis_and_its_negatives() {
+    for d in [3, 6, 8] {
+        let mut previous: Option<Vec<Vec<f64>>> = None;
+        for level in 0..6 {
+            let dirs = householder_directions(d, level);
+            assert_eq!(dirs.len(), 2 * d);
+            let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+            // Pairs (-h_j, h_j): the columns h_j of a Householder matrix, orthonormal.
+            for j in 0..d {
+                let (minus, plus) = (&dirs[2 * j], &dirs[2 * j + 1]);
+                assert!(minus.iter().zip(plus).all(|(a, b)| a == &-b));
+                for k in 0..d {
+                    let expected = if j == k { 1.0 } else { 0.0 };
+                    assert!(
+                        (dot(plus, &dirs[2 * k + 1]) - expected).abs() < 1e-12,
+                        "d {d} level {level}"
+                    );
+                }
+            }
+            // Not the coordinate directions, which the compass poll has tried already.
+            assert!(dirs
+                .iter()
+                .all(|v| v.iter().filter(|x| x.abs() > 1e-12).count() > 1));
+            // Turned from one level to the next.
+            if let Some(p) = &previous {
+                assert_ne!(p, &dirs);
+            }
+            previous = Some(dirs);
+        }
+    }
 }

@@ -36,6 +36,7 @@ fn fitted_candidates_hold_their_fractions() {
             vehicle_fractions: Some(&fractions),
             tolerance: FIT_TOLERANCE,
             elongate: true,
+            near_radii_m: None,
         };
         let fit = objective.fit(&z[..k], &e, aim).unwrap();
         let Some(x) = fitted.decision(&z) else {

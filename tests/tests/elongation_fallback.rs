@@ -113,6 +113,7 @@ fn each_vehicle_is_fitted_to_its_own_window_fraction() {
             vehicle_fractions: Some(&fractions),
             tolerance,
             elongate: false,
+            near_radii_m: None,
         };
         let fitted = objective.fit(&p, &e, aim).unwrap();
         let Some(x) = fitted.x else { continue };

@@ -8,16 +8,16 @@
 //! loops to keep their separation). Its plan here is the paper's PSO's with its radii started
 //! uniformly, a search independent of the fitted one.
 
+#[path = "common/polish_only.rs"]
+mod polish_only;
 #[path = "common/wide_problem.rs"]
 mod wide_problem;
 
-use reform_core::executor::{Executor, Run, Solver, Step};
+use polish_only::polish_alone;
 use reform_core::objective::ReconfigurationObjective;
 use reform_core::optimizer::{Budget, Minimizer, Objective};
 use reform_core::placement_fit::PlacementFit;
 use reform_core::problem::Problem;
-use reform_core::CoreError;
-use reform_optimizers::fitted_polish::polish;
 use reform_optimizers::fitted_swarm::{FittedObjective, FIT_TOLERANCE, MAX_DELAY};
 use reform_optimizers::hybrid::{fitted_max_delay, MIN_FITTED_MAX_DELAY, UNPLANNED_MAX_DELAY};
 use reform_optimizers::{BoundedInit, Pso};
@@ -133,47 +133,18 @@ fn the_delay_box_is_checked_and_follows_the_best_plan() {
     assert!((fitted_max_delay(Some(50.0), Some(20.0)) - 1.5).abs() < 1e-12);
 }
 
-/// A solver that evaluates one start and polishes it: the polish alone in a run.
-#[derive(Debug)]
-struct PolishOnly {
-    start: Vec<f64>,
-}
-
-impl Solver for PolishOnly {
-    type State = ();
-
-    fn name(&self) -> String {
-        "polish-only".into()
-    }
-
-    fn init(&self, run: &Run<'_>) -> Result<(), CoreError> {
-        run.evaluate(&self.start);
-        Ok(())
-    }
-
-    fn next_iter(&self, run: &Run<'_>, _state: &mut ()) -> Result<Step, CoreError> {
-        let found = polish(run, &self.start, 2_000);
-        if let Some((_, f)) = found {
-            let start = run.objective().evaluate(&self.start);
-            // The polish returns a plan only when it beats its start: the start itself, not
-            // the point of a box that cuts its delay.
-            assert!(f.better_than(&start), "polished {f:?} from {start:?}");
-        }
-        Ok(Step::Done)
-    }
-}
-
 #[test]
 fn the_polish_of_a_late_plan_starts_from_the_plan_itself() {
     let problem = late_problem();
     let objective = ReconfigurationObjective::new(&problem).unwrap();
     let x = plan_of(&objective);
     let start = objective.evaluate(&x);
-    let space = objective.search_space().clone();
-    let solver = PolishOnly { start: x };
-    let result = Executor::new(&solver, &objective, &space, Budget::Evaluations(3000), 0)
-        .run()
-        .unwrap();
+    let (result, found) = polish_alone(&objective, &x, 3000, 2_000);
+    if let Some((_, f)) = found {
+        // The polish returns a plan only when it beats its start: the start itself, not the
+        // point of a box that cuts its delay.
+        assert!(f.better_than(&start), "polished {f:?} from {start:?}");
+    }
     assert!(result.best.is_feasible());
     assert!(
         result.best.value <= start.value,

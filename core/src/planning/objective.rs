@@ -881,6 +881,8 @@ struct VehicleAim {
     elongate: bool,
     /// It sets the forming time: its earliest arrival aimed at T itself.
     critical: bool,
+    /// The radius to stay near ([`FitAim::near_radii_m`]).
+    near_m: Option<f64>,
 }
 
 /// The outcome of fitting one vehicle's radius to a forming time.
@@ -948,6 +950,7 @@ impl ReconfigurationObjective<'_> {
             tolerance,
             elongate,
             critical,
+            near_m,
         } = aim;
         let k = self.free.len();
         let (mut lo, mut hi) = (self.space.lower[k + i], self.space.upper[k + i]);
@@ -966,6 +969,14 @@ impl ReconfigurationObjective<'_> {
             }
         };
         let holds = |w: [f64; 2]| w[0] <= t + 0.5 * T_TIE_RESOLUTION_S && w[1] >= t;
+        if let Some(near) = near_m.filter(|r| *r >= lo && *r <= hi) {
+            let aimed = |w: [f64; 2]| holds(w) && (w[1] - aim_s).abs() <= tolerance_s;
+            if let Some(fit) =
+                self.fit_vehicle_near(i, slot, t, near, [lo, hi], (&long, &aimed), elongate, queries)
+            {
+                return fit;
+            }
+        }
         let Some(w_lo) = self.window_at(i, slot, lo, queries) else {
             return VehicleFit::TooShort;
         };
@@ -1040,6 +1051,80 @@ impl ReconfigurationObjective<'_> {
         } else {
             VehicleFit::LaterThan(w_high[0])
         }
+    }
+}
+
+/// A test of a vehicle's arrival window `[earliest, latest]`, seconds.
+type WindowTest<'a> = dyn Fn([f64; 2]) -> bool + 'a;
+
+/// The first step of the search for a bracket around a radius to stay near
+/// ([`FitAim::near_radii_m`]), as a fraction of the radius interval: a sixty-fourth, doubled
+/// each step (so at most 7 steps each way reach the interval's ends).
+const NEAR_FIRST_STEP: f64 = 1.0 / 64.0;
+
+impl ReconfigurationObjective<'_> {
+    /// Vehicle `i`'s fit near the radius `near` (within `bounds`, its radius interval):
+    /// `near` itself when its window meets the aim (`aimed`), or, its path too short there,
+    /// when the evaluation elongates it to `t` and the fraction is 0 (as the plan it comes
+    /// from); else the aim met between `near` and the nearest radius on the other side of it
+    /// (`long` changes), found by steps doubling away from `near` in both directions and then
+    /// bisection. `None`: no such bracket within the interval (the caller searches all of it).
+    #[allow(clippy::too_many_arguments, reason = "the fit's own state, passed through")]
+    fn fit_vehicle_near(
+        &self,
+        i: usize,
+        slot: Pose,
+        t: f64,
+        near: f64,
+        bounds: [f64; 2],
+        (long, aimed): (&WindowTest<'_>, &WindowTest<'_>),
+        elongate: bool,
+        queries: &mut usize,
+    ) -> Option<VehicleFit> {
+        let w_near = self.window_at(i, slot, near, queries)?;
+        if aimed(w_near) {
+            return Some(VehicleFit::Radius(near));
+        }
+        if elongate && w_near[1] < t && self.elongates_to(i, slot, near, t, queries) {
+            return Some(VehicleFit::Elongated(near));
+        }
+        let side = long(w_near);
+        let width = bounds[1] - bounds[0];
+        let mut step = NEAR_FIRST_STEP * width;
+        let mut inside = near;
+        let mut outside = None;
+        while outside.is_none() && step <= 2.0 * width {
+            for r in [near - step, near + step] {
+                if r < bounds[0] - 0.5 * step || r > bounds[1] + 0.5 * step {
+                    continue;
+                }
+                let r = r.clamp(bounds[0], bounds[1]);
+                let w = self.window_at(i, slot, r, queries)?;
+                if aimed(w) {
+                    return Some(VehicleFit::Radius(r));
+                }
+                if long(w) != side {
+                    outside = Some(r);
+                    break;
+                }
+            }
+            step *= 2.0;
+        }
+        let mut across = outside?;
+        for _ in 0..FIT_BISECTIONS {
+            let mid = 0.5 * (inside + across);
+            let w = self.window_at(i, slot, mid, queries)?;
+            if aimed(w) {
+                return Some(VehicleFit::Radius(mid));
+            }
+            if long(w) == side {
+                inside = mid;
+            } else {
+                across = mid;
+            }
+        }
+        // A jump between the two: the caller's search of the whole interval decides.
+        None
     }
 }
 
@@ -1137,8 +1222,9 @@ impl PlacementFit for ReconfigurationObjective<'_> {
                 let vehicle = &self.problem.vehicles[i];
                 let fixed_speed = self.problem.options.speed_model == SpeedModel::Constant
                     && vehicle.v_min_mps == vehicle.v_max_mps;
+                let near_m = aim.near_radius_of(i);
                 let keeps_r_min = (fixed_speed && w[0] <= t + 0.5 * T_TIE_RESOLUTION_S)
-                    || (!sets_t && w[0] <= t && w[1] >= t && fraction <= 0.0);
+                    || (!sets_t && w[0] <= t && w[1] >= t && fraction <= 0.0 && near_m.is_none());
                 let fit = if keeps_r_min {
                     VehicleFit::Radius(r_min)
                 } else {
@@ -1147,6 +1233,7 @@ impl PlacementFit for ReconfigurationObjective<'_> {
                         tolerance: aim.tolerance,
                         elongate: aim.elongate,
                         critical: sets_t,
+                        near_m,
                     };
                     self.fit_vehicle(i, slot, t, vehicle_aim, &mut queries)
                 };

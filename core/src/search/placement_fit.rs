@@ -66,6 +66,16 @@ pub struct FitAim<'a> {
     /// ([`crate::problem::Elongation::Fallback`]); otherwise T moves past the jump, to the
     /// radius that gains the loop.
     pub elongate: bool,
+    /// Radii to stay near, one per vehicle (`None`: the fit searches each vehicle's whole
+    /// radius interval). With them, each vehicle first tries its own radius (kept when its
+    /// window meets the aim there, or when its path is too short there and the evaluation
+    /// elongates it to T, docs/model.md (13b)), then the nearest radius on either side that
+    /// meets the aim, and only then the whole interval. A window can be met in more than one
+    /// way: on a radius whose path has the aimed length, or on a shorter radius whose path is
+    /// elongated; and the search of the whole interval elongates only at the interval's end or
+    /// where the length jumps, and where no elongation exists there, moves T past the jump. A
+    /// search that moves a plan a little (a polish) must keep the plan's own way.
+    pub near_radii_m: Option<&'a [f64]>,
 }
 
 impl FitAim<'_> {
@@ -77,6 +87,7 @@ impl FitAim<'_> {
             vehicle_fractions: None,
             tolerance: crate::objective::FIT_AIM_TOLERANCE,
             elongate: true,
+            near_radii_m: None,
         }
     }
 
@@ -86,6 +97,13 @@ impl FitAim<'_> {
             elongate: false,
             ..self
         }
+    }
+
+    /// The radius to stay near for vehicle `i` ([`FitAim::near_radii_m`]).
+    pub fn near_radius_of(&self, i: usize) -> Option<f64> {
+        self.near_radii_m
+            .and_then(|r| r.get(i).copied())
+            .filter(|r| r.is_finite())
     }
 
     /// The window fraction aimed at for vehicle `i`.
