@@ -48,8 +48,9 @@
 //! 4. A compass search from the run's best plan over the fitted parametrisation
 //!    ([`crate::fitted_polish`]) with [`POLISH_SHARE`] of the budget (taken from step 2), to
 //!    the cap or until its step is below its tolerance: it moves the placement, the forming
-//!    time and one vehicle's speed at a time, each vehicle kept in its window by the fits,
-//!    where a swarm's last iterations stop short of the basin's optimum.
+//!    time and one vehicle's speed at a time, then along turned directions (OrthoMADS), each
+//!    vehicle kept in its window by fits near the plan it moves from, where a swarm's last
+//!    iterations stop short of the basin's optimum.
 //!
 //! **Swarms.** From [`SWARM_MIN_VEHICLES`] vehicles on, the hybrid runs the swarm search
 //! ([`crate::swarm_search`], over the placement only, its work per placement linear in the
