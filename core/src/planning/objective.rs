@@ -1065,8 +1065,10 @@ const NEAR_FIRST_STEP: f64 = 1.0 / 64.0;
 impl ReconfigurationObjective<'_> {
     /// Vehicle `i`'s fit near the radius `near` (within `bounds`, its radius interval):
     /// `near` itself when its window meets the aim (`aimed`), or, its path too short there,
-    /// when the evaluation elongates it to `t` and the fraction is 0 (as the plan it comes
-    /// from); else the aim met between `near` and the nearest radius on the other side of it
+    /// when the evaluation elongates it to `t`, whatever the fraction (a vehicle that the plan
+    /// elongates stays elongated while it can: keeping it elongated only at a fraction of 0
+    /// raised the wide bench population's p95 from 0.40 % to 0.49 % over eight seed draws);
+    /// else the aim met between `near` and the nearest radius on the other side of it
     /// (`long` changes), found by steps doubling away from `near` in both directions and then
     /// bisection. `None`: no such bracket within the interval (the caller searches all of it).
     #[allow(clippy::too_many_arguments, reason = "the fit's own state, passed through")]
