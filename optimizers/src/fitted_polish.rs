@@ -30,9 +30,9 @@
 //! of the wide bench population (problem 28 of base seed 9000) the default's 37.400 s plan
 //! elongates one vehicle at `R_min`; the fit of the plan's own coordinates meets a jump of
 //! that vehicle's length instead and moves T to 73.8 s, a plan infeasible by 18 m, with radii
-//! of 162-243 m where the plan's are 84-120 m. The polish started from that plan and never
-//! improved the run's; near the start's radii it reaches 37.18 s within 1,500 evaluations
-//! (the bench reference's plan: 37.133 s).
+//! of 162-243 m where the plan's are 84-120 m, from which a polish cannot improve the run's
+//! plan; near the start's radii it reaches 37.18 s within 1,500 evaluations (the bench
+//! reference's plan: 37.133 s).
 //!
 //! Why the turned directions: with the separation active along a diagonal of `z` (a placement
 //! move that needs a vehicle's speed to move with it), no coordinate step improves, and the
@@ -46,7 +46,7 @@
 
 use crate::fitted_swarm::{FittedObjective, MAX_DELAY, UNFIT};
 use reform_core::executor::Run;
-use reform_core::optimizer::{Fitness, Objective};
+use reform_core::optimizer::{Fitness, Objective, SearchSpace};
 
 /// The first step of each coordinate, as a fraction of its range: a sixty-fourth (for a
 /// delay range of `T(p)` about 1.6 % of the forming time, several times the gaps that the
@@ -58,8 +58,9 @@ pub const INITIAL_STEP: f64 = 1.0 / 64.0;
 /// of a window).
 pub const MIN_STEP: f64 = INITIAL_STEP / 64.0;
 
-/// Polishes `x` by a compass search with turned polls over the fitted view of `run`'s objective until the run has
-/// counted `stop_at` evaluations or the step is below [`MIN_STEP`] (module docs). Returns the
+/// Polishes `x` by a compass search with turned polls over the fitted view of `run`'s
+/// objective until the run has counted `stop_at` evaluations or the step is below
+/// [`MIN_STEP`] (module docs). Returns the
 /// best decision vector it reached and its fitness when that is better than the fitted start
 /// (`None` also when the objective has no placement-level view or `x` no fitted point).
 pub fn polish(run: &Run<'_>, x: &[f64], stop_at: usize) -> Option<(Vec<f64>, Fitness)> {
@@ -73,8 +74,7 @@ pub fn polish(run: &Run<'_>, x: &[f64], stop_at: usize) -> Option<(Vec<f64>, Fit
     let spent = |run: &Run<'_>| run.evaluations() >= stop_at || run.exhausted();
     let z = fitted.coordinates(x)?;
     // Each fit stays near the plan it moves from (FittedObjective::decision_near): the start's
-    // own radii reproduce it, where a fit of the whole radius interval can land on another
-    // branch of the lengths.
+    // own radii reproduce it, where a fit of the whole radius interval can give another plan.
     let (start, at) = fitted.evaluate_near(&z, Some(x), None)?;
     if start == UNFIT {
         // No fit reaches the start (it sits on a jump of a length, say): nothing to polish.
@@ -129,7 +129,7 @@ impl Poll {
     fn line(
         &mut self,
         fitted: &FittedObjective<'_>,
-        space: &reform_core::optimizer::SearchSpace,
+        space: &SearchSpace,
         dir: &[f64],
         step: f64,
         ranges: &[f64],

@@ -169,6 +169,21 @@ impl<'a> FittedObjective<'a> {
         self.fit.fit(placement, &earliest, aim)?.x
     }
 
+    /// The inner objective's fitness of `decision_near(z, near)` against `bound`
+    /// ([`Objective::evaluate_against`]), with that decision vector; a `z` without a fit is
+    /// the fitness of no fit (infeasible, worse than any candidate) with no decision vector.
+    pub fn evaluate_near(
+        &self,
+        z: &[f64],
+        near: Option<&[f64]>,
+        bound: Option<&Fitness>,
+    ) -> Option<(Fitness, Option<Vec<f64>>)> {
+        match self.decision_near(z, near) {
+            Some(x) => self.inner.evaluate_against(&x, bound).map(|f| (f, Some(x))),
+            None => Some((UNFIT, None)),
+        }
+    }
+
     /// The point `z` of the fitted parametrisation that the decision vector `x` corresponds to
     /// (its placement, delay and window fractions, [`PlacementFit::window_fractions`]; the
     /// delay clamped to `[0, max_delay]`), so that `decision(z)` is `x` up to the fit's
@@ -196,23 +211,6 @@ impl<'a> FittedObjective<'a> {
             return None;
         }
         Some((w.formation_time_s / earliest - 1.0, w))
-    }
-}
-
-impl FittedObjective<'_> {
-    /// The inner objective's fitness of `decision_near(z, near)` against `bound`
-    /// ([`Objective::evaluate_against`]), with that decision vector; a `z` without a fit is
-    /// the fitness of no fit (infeasible, worse than any candidate) with no decision vector.
-    pub fn evaluate_near(
-        &self,
-        z: &[f64],
-        near: Option<&[f64]>,
-        bound: Option<&Fitness>,
-    ) -> Option<(Fitness, Option<Vec<f64>>)> {
-        match self.decision_near(z, near) {
-            Some(x) => self.inner.evaluate_against(&x, bound).map(|f| (f, Some(x))),
-            None => Some((UNFIT, None)),
-        }
     }
 }
 

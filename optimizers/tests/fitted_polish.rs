@@ -1,12 +1,14 @@
 //! The hybrid's step 4 (`reform_optimizers::fitted_polish`) and the inverse of the fit it
 //! starts from (`PlacementFit::window_fractions`, `FittedObjective::coordinates`).
 
-use reform_core::executor::{Executor, Run, Solver, Step};
+#[path = "common/polish_only.rs"]
+mod polish_only;
+
+use polish_only::polish_alone;
 use reform_core::objective::ReconfigurationObjective;
-use reform_core::optimizer::{Budget, Objective};
+use reform_core::optimizer::Objective;
 use reform_core::placement_fit::PlacementFit;
-use reform_core::CoreError;
-use reform_optimizers::fitted_polish::{householder_directions, polish};
+use reform_optimizers::fitted_polish::householder_directions;
 use reform_optimizers::fitted_swarm::{FittedObjective, FIT_TOLERANCE, MAX_DELAY};
 use reform_scenario::paper_cases::triangle_to_circle;
 
@@ -80,39 +82,10 @@ fn window_fractions_are_the_speeds_within_the_range() {
     assert!(round_trips >= 3, "only {round_trips} of the points were feasible");
 }
 
-/// A solver that evaluates one start and polishes it: the polish alone in a run.
-#[derive(Debug)]
-struct PolishOnly {
-    start: Vec<f64>,
-}
-
-impl Solver for PolishOnly {
-    type State = ();
-
-    fn name(&self) -> String {
-        "polish-only".into()
-    }
-
-    fn init(&self, run: &Run<'_>) -> Result<(), CoreError> {
-        run.evaluate(&self.start);
-        Ok(())
-    }
-
-    fn next_iter(&self, run: &Run<'_>, _state: &mut ()) -> Result<Step, CoreError> {
-        let cap = match run.budget() {
-            Budget::Evaluations(e) => e,
-            Budget::Iterations(_) => usize::MAX,
-        };
-        polish(run, &self.start, cap);
-        Ok(Step::Done)
-    }
-}
-
 #[test]
 fn the_polish_climbs_back_to_the_paper_optimum() {
     let problem = triangle_to_circle();
     let objective = ReconfigurationObjective::new(&problem).unwrap();
-    let space = objective.search_space().clone();
     // The paper's optimum (slot angle 4.3337 rad, radii 150 / 398.0 / 150 m) moved off it.
     let start = vec![4.40, 150.0, 350.0, 150.0];
     let f0 = objective.evaluate(&start);
@@ -120,10 +93,7 @@ fn the_polish_climbs_back_to_the_paper_optimum() {
         f0.is_feasible() && f0.value > PAPER_OPTIMUM_S * 1.01,
         "start {f0:?}"
     );
-    let solver = PolishOnly { start };
-    let result = Executor::new(&solver, &objective, &space, Budget::Evaluations(3000), 0)
-        .run()
-        .unwrap();
+    let (result, _) = polish_alone(&objective, &start, 3000, 3000);
     assert!(result.best.is_feasible());
     let t = result.best.value;
     assert!(

@@ -8,7 +8,7 @@
 //! loops to keep their separation). Its plan here is the paper's PSO's with its radii started
 //! uniformly, a search independent of the fitted one.
 
-#[path = "common/polish_only.rs"]
+#[path = "../../optimizers/tests/common/polish_only.rs"]
 mod polish_only;
 #[path = "common/wide_problem.rs"]
 mod wide_problem;

@@ -4,7 +4,7 @@
 //! docs/model.md (13b)), so the fitted coordinates of a plan must lead back to that plan, not
 //! to another one, for the polish to move the plan it was given.
 
-#[path = "common/polish_only.rs"]
+#[path = "../../optimizers/tests/common/polish_only.rs"]
 mod polish_only;
 #[path = "common/wide_problem.rs"]
 mod wide_problem;

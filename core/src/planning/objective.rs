@@ -1059,7 +1059,7 @@ type WindowTest<'a> = dyn Fn([f64; 2]) -> bool + 'a;
 
 /// The first step of the search for a bracket around a radius to stay near
 /// ([`FitAim::near_radii_m`]), as a fraction of the radius interval: a sixty-fourth, doubled
-/// each step (so at most 7 steps each way reach the interval's ends).
+/// each step, so that 8 step sizes at most reach both ends of the interval.
 const NEAR_FIRST_STEP: f64 = 1.0 / 64.0;
 
 impl ReconfigurationObjective<'_> {
