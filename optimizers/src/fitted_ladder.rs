@@ -18,13 +18,20 @@
 //! that a wide band of feasible delays is met early wherever it lies; delay 0 is left to the
 //! placement search's aims; [`improving_ladder_delays`], down to eighths of the box, where a
 //! plan is to be beaten), at each placement in the order given, every vertex of the
-//! fractions in binary order. It stops at the first feasible candidate (better than the plan
+//! fractions in binary order. The vertices of one placement and delay are fitted at once
+//! ([`FittedObjective::vertex_decisions`]): each vehicle's fit at an end of its window does
+//! not depend on the others' fractions, so `2 n` vehicle fits serve all `2^n` vertices (on
+//! six wide bench problems 7.2 times fewer Dubins queries than a fit per vertex), and a rung
+//! costs little more than its `2^n` evaluations. While each vertex was fitted on its own, the
+//! ladder's share ran out after two or three rungs at the 17 placements of a two-variable box;
+//! on a three-vehicle problem whose plans lie at the seventh rung (problem 6 of base seed
+//! 8000) the default then found no plan in four seed draws of eight. It stops at the first feasible candidate (better than the plan
 //! given, if one is: a placement and delay whose aimed T is not below it are skipped), whose
 //! delay it then bisects towards 0 at the same placement and vertex
 //! ([`earliest_feasible_delay`]; the run keeps the plan, and the hybrid's fitted swarm and
 //! polish refine it), or when the run has counted
 //! `stop_at` evaluations. Every fit and evaluation goes through the run's counted objective. On the
-//! five-vehicle problem above the first delay, 0.75, finds a plan at the corner after 61
+//! five-vehicle problem above the first delay, 0.75, finds a plan at the corner after 65
 //! counted evaluations.
 //!
 //! **Where it can fail.** It finds only plans whose vehicles sit at the ends of their windows
@@ -99,17 +106,25 @@ pub fn vertex_ladder_against(
             if placement.len() != k || beat.is_some_and(|b| t * (1.0 + delay) >= b.value) {
                 continue;
             }
-            z[..k].copy_from_slice(placement);
-            for vertex in 0..(1usize << n) {
+            if run.evaluations() >= stop_at || run.exhausted() {
+                return None;
+            }
+            // Every vertex's radii at once: each vehicle fitted at each end of its window.
+            let Some(decisions) = fitted.vertex_decisions(placement, delay) else {
+                continue;
+            };
+            for (vertex, x) in decisions.iter().enumerate() {
                 if run.evaluations() >= stop_at || run.exhausted() {
                     return None;
                 }
-                for (i, f) in z[k + 1..].iter_mut().enumerate() {
-                    *f = ((vertex >> i) & 1) as f64;
-                }
-                if let Some(f) = fitted.evaluate_against(&z, beat) {
-                    if f != UNFIT && f.is_feasible() && beat.is_none_or(|b| f.better_than(b)) {
-                        let (z, f) = earliest_feasible_delay(run, &fitted, z, f, stop_at);
+                let Some(x) = x else { continue };
+                if let Some(f) = inner.evaluate_against(x, beat) {
+                    if f.is_feasible() && beat.is_none_or(|b| f.better_than(b)) {
+                        z[..k].copy_from_slice(placement);
+                        for (i, f) in z[k + 1..].iter_mut().enumerate() {
+                            *f = ((vertex >> i) & 1) as f64;
+                        }
+                        let (z, f) = earliest_feasible_delay(run, &fitted, z.clone(), f, stop_at);
                         return fitted.decision(&z).map(|x| (x, f));
                     }
                 }

@@ -169,6 +169,28 @@ impl<'a> FittedObjective<'a> {
         self.fit.fit(placement, &earliest, aim)?.x
     }
 
+    /// The decision vector of every vertex of the window fractions at `placement` and
+    /// `delay`: for vertex `v` in `0..2^n`, [`FittedObjective::decision`] of the point with
+    /// vehicle `i` at fraction `(v >> i) & 1` ([`PlacementFit::fit_vertices`]: each vehicle is
+    /// fitted at each end of its window once, not once per vertex). `None` when the placement
+    /// has no finite earliest forming time, the vehicles are too many, or the budget is spent.
+    pub fn vertex_decisions(&self, placement: &[f64], delay: f64) -> Option<Vec<Option<Vec<f64>>>> {
+        let earliest = self.fit.earliest(placement)?;
+        if !earliest.latest_s.is_finite() {
+            return None;
+        }
+        let aim = FitAim {
+            not_before_s: earliest.latest_s * (1.0 + delay),
+            window_fraction: 0.5,
+            vehicle_fractions: None,
+            tolerance: FIT_TOLERANCE,
+            elongate: true,
+            near_radii_m: None,
+        };
+        let fits = self.fit.fit_vertices(placement, &earliest, aim)?;
+        Some(fits.fits.into_iter().map(|f| f.x).collect())
+    }
+
     /// The inner objective's fitness of `decision_near(z, near)` against `bound`
     /// ([`Objective::evaluate_against`]), with that decision vector; a `z` without a fit is
     /// the fitness of no fit (infeasible, worse than any candidate) with no decision vector.

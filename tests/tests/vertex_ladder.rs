@@ -41,10 +41,11 @@ fn corner_problem() -> Problem {
     wide_problem(5, CORNER_PROBLEM)
 }
 
-/// How far past its cap the ladder may count: it checks the cap before each candidate, so the
-/// last one's fit and evaluation can run past it, about 5 counted evaluations with five
-/// vehicles (a ladder of some 270 candidates counted 1,408); twice that with margin.
-const ONE_CANDIDATE: usize = 10;
+/// How far past its cap the ladder may count: it checks the cap before each placement's fits
+/// and before each candidate, so one placement's vertex fits (`2 n` vehicle fits, more where T
+/// moves past a jump; about 150 Dubins queries on average on six wide problems, 8 counted
+/// evaluations with five vehicles) or one evaluation can run past it; 30 with margin.
+const ONE_CANDIDATE: usize = 30;
 
 /// The corner of the placement box of lowest `T(p)`.
 fn lowest_corner(objective: &ReconfigurationObjective) -> Vec<f64> {
@@ -166,8 +167,8 @@ fn the_ladder_finds_the_corner_plan_that_the_swarms_miss() {
         r.best
     );
     println!(
-        "ladder: {:.3} s at delay {delay:.3}, fractions {:?}",
-        r.best.value, w.fractions
+        "ladder: {:.3} s at delay {delay:.3}, fractions {:?}, {} evaluations",
+        r.best.value, w.fractions, r.evaluations
     );
 }
 
@@ -272,4 +273,34 @@ fn the_improving_ladder_divides_a_small_box() {
     assert_eq!(improving_ladder_delays(1.5), ladder_delays(1.5));
     assert!(improving_ladder_delays(1.5).len() > IMPROVING_DELAY_PARTS);
     assert!(LADDER_STEP * 0.5 <= 1.5 / parts);
+}
+
+/// The wide three-vehicle problem 8006: its plans form at about 2.2 times the placement's
+/// earliest `T(p)` on the edge of lowest y of the box, vehicles at or near the ends of their
+/// windows (the bench's reference plan: 44.142 s, fractions `(0, 1, 0.999)`, delay 1.19).
+/// The ladder meets them only at its seventh rung (delay 1.3125) or later; while each
+/// vertex's radii were fitted vehicle by vehicle, its share ran out at the third rung, and
+/// the default found no plan at all with these seeds (offsets 13, 29, 41 and 67 of the
+/// eight-draw measurement, docs/bench.md).
+const LATE_RUNG: u64 = 8006;
+
+/// The seeds with which the default found no plan of [`LATE_RUNG`].
+const LATE_RUNG_SEEDS: [u64; 4] = [8019, 8035, 8047, 8073];
+
+/// The bench reference's T of [`LATE_RUNG`], seconds.
+const LATE_RUNG_REFERENCE_S: f64 = 44.142;
+
+#[test]
+fn the_default_plans_a_problem_whose_plans_lie_on_a_late_rung() {
+    let problem = wide_problem(3, LATE_RUNG);
+    for seed in LATE_RUNG_SEEDS {
+        let plan = default_plan(&problem, seed);
+        let gap = plan.formation_time_s / LATE_RUNG_REFERENCE_S - 1.0;
+        println!(
+            "seed {seed}: {:.3} s, {:.2} % above the reference",
+            plan.formation_time_s,
+            100.0 * gap
+        );
+        assert!(gap < 0.01, "seed {seed}: {:.3} s", plan.formation_time_s);
+    }
 }

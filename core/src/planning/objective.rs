@@ -42,7 +42,8 @@ use crate::elongation::{elongate, ElongatedPath, Extension};
 use crate::error::CoreError;
 use crate::optimizer::{Fitness, Objective, SearchSpace};
 use crate::placement_fit::{
-    EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit, WindowFractions,
+    EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit, VertexFits, WindowFractions,
+    MAX_VERTEX_VEHICLES,
 };
 use crate::plan::{MinSeparation, PlannedPath};
 use crate::pose::Pose;
@@ -886,6 +887,7 @@ struct VehicleAim {
 }
 
 /// The outcome of fitting one vehicle's radius to a forming time.
+#[derive(Debug, Clone, Copy)]
 enum VehicleFit {
     /// A radius whose window holds the time.
     Radius(f64),
@@ -900,6 +902,113 @@ enum VehicleFit {
 }
 
 impl ReconfigurationObjective<'_> {
+    /// The rounds of [`PlacementFit::fit`] at `placement`: every vehicle's radius fitted at a
+    /// forming time by `vehicle_fit(i, t, fraction, sets_t)`, T raised past a jump of some
+    /// vehicle's length until every vehicle fits, one is too short, or [`FIT_ROUNDS`] pass
+    /// (its `dubins_queries` left at 0, for the caller to count).
+    fn fit_rounds(
+        &self,
+        placement: &[f64],
+        earliest: &EarliestArrivals,
+        aim: &FitAim<'_>,
+        mut vehicle_fit: impl FnMut(usize, f64, f64, bool) -> VehicleFit,
+    ) -> FittedPlacement {
+        let n = self.problem.vehicles.len();
+        let mut t = earliest.latest_s.max(aim.not_before_s);
+        let none = |t: f64| FittedPlacement {
+            x: None,
+            formation_time_s: t,
+            dubins_queries: 0,
+            elongated: false,
+        };
+        if !t.is_finite() || earliest.slots.len() != n {
+            return none(f64::INFINITY);
+        }
+        // The vehicle that sets the earliest T: stretched to a later aim at full speed.
+        let critical = (0..n)
+            .max_by(|&a, &b| earliest.windows_s[a][0].total_cmp(&earliest.windows_s[b][0]))
+            .unwrap_or(0);
+        for _ in 0..FIT_ROUNDS {
+            let mut radii = Vec::with_capacity(n);
+            let mut elongated = false;
+            let mut later = t;
+            for i in 0..n {
+                // The latest vehicle sets T when T is later than every earliest arrival.
+                // With one fraction per vehicle none is singled out (FitAim::vehicle_fractions).
+                let sets_t = i == critical
+                    && aim.vehicle_fractions.is_none()
+                    && t > earliest.latest_s + 0.5 * T_TIE_RESOLUTION_S;
+                match vehicle_fit(i, t, aim.fraction_of(i), sets_t) {
+                    VehicleFit::Radius(r) => radii.push(r),
+                    VehicleFit::Elongated(r) => {
+                        elongated = true;
+                        radii.push(r);
+                    }
+                    VehicleFit::LaterThan(t_i) => later = later.max(t_i),
+                    VehicleFit::TooShort => return none(t),
+                }
+            }
+            if radii.len() == n {
+                let mut x = placement.to_vec();
+                x.extend(radii);
+                return FittedPlacement {
+                    x: Some(x),
+                    formation_time_s: t,
+                    dubins_queries: 0,
+                    elongated,
+                };
+            }
+            if later <= t {
+                // A jump that does not move T: give up rather than loop.
+                break;
+            }
+            t = later;
+        }
+        none(t)
+    }
+
+    /// One round of [`PlacementFit::fit`] for vehicle `i` at the forming time `t`: its radius
+    /// for the window fraction `fraction` of `aim` (`sets_t`: the vehicle stretched to arrive
+    /// at `t` at full speed, the critical one of a common aim), from `earliest`'s slot and
+    /// window at `R_min`.
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "one round of the fit's state, passed as is"
+    )]
+    fn fit_vehicle_at(
+        &self,
+        i: usize,
+        earliest: &EarliestArrivals,
+        t: f64,
+        fraction: f64,
+        sets_t: bool,
+        aim: &FitAim<'_>,
+        queries: &mut usize,
+    ) -> VehicleFit {
+        let slot = earliest.slots[earliest.assignment[i]];
+        let w = earliest.windows_s[i];
+        let vehicle = &self.problem.vehicles[i];
+        // A fixed-speed vehicle keeps R_min: its window is the single time l / v, which no
+        // radius hits exactly, and the evaluation elongates its path to exactly T v
+        // (crate::elongation) whenever it can arrive by T.
+        let fixed_speed = self.problem.options.speed_model == SpeedModel::Constant
+            && vehicle.v_min_mps == vehicle.v_max_mps;
+        let near_m = aim.near_radius_of(i);
+        let keeps_r_min = (fixed_speed && w[0] <= t + 0.5 * T_TIE_RESOLUTION_S)
+            || (!sets_t && w[0] <= t && w[1] >= t && fraction <= 0.0 && near_m.is_none());
+        if keeps_r_min {
+            return VehicleFit::Radius(vehicle.r_min_m);
+        }
+        let vehicle_aim = VehicleAim {
+            fraction,
+            tolerance: aim.tolerance,
+            elongate: aim.elongate,
+            critical: sets_t,
+            near_m,
+        };
+        self.fit_vehicle(i, slot, t, vehicle_aim, queries)
+    }
+
     /// The window of vehicle `i` to `slot` with radius `rho`, `None` when the word set has no
     /// path.
     fn window_at(&self, i: usize, slot: Pose, rho: f64, queries: &mut usize) -> Option<[f64; 2]> {
@@ -1186,86 +1295,57 @@ impl PlacementFit for ReconfigurationObjective<'_> {
         earliest: &EarliestArrivals,
         aim: FitAim<'_>,
     ) -> Option<FittedPlacement> {
-        let n = self.problem.vehicles.len();
         let mut queries = 0;
-        let mut t = earliest.latest_s.max(aim.not_before_s);
-        let none = |t: f64, queries: usize| {
-            Some(FittedPlacement {
-                x: None,
-                formation_time_s: t,
-                dubins_queries: queries,
-                elongated: false,
-            })
+        let mut fit = self.fit_rounds(placement, earliest, &aim, |i, t, fraction, sets_t| {
+            self.fit_vehicle_at(i, earliest, t, fraction, sets_t, &aim, &mut queries)
+        });
+        fit.dubins_queries = queries;
+        Some(fit)
+    }
+
+    /// Each vehicle's fit at a forming time and an end of its window does not depend on the
+    /// other vehicles' fractions, so the vertices share them: each is fitted once (on most
+    /// placements `2 n` vehicle fits for all `2^n` vertices, more where a length jumps and T
+    /// moves later). The fits are those of [`PlacementFit::fit`], vertex by vertex.
+    fn fit_vertices(
+        &self,
+        placement: &[f64],
+        earliest: &EarliestArrivals,
+        aim: FitAim<'_>,
+    ) -> Option<VertexFits> {
+        let n = self.problem.vehicles.len();
+        if n > MAX_VERTEX_VEHICLES {
+            return None;
+        }
+        let mut queries = 0;
+        // One fraction per vehicle (each vertex's own, below), so that none sets T.
+        let ends = vec![0.0; n];
+        let aim = FitAim {
+            vehicle_fractions: Some(&ends),
+            ..aim
         };
-        if !t.is_finite() || earliest.slots.len() != n {
-            return none(f64::INFINITY, queries);
-        }
-        // The vehicle that sets the earliest T: stretched to a later aim at full speed.
-        let critical = (0..n)
-            .max_by(|&a, &b| earliest.windows_s[a][0].total_cmp(&earliest.windows_s[b][0]))
-            .unwrap_or(0);
-        for _ in 0..FIT_ROUNDS {
-            let mut radii = Vec::with_capacity(n);
-            let mut elongated = false;
-            let mut later = t;
-            for i in 0..n {
-                let slot = earliest.slots[earliest.assignment[i]];
-                let w = earliest.windows_s[i];
-                let r_min = self.problem.vehicles[i].r_min_m;
-                // The latest vehicle sets T when T is later than every earliest arrival.
-                // With one fraction per vehicle none is singled out (FitAim::vehicle_fractions).
-                let sets_t = i == critical
-                    && aim.vehicle_fractions.is_none()
-                    && t > earliest.latest_s + 0.5 * T_TIE_RESOLUTION_S;
-                let fraction = aim.fraction_of(i);
-                // A fixed-speed vehicle keeps R_min: its window is the single time l / v, which
-                // no radius hits exactly, and the evaluation elongates its path to exactly
-                // T v (crate::elongation) whenever it can arrive by T.
-                let vehicle = &self.problem.vehicles[i];
-                let fixed_speed = self.problem.options.speed_model == SpeedModel::Constant
-                    && vehicle.v_min_mps == vehicle.v_max_mps;
-                let near_m = aim.near_radius_of(i);
-                let keeps_r_min = (fixed_speed && w[0] <= t + 0.5 * T_TIE_RESOLUTION_S)
-                    || (!sets_t && w[0] <= t && w[1] >= t && fraction <= 0.0 && near_m.is_none());
-                let fit = if keeps_r_min {
-                    VehicleFit::Radius(r_min)
-                } else {
-                    let vehicle_aim = VehicleAim {
-                        fraction,
-                        tolerance: aim.tolerance,
-                        elongate: aim.elongate,
-                        critical: sets_t,
-                        near_m,
-                    };
-                    self.fit_vehicle(i, slot, t, vehicle_aim, &mut queries)
-                };
-                match fit {
-                    VehicleFit::Radius(r) => radii.push(r),
-                    VehicleFit::Elongated(r) => {
-                        elongated = true;
-                        radii.push(r);
-                    }
-                    VehicleFit::LaterThan(t_i) => later = later.max(t_i),
-                    VehicleFit::TooShort => return none(t, queries),
+        // The vehicle fits so far: vehicle, end of its window, forming time (its bits).
+        let mut known: Vec<((usize, bool, u64), VehicleFit)> = vec![];
+        let mut fits = Vec::with_capacity(1 << n);
+        for v in 0..(1usize << n) {
+            let mut fit = self.fit_rounds(placement, earliest, &aim, |i, t, _, sets_t| {
+                let end = (v >> i) & 1 == 1;
+                let key = (i, end, t.to_bits());
+                if let Some((_, f)) = known.iter().find(|(k, _)| *k == key) {
+                    return *f;
                 }
-            }
-            if radii.len() == n {
-                let mut x = placement.to_vec();
-                x.extend(radii);
-                return Some(FittedPlacement {
-                    x: Some(x),
-                    formation_time_s: t,
-                    dubins_queries: queries,
-                    elongated,
-                });
-            }
-            if later <= t {
-                // A jump that does not move T: give up rather than loop.
-                break;
-            }
-            t = later;
+                let fraction = f64::from(u8::from(end));
+                let f = self.fit_vehicle_at(i, earliest, t, fraction, sets_t, &aim, &mut queries);
+                known.push((key, f));
+                f
+            });
+            fit.dubins_queries = 0;
+            fits.push(fit);
         }
-        none(t, queries)
+        Some(VertexFits {
+            fits,
+            dubins_queries: queries,
+        })
     }
 
     /// From the full evaluation of `x`: its forming time, and each vehicle's latest arrival

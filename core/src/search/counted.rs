@@ -12,7 +12,7 @@
 
 use crate::optimizer::{Budget, Fitness, HistoryPoint, Objective, OptimizationResult};
 use crate::placement_fit::{
-    EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit, WindowFractions,
+    EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit, VertexFits, WindowFractions,
 };
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -247,6 +247,17 @@ impl<O: Objective + ?Sized> PlacementFit for CountedObjective<'_, O> {
         aim: FitAim<'_>,
     ) -> Option<FittedPlacement> {
         let f = self.inner_fit()?.fit(placement, earliest, aim)?;
+        self.charge(f.dubins_queries);
+        Some(f)
+    }
+
+    fn fit_vertices(
+        &self,
+        placement: &[f64],
+        earliest: &EarliestArrivals,
+        aim: FitAim<'_>,
+    ) -> Option<VertexFits> {
+        let f = self.inner_fit()?.fit_vertices(placement, earliest, aim)?;
         self.charge(f.dubins_queries);
         Some(f)
     }

@@ -131,6 +131,20 @@ pub struct FittedPlacement {
     pub elongated: bool,
 }
 
+/// The fits of every vertex of the window fractions at one placement
+/// ([`PlacementFit::fit_vertices`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct VertexFits {
+    /// One fit per vertex `v` in `0..2^n`, vehicle `i` at fraction `(v >> i) & 1`.
+    pub fits: Vec<FittedPlacement>,
+    /// Dubins queries spent on them all (work shared by several vertices counted once; each
+    /// fit's own [`FittedPlacement::dubins_queries`] is what it spent alone).
+    pub dubins_queries: usize,
+}
+
+/// The most vehicles [`PlacementFit::fit_vertices`] fits the vertices of (`2^20` vertices).
+pub const MAX_VERTEX_VEHICLES: usize = 20;
+
 /// Where a decision vector sits in the fitted parametrisation: its forming time and each
 /// vehicle's window fraction (the inverse of a fit with [`FitAim::vehicle_fractions`]).
 #[derive(Debug, Clone, PartialEq)]
@@ -197,6 +211,45 @@ pub trait PlacementFit: Sync {
     /// placement.
     fn fit(&self, placement: &[f64], earliest: &EarliestArrivals, aim: FitAim<'_>)
         -> Option<FittedPlacement>;
+
+    /// [`PlacementFit::fit`] of `aim` at every vertex of the window fractions: for each `v` in
+    /// `0..2^n`, vehicle `i` at fraction `(v >> i) & 1` (in place of
+    /// [`FitAim::vehicle_fractions`]), in that order. `None` as for `fit`, or for more than
+    /// [`MAX_VERTEX_VEHICLES`] vehicles. The default fits each vertex in turn; a view that
+    /// fits each vehicle on its own once the forming time is set can fit each vehicle at each
+    /// end once, `2 n` vehicle fits instead of `n 2^n`.
+    fn fit_vertices(
+        &self,
+        placement: &[f64],
+        earliest: &EarliestArrivals,
+        aim: FitAim<'_>,
+    ) -> Option<VertexFits> {
+        let n = self.vehicle_count();
+        if n > MAX_VERTEX_VEHICLES {
+            return None;
+        }
+        let mut fractions = vec![0.0; n];
+        let mut out = VertexFits {
+            fits: Vec::with_capacity(1 << n),
+            dubins_queries: 0,
+        };
+        for v in 0..(1usize << n) {
+            for (i, f) in fractions.iter_mut().enumerate() {
+                *f = ((v >> i) & 1) as f64;
+            }
+            let fit = self.fit(
+                placement,
+                earliest,
+                FitAim {
+                    vehicle_fractions: Some(&fractions),
+                    ..aim
+                },
+            )?;
+            out.dubins_queries += fit.dubins_queries;
+            out.fits.push(fit);
+        }
+        Some(out)
+    }
 
     /// Whether [`EarliestArrivals::latest_s`] is a proven lower bound of the forming time of
     /// every candidate of its placement: under constant speeds, with every Dubins word (the
