@@ -1,8 +1,7 @@
-//! A deterministic search for a first feasible plan, or for one better than a given plan,
-//! over the vertices of the fitted parametrisation ([`crate::fitted_swarm`]): at a few
-//! placements, every vehicle at an end of its window (window fraction 0 or 1, `2^n`
-//! combinations) on a ladder of forming times ([`vertex_ladder`],
-//! [`vertex_ladder_against`]).
+//! A deterministic search for feasible plans, or for plans better than a given one, over the
+//! vertices of the fitted parametrisation ([`crate::fitted_swarm`]): at a few placements,
+//! every vehicle at an end of its window (window fraction 0 or 1, `2^n` combinations) on a
+//! ladder of forming times ([`vertex_ladder`], [`vertex_ladder_against`]).
 //!
 //! Why: on the wide bench population the plans that the swarms rarely find put every vehicle
 //! at an end of its window (flying at `v_min`, or arriving at T at `v_max`) and form far later
@@ -25,14 +24,23 @@
 //! costs little more than its `2^n` evaluations. While each vertex was fitted on its own, the
 //! ladder's share ran out after two or three rungs at the 17 placements of a two-variable box;
 //! on a three-vehicle problem whose plans lie at the seventh rung (problem 6 of base seed
-//! 8000) the default then found no plan in four seed draws of eight. It stops at the first feasible candidate (better than the plan
-//! given, if one is: a placement and delay whose aimed T is not below it are skipped), whose
-//! delay it then bisects towards 0 at the same placement and vertex
-//! ([`earliest_feasible_delay`]; the run keeps the plan, and the hybrid's fitted swarm and
-//! polish refine it), or when the run has counted
-//! `stop_at` evaluations. Every fit and evaluation goes through the run's counted objective. On the
-//! five-vehicle problem above the first delay, 0.75, finds a plan at the corner after 65
-//! counted evaluations.
+//! 8000) the default then found no plan in four seed draws of eight.
+//!
+//! Each feasible candidate better than the best so far (than the plan given, at first, if one
+//! is) has its delay bisected towards 0 at the same placement and vertex
+//! ([`earliest_feasible_delay`]) and becomes the best; the ladder then goes on, every
+//! candidate evaluated against the best and every placement and delay whose aimed T is not
+//! below it skipped, until its delays are done or the run has counted `stop_at` evaluations.
+//! The run keeps every plan, and the hybrid's fitted swarm and polish refine the best. Why
+//! on: the first better vertex is often not the best one. On a three-vehicle problem of the
+//! wide bench population (problem 32 of base seed 8000) the ladder's first better plan puts
+//! the fractions at `(0, 1, 0)` in a corner of the box, 85.8 s, while the bench reference's
+//! plan, 83.6 s, is `(0, 0, 1)` at the same corner; over eight seed draws of the wide
+//! population, 29 runs of 1,472 are more than 2 % above the reference with a ladder that
+//! stops at its first better plan, 19 with one that goes on (with the hybrid's share for it,
+//! [`crate::hybrid::IMPROVING_LADDER_SHARE`]). Every fit and evaluation goes through the
+//! run's counted objective. On the five-vehicle problem above the first delay, 0.75, finds a
+//! plan at the corner after 65 counted evaluations.
 //!
 //! **Where it can fail.** It finds only plans whose vehicles sit at the ends of their windows
 //! at one of the placements tried, at one of the ladder's delays; with more than
@@ -55,10 +63,10 @@ pub const MAX_LADDER_PARTS: usize = 1 << 10;
 pub const MAX_LADDER_VEHICLES: usize = 6;
 
 /// Searches the vertices of the fitted parametrisation of `run`'s objective at each of
-/// `placements` (free placement variables) on a ladder of delays up to `max_delay`, until a
-/// candidate is feasible or the run has counted `stop_at` evaluations (module docs). Returns
-/// the first feasible decision vector and its fitness (`None`: none found, the objective has
-/// no placement-level view, or there are more than [`MAX_LADDER_VEHICLES`] vehicles).
+/// `placements` (free placement variables) on a ladder of delays up to `max_delay`, until its
+/// delays are done or the run has counted `stop_at` evaluations (module docs). Returns the
+/// best feasible decision vector it found and its fitness (`None`: none found, the objective
+/// has no placement-level view, or there are more than [`MAX_LADDER_VEHICLES`] vehicles).
 pub fn vertex_ladder(
     run: &Run<'_>,
     placements: &[Vec<f64>],
@@ -68,9 +76,9 @@ pub fn vertex_ladder(
     vertex_ladder_against(run, placements, max_delay, stop_at, None)
 }
 
-/// [`vertex_ladder`] for a candidate better than `beat` (feasible and earlier; `None`: any
-/// feasible one): a placement and delay whose aimed forming time is not below `beat`'s is
-/// skipped, and each candidate is evaluated against it.
+/// [`vertex_ladder`] for candidates better than `beat` (feasible and earlier; `None`: any
+/// feasible one): a placement and delay whose aimed forming time is not below the best so far
+/// (`beat`, then the best plan found) is skipped, and each candidate is evaluated against it.
 pub fn vertex_ladder_against(
     run: &Run<'_>,
     placements: &[Vec<f64>],
@@ -85,10 +93,12 @@ pub fn vertex_ladder_against(
     if n > MAX_LADDER_VEHICLES {
         return None;
     }
+    // Each placement's earliest T, for the skip of candidates that aim no earlier than the
+    // best plan so far.
     let earliest: Vec<f64> = placements
         .iter()
         .map(|p| {
-            if beat.is_some() && p.len() == k {
+            if p.len() == k {
                 fit.earliest(p).map_or(f64::INFINITY, |e| e.latest_s)
             } else {
                 0.0
@@ -100,14 +110,15 @@ pub fn vertex_ladder_against(
         None => ladder_delays(max_delay),
         Some(_) => improving_ladder_delays(max_delay),
     };
+    let mut bound = beat.copied();
+    let mut found: Option<(Vec<f64>, Fitness)> = None;
     for delay in delays {
-        z[k] = delay;
         for (placement, t) in placements.iter().zip(&earliest) {
-            if placement.len() != k || beat.is_some_and(|b| t * (1.0 + delay) >= b.value) {
+            if placement.len() != k || bound.is_some_and(|b| t * (1.0 + delay) >= b.value) {
                 continue;
             }
             if run.evaluations() >= stop_at || run.exhausted() {
-                return None;
+                return found;
             }
             // Every vertex's radii at once: each vehicle fitted at each end of its window.
             let Some(decisions) = fitted.vertex_decisions(placement, delay) else {
@@ -115,23 +126,27 @@ pub fn vertex_ladder_against(
             };
             for (vertex, x) in decisions.iter().enumerate() {
                 if run.evaluations() >= stop_at || run.exhausted() {
-                    return None;
+                    return found;
                 }
                 let Some(x) = x else { continue };
-                if let Some(f) = inner.evaluate_against(x, beat) {
-                    if f.is_feasible() && beat.is_none_or(|b| f.better_than(b)) {
+                if let Some(f) = inner.evaluate_against(x, bound.as_ref()) {
+                    if f.is_feasible() && bound.is_none_or(|b| f.better_than(&b)) {
                         z[..k].copy_from_slice(placement);
+                        z[k] = delay;
                         for (i, f) in z[k + 1..].iter_mut().enumerate() {
                             *f = ((vertex >> i) & 1) as f64;
                         }
                         let (z, f) = earliest_feasible_delay(run, &fitted, z.clone(), f, stop_at);
-                        return fitted.decision(&z).map(|x| (x, f));
+                        if let Some(x) = fitted.decision(&z) {
+                            found = Some((x, f));
+                            bound = Some(f);
+                        }
                     }
                 }
             }
         }
     }
-    None
+    found
 }
 
 /// Bisection steps of the delay of the ladder's plan ([`earliest_feasible_delay`]): 12 halve

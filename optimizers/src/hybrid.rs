@@ -29,10 +29,10 @@
 //!    The vertex ladder ([`crate::fitted_ladder`]) runs first, out of the fitted swarm's
 //!    share: every vehicle at an end of its window, on a ladder of forming times, at the
 //!    corners of the placement box, at points along its edges ([`LADDER_FACE_POINTS`], for a
-//!    box of two variables) and at step 1's best candidate, until a first feasible plan
-//!    (with up to [`LADDER_SHARE`] of the budget when no step before found one) or one better
-//!    than the best (with up to [`IMPROVING_LADDER_SHARE`]); that plan joins the fitted
-//!    swarm's start points.
+//!    box of two variables) and at step 1's best candidate, for feasible plans (with up to
+//!    [`LADDER_SHARE`] of the budget when no step before found one) or plans better than the
+//!    best (with up to [`IMPROVING_LADDER_SHARE`]), each one it finds the bound of the next;
+//!    its best plan joins the fitted swarm's start points.
 //!    Skipped with step 2, and where step 1's bound is proven (a circle target under constant
 //!    speeds with every word and the fixed assignment): there the fits are exact and the
 //!    branch and bound covers the placement, the fitted swarm was neutral to slightly worse on
@@ -175,15 +175,19 @@ pub const MIN_FITTED_MAX_DELAY: f64 = 0.02;
 pub const LADDER_SHARE: f64 = 0.2;
 
 /// Share of the budget the vertex ladder may take at the start of step 2b when a feasible plan
-/// is known, for one better than it (its delays up to [`fitted_max_delay`]), out of the fitted
-/// swarm's share. On the wide bench population, over eight draws of every swarm's seed (with
-/// the ladder at the corners and the placement search's best candidate only), with it 86 of
-/// 1,472 runs are more than 0.5 % above the reference, 16 more than 10 %, the p95 gap is
-/// 0.76 % and the mean gap -0.26 %; without it 90, 17, 0.81 % and +0.06 %. A three-vehicle
-/// problem whose optimum lies in a corner of the placement box is 1.7-2.7 % above the
-/// reference in every draw with it, 6-9 % without. Half of it does the same within the
-/// draws' noise.
-pub const IMPROVING_LADDER_SHARE: f64 = 0.1;
+/// is known, for better ones (its delays up to [`fitted_max_delay`]), out of the fitted swarm's
+/// share (which keeps what the ladder leaves): up to all of it, as [`LADDER_SHARE`]. On the
+/// wide bench population, over eight draws of every swarm's seed (1,472 runs), with this share
+/// 63 runs are more than 0.5 % above the reference, 19 more than 2 % and the p95 gap is 0.35 %;
+/// with 15 % of the budget 66, 24 and 0.38 %, with 30 % (the rest from the final swarm) 68, 28
+/// and 0.45 %. Before the ladder went on past its first better plan
+/// ([`crate::fitted_ladder`]), a tenth of the budget left a four-vehicle problem whose
+/// optimum lies on an edge of the placement box (problem 0 of base seed 9000) 8.6 % above the
+/// reference in every draw, 15 % or more within 0.1 %. The circles were the same with all of
+/// them. Without the improving ladder (an earlier comparison, the ladder at the corners only) a
+/// three-vehicle problem whose optimum lies in a corner of the box was 6-9 % above the
+/// reference in every draw, 1.7-2.7 % with it.
+pub const IMPROVING_LADDER_SHARE: f64 = 0.2;
 
 /// Where the vertex ladder tries each edge of a two-variable placement box, as fractions along
 /// it (its ends are the corners, tried before): a placement whose optimum lies on an edge, at
@@ -348,8 +352,8 @@ impl Hybrid {
             return Ok(());
         }
         let mut evaluations = self.fitted_evaluations(run.budget());
-        // The vertex ladder first, within the fitted swarm's share: for a first feasible plan,
-        // or for one better than the best.
+        // The vertex ladder first, within the fitted swarm's share: for feasible plans, or for
+        // plans better than the best.
         let best = best_feasible(run);
         let share = if best.is_some() {
             IMPROVING_LADDER_SHARE

@@ -304,3 +304,28 @@ fn the_default_plans_a_problem_whose_plans_lie_on_a_late_rung() {
         assert!(gap < 0.01, "seed {seed}: {:.3} s", plan.formation_time_s);
     }
 }
+
+/// The wide five-vehicle problem 10003: with a ladder for a better plan that stopped at its
+/// first one, the default planned 86.5-94.2 s with seven seed draws of eight, and 60.85 s with
+/// one; going on past it, 60.85 s with seven (the bench's reference, 111.69 s, is far above).
+const BEYOND_THE_FIRST: u64 = 10003;
+
+/// Seeds of the default: the problem's own and offsets 7 and 13 of the eight-draw measurement,
+/// with which it planned 88.585, 87.208 and 94.230 s.
+const BEYOND_THE_FIRST_SEEDS: [u64; 3] = [10003, 10010, 10016];
+
+/// The best plan known of [`BEYOND_THE_FIRST`], seconds (the default's with these seeds).
+const BEYOND_THE_FIRST_BEST_S: f64 = 60.85;
+
+#[test]
+fn the_ladder_goes_on_past_its_first_better_plan() {
+    let problem = wide_problem(5, BEYOND_THE_FIRST);
+    for seed in BEYOND_THE_FIRST_SEEDS {
+        let t = default_plan(&problem, seed).formation_time_s;
+        println!("seed {seed}: {t:.3} s");
+        assert!(
+            t <= BEYOND_THE_FIRST_BEST_S * (1.0 + EDGE_GAP),
+            "seed {seed}: {t:.3} s against {BEYOND_THE_FIRST_BEST_S} s"
+        );
+    }
+}
