@@ -10,7 +10,9 @@ use rand_chacha::ChaCha8Rng;
 use reform_core::counted::{CountedObjective, QUERIES_PER_VEHICLE};
 use reform_core::objective::ReconfigurationObjective;
 use reform_core::optimizer::Objective;
-use reform_core::placement_fit::{EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit};
+use reform_core::placement_fit::{
+    EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit, MAX_VERTEX_VEHICLES,
+};
 use reform_optimizers::fitted_swarm::FIT_TOLERANCE;
 use wide_problem::wide_problem;
 
@@ -136,4 +138,21 @@ fn the_default_fits_each_vertex_and_counts_every_query() {
         counted.evaluations(),
         shared.dubins_queries.div_ceil(QUERIES_PER_VEHICLE * 4)
     );
+}
+
+#[test]
+fn too_many_vehicles_have_no_vertex_fits() {
+    // 2^21 vertices: refused rather than fitted.
+    let problem = wide_problem(MAX_VERTEX_VEHICLES + 1, 8000);
+    let objective = ReconfigurationObjective::new(&problem).unwrap();
+    let space = objective.search_space().clone();
+    let k = objective.placement_dimension();
+    let earliest = objective.earliest(&space.lower[..k]).unwrap();
+    let aim = FitAim::common(earliest.latest_s, 0.5);
+    assert!(objective
+        .fit_vertices(&space.lower[..k], &earliest, aim)
+        .is_none());
+    assert!(VertexByVertex(&objective)
+        .fit_vertices(&space.lower[..k], &earliest, aim)
+        .is_none());
 }
