@@ -46,7 +46,7 @@
 //! at one of the placements tried, at one of the ladder's delays; with more than
 //! [`MAX_LADDER_VEHICLES`] vehicles it does nothing (the vertices are too many).
 
-use crate::fitted_swarm::{FittedObjective, UNFIT};
+use crate::fitted_swarm::FittedObjective;
 use reform_core::executor::Run;
 use reform_core::optimizer::{Fitness, Objective};
 
@@ -88,7 +88,10 @@ pub fn vertex_ladder_against(
 ) -> Option<(Vec<f64>, Fitness)> {
     let inner: &dyn Objective = run.objective();
     let fit = inner.placement_fit()?;
-    let fitted = FittedObjective::new(inner)?.with_max_delay(max_delay).ok()?;
+    let fitted = FittedObjective::new(inner)?
+        .with_max_delay(max_delay)
+        .ok()?
+        .with_loiter(true);
     let (k, n) = (fitted.placement_dimension(), fitted.vehicle_count());
     if n > MAX_LADDER_VEHICLES {
         return None;
@@ -136,11 +139,9 @@ pub fn vertex_ladder_against(
                         for (i, f) in z[k + 1..].iter_mut().enumerate() {
                             *f = ((vertex >> i) & 1) as f64;
                         }
-                        let (z, f) = earliest_feasible_delay(run, &fitted, z.clone(), f, stop_at);
-                        if let Some(x) = fitted.decision(&z) {
-                            found = Some((x, f));
-                            bound = Some(f);
-                        }
+                        let (x, f) = earliest_feasible_delay(run, &fitted, z.clone(), x.clone(), f, stop_at);
+                        found = Some((x, f));
+                        bound = Some(f);
                     }
                 }
             }
@@ -157,40 +158,42 @@ pub fn vertex_ladder_against(
 /// 1.8-3.1 %); 6 steps do the same.
 pub const DELAY_BISECTIONS: usize = 12;
 
-/// The earliest feasible delay of the ladder's plan `z` (fitness `f`) at its placement and
-/// vertex, by bisection of `[0, rung]` ([`DELAY_BISECTIONS`] steps; the rung is `z`'s delay,
-/// feasible): each midpoint that is feasible and earlier becomes the plan. Feasibility need not
-/// be monotone in the delay, so this is the lower end of a bracket, not the least feasible
-/// delay; the plan returned is never worse than `z`. Stops early at `stop_at` counted
-/// evaluations; a `z` of another dimension than `fitted`'s is returned as it is.
+/// The earliest feasible delay of the ladder's plan `z` (its decision vector `x`, fitness `f`)
+/// at its placement and vertex, by bisection of `[0, rung]` ([`DELAY_BISECTIONS`] steps; the
+/// rung is `z`'s delay, feasible): each midpoint that is feasible and earlier becomes the
+/// plan. Feasibility need not be monotone in the delay, so this is the lower end of a
+/// bracket, not the least feasible delay; the plan returned (decision vector and fitness) is
+/// never worse than `x`. Stops early at `stop_at` counted evaluations; a `z` of another
+/// dimension than `fitted`'s returns `x` as it is.
 pub fn earliest_feasible_delay(
     run: &Run<'_>,
     fitted: &FittedObjective<'_>,
-    mut z: Vec<f64>,
+    z: Vec<f64>,
+    mut x: Vec<f64>,
     mut f: Fitness,
     stop_at: usize,
 ) -> (Vec<f64>, Fitness) {
     let k = fitted.placement_dimension();
     if z.len() != fitted.dimension() {
-        return (z, f);
+        return (x, f);
     }
     let (mut lo, mut hi) = (0.0, z[k]);
-    let mut trial = z.clone();
+    let mut trial = z;
     for _ in 0..DELAY_BISECTIONS {
         if run.evaluations() >= stop_at || run.exhausted() {
             break;
         }
         trial[k] = 0.5 * (lo + hi);
-        match fitted.evaluate_against(&trial, Some(&f)) {
-            Some(g) if g != UNFIT && g.is_feasible() => {
+        match fitted.evaluate_near(&trial, None, Some(&f)) {
+            Some((g, Some(at))) if g.is_feasible() => {
                 hi = trial[k];
                 f = g;
-                z.copy_from_slice(&trial);
+                x = at;
             }
             _ => lo = trial[k],
         }
     }
-    (z, f)
+    (x, f)
 }
 
 /// The ladder's delays in `(0, max_delay]`, coarse to fine: `max_delay` times `1/2`, then `1/4,

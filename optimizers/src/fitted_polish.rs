@@ -26,13 +26,12 @@
 //! **Each fit stays near the plan it moves from** ([`FittedObjective::decision_near`]): one
 //! point `z` can be met by more than one plan (a vehicle on a radius whose path has the aimed
 //! length, or on a shorter radius with its path elongated, docs/model.md (13b)), and a fit over
-//! the whole radius interval can give another plan than the start. On a four-vehicle problem
-//! of the wide bench population (problem 28 of base seed 9000) the default's 37.400 s plan
-//! elongates one vehicle at `R_min`; the fit of the plan's own coordinates meets a jump of
-//! that vehicle's length instead and moves T to 73.8 s, a plan infeasible by 18 m, with radii
-//! of 162-243 m where the plan's are 84-120 m, from which a polish cannot improve the run's
-//! plan; near the start's radii it reaches 37.18 s within 1,500 evaluations (the bench
-//! reference's plan: 37.133 s).
+//! the whole radius interval can give another plan than the start: for 143 of 240 random plans
+//! of six wide bench problems it does (`tests/tests/fitted_near_radii.rs`), and a polish from
+//! that other plan cannot improve the run's. From the default's 37.400 s plan of a
+//! four-vehicle problem of the wide bench population (problem 28 of base seed 9000), which
+//! elongates one vehicle at `R_min`, the polish reaches 37.18 s within 1,500 evaluations (the
+//! bench reference's plan: 37.133 s).
 //!
 //! Why the turned directions: with the separation active along a diagonal of `z` (a placement
 //! move that needs a vehicle's speed to move with it), no coordinate step improves, and the

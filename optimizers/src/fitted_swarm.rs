@@ -69,6 +69,9 @@ pub struct FittedObjective<'a> {
     n: usize,
     /// Largest delay `s` of the box ([`FittedObjective::with_max_delay`]).
     max_delay: f64,
+    /// Whether its fits move T no later than a loiter needs ([`FitAim::loiter`],
+    /// [`FittedObjective::with_loiter`]).
+    loiter: bool,
 }
 
 impl<'a> FittedObjective<'a> {
@@ -81,7 +84,15 @@ impl<'a> FittedObjective<'a> {
             k: fit.placement_dimension(),
             n: fit.vehicle_count(),
             max_delay: MAX_DELAY,
+            loiter: false,
         })
+    }
+
+    /// The same view with every fit's [`FitAim::loiter`] set to `loiter` (off by default): a
+    /// vehicle whose length jumps over its window and that no elongation reaches moves T no
+    /// later than its path at `R_min` with one loiter needs, not past the jump.
+    pub fn with_loiter(self, loiter: bool) -> Self {
+        FittedObjective { loiter, ..self }
     }
 
     /// The same view with the delay box `[0, max_delay]` instead of `[0, MAX_DELAY]`.
@@ -165,6 +176,7 @@ impl<'a> FittedObjective<'a> {
             tolerance: FIT_TOLERANCE,
             elongate: true,
             near_radii_m,
+            loiter: self.loiter,
         };
         self.fit.fit(placement, &earliest, aim)?.x
     }
@@ -186,6 +198,7 @@ impl<'a> FittedObjective<'a> {
             tolerance: FIT_TOLERANCE,
             elongate: true,
             near_radii_m: None,
+            loiter: self.loiter,
         };
         let fits = self.fit.fit_vertices(placement, &earliest, aim)?;
         Some(fits.fits.into_iter().map(|f| f.x).collect())

@@ -592,6 +592,7 @@ impl Search {
                             tolerance: REPAIR_TOLERANCE,
                             elongate: start_aim.elongate,
                             near_radii_m: None,
+                            loiter: false,
                         };
                         let Some(fitted) = cx.fit.fit(p, e, aim) else {
                             self.exhausted = true;

@@ -37,6 +37,7 @@ fn fitted_candidates_hold_their_fractions() {
             tolerance: FIT_TOLERANCE,
             elongate: true,
             near_radii_m: None,
+            loiter: false,
         };
         let fit = objective.fit(&z[..k], &e, aim).unwrap();
         let Some(x) = fitted.decision(&z) else {

@@ -114,6 +114,7 @@ fn each_vehicle_is_fitted_to_its_own_window_fraction() {
             tolerance,
             elongate: false,
             near_radii_m: None,
+            loiter: false,
         };
         let fitted = objective.fit(&p, &e, aim).unwrap();
         let Some(x) = fitted.x else { continue };

@@ -43,13 +43,14 @@ fn a_plan_comes_back_from_its_fitted_coordinates_near_its_radii() {
     assert!(plan.is_feasible() && (plan.value - 37.4).abs() < 1e-9, "{plan:?}");
     let fitted = FittedObjective::new(&objective).unwrap();
     let z = fitted.coordinates(&BRANCH_PLAN).unwrap();
-    // Fitted over the whole radius interval, the same coordinates give another plan: the
-    // vehicle that the plan elongates at R_min meets a jump of its length instead, and T moves
-    // to 73.8 s, infeasible (the polish started from it before).
-    let elsewhere = fitted.evaluate(&z);
+    // Fitted over the whole radius interval, the same coordinates give the plan back too: the
+    // vehicle that the plan elongates at R_min meets a jump of its length, where the path just
+    // short of the jump has no elongation, and is elongated at R_min (before that fallback the
+    // fit moved T past the jump, to 73.8 s, infeasible).
+    let whole = fitted.evaluate(&z);
     assert!(
-        !elsewhere.is_feasible() && elsewhere.value > plan.value + 1.0,
-        "{elsewhere:?}"
+        whole.is_feasible() && (whole.value - plan.value).abs() <= T_TIE_RESOLUTION_S,
+        "{whole:?}"
     );
     // Near its own radii, they give the plan back: feasible, at the same forming time.
     let back = fitted.decision_near(&z, Some(&BRANCH_PLAN)).unwrap();

@@ -38,6 +38,7 @@ fn the_vertices_fitted_at_once_are_the_fits_of_each_vertex() {
                 tolerance: FIT_TOLERANCE,
                 elongate: true,
                 near_radii_m: None,
+                loiter: false,
             };
             let all = objective.fit_vertices(&placement, &earliest, aim).unwrap();
             assert_eq!(all.fits.len(), 1 << vehicles);
@@ -118,6 +119,7 @@ fn the_default_fits_each_vertex_and_counts_every_query() {
         tolerance: FIT_TOLERANCE,
         elongate: true,
         near_radii_m: None,
+        loiter: false,
     };
     let shared = objective.fit_vertices(&placement, &earliest, aim).unwrap();
     let each = by_vertex.fit_vertices(&placement, &earliest, aim).unwrap();

@@ -182,17 +182,20 @@ fn the_default_plans_the_corner_problem() {
 }
 
 /// The wide three-vehicle problem 8032 (checked against [`independent_best_s`]): its best
-/// plans known lie in a corner of the placement box with the separation active, where the default stopped 5.3-9.4 % above the bench's
-/// reference in every one of eight seed draws; with the ladder run for a better plan than
-/// the best found, 1.7-2.7 %.
+/// plans known lie in a corner of the placement box with the separation active and one vehicle
+/// elongated by a loiter, the fractions `(0, 0, 1)`. The default stopped 5.3-9.4 % above the
+/// bench's reference in every one of eight seed draws before the ladder ran for a better plan
+/// than the best found, 2.0-2.6 % with it (at `(0, 1, 0)`: the fit of `(0, 0, 1)` moved T past a
+/// jump of the first vehicle's length, to 132.5 s), and within 0.04 % since the ladder's fits
+/// move T no later than a loiter needs (`FitAim::loiter`).
 const BETTER_AT_CORNER: u64 = 8032;
 
 /// Seeds of the default: the problem's own and offsets 7 and 13 of the eight-draw measurement.
 const BETTER_AT_CORNER_SEEDS: [u64; 3] = [8032, 8039, 8045];
 
-/// How far above the independent search the default may stop: the goal for the largest gap
-/// (2 %, docs/bench.md) plus the ladder's spacing left to the polish, about 1 %.
-const CORNER_GAP: f64 = 0.03;
+/// How far above the independent search the default may stop: the goal for the p95 gap
+/// (0.5 %, docs/bench.md).
+const CORNER_GAP: f64 = 0.005;
 
 #[test]
 fn the_ladder_improves_a_corner_plan() {

@@ -120,6 +120,11 @@ pub const FIT_BISECTIONS: usize = 72;
 /// while stopping the bisection after a few halvings.
 pub const FIT_AIM_TOLERANCE: f64 = 0.05;
 
+/// How far past one loiter of `R_min` the fit aims a vehicle's elongated length
+/// ([`PlacementFit::fit`]), metres: a micrometre, so that the rounding of `T v` stays on the
+/// loiter's side of its least extra length.
+const LOITER_MARGIN_M: f64 = 1e-6;
+
 /// Most rounds of the fit's search of T: each round either fits every vehicle or raises T past
 /// a jump of some vehicle's length; a jump moves T by a loop (seconds), and more than a few
 /// rounds mean lengths that jump again and again, where the placement is given up.
@@ -884,6 +889,8 @@ struct VehicleAim {
     critical: bool,
     /// The radius to stay near ([`FitAim::near_radii_m`]).
     near_m: Option<f64>,
+    /// [`FitAim::loiter`].
+    loiter: bool,
 }
 
 /// The outcome of fitting one vehicle's radius to a forming time.
@@ -1005,6 +1012,7 @@ impl ReconfigurationObjective<'_> {
             elongate: aim.elongate,
             critical: sets_t,
             near_m,
+            loiter: aim.loiter,
         };
         self.fit_vehicle(i, slot, t, vehicle_aim, queries)
     }
@@ -1040,6 +1048,18 @@ impl ReconfigurationObjective<'_> {
             .is_some()
     }
 
+    /// The earliest time at which vehicle `i`'s path to `slot` at radius `rho`, with a loiter of
+    /// `R_min` added (`2 pi R_min` more, [`crate::elongation`], which reaches every extra
+    /// length from there up), arrives at its least speed; `None` without a path.
+    fn loiter_time_s(&self, i: usize, slot: Pose, rho: f64, queries: &mut usize) -> Option<f64> {
+        *queries += 1;
+        let (p, ok) = self.path_to(i, slot, rho);
+        let vehicle = &self.problem.vehicles[i];
+        let length_m = p.length() + std::f64::consts::TAU * vehicle.r_min_m + LOITER_MARGIN_M;
+        (ok && length_m.is_finite())
+            .then(|| length_m / (vehicle.v_min_mps + self.problem.options.speed_reserve_mps))
+    }
+
     /// Vehicle `i`'s path `base` elongated to the least length that arrives at `t` under the
     /// constant speed model, `t (v_min + r)` (docs/model.md (13b); `r` the speed reserve, 0 for
     /// a fixed-speed vehicle), with arcs of its `R_min`; `None` where no figure reaches it.
@@ -1060,9 +1080,11 @@ impl ReconfigurationObjective<'_> {
             elongate,
             critical,
             near_m,
+            loiter,
         } = aim;
         let k = self.free.len();
         let (mut lo, mut hi) = (self.space.lower[k + i], self.space.upper[k + i]);
+        let r_lo = lo;
         let vehicle = &self.problem.vehicles[i];
         let width_s = t * (vehicle.v_max_mps / vehicle.v_min_mps - 1.0);
         let aim_s = t + fraction.clamp(0.0, 1.0) * width_s;
@@ -1109,6 +1131,10 @@ impl ReconfigurationObjective<'_> {
             // Too short on every radius: elongated from the longest, where it can be.
             return if elongate && self.elongates_to(i, slot, hi, t, queries) {
                 VehicleFit::Elongated(hi)
+            } else if elongate && self.elongates_to(i, slot, r_lo, t, queries) {
+                // R_min's path needs the most extra length, which a loiter may reach where the
+                // longest path's does not.
+                VehicleFit::Elongated(r_lo)
             } else {
                 VehicleFit::TooShort
             };
@@ -1157,8 +1183,30 @@ impl ReconfigurationObjective<'_> {
         } else if elongate && w_low[1] < t && self.elongates_to(i, slot, lo, t, queries) {
             // The length jumps over the window: the path just short of it, elongated.
             VehicleFit::Elongated(lo)
+        } else if elongate && lo > r_lo && self.elongates_to(i, slot, r_lo, t, queries) {
+            // Or at R_min, whose path needs the most extra length: a loiter of R_min adds
+            // 2 pi R_min at least, which the path just short of the jump may not need.
+            VehicleFit::Elongated(r_lo)
         } else {
-            VehicleFit::LaterThan(w_high[0])
+            let past_jump_s = w_high[0];
+            let loiter_s = if loiter && elongate && self.elongation_fallback() {
+                // Past the loiter's least time by what the other vehicles' fits may leave T
+                // early: each comes within `tolerance` of its window's width of its aim.
+                let widest = self
+                    .problem
+                    .vehicles
+                    .iter()
+                    .map(|v| v.v_max_mps / v.v_min_mps - 1.0)
+                    .fold(0.0, f64::max);
+                self.loiter_time_s(i, slot, r_lo, queries)
+                    .map(|l| l * (1.0 + tolerance * widest) + T_TIE_RESOLUTION_S)
+            } else {
+                None
+            };
+            match loiter_s {
+                Some(l) if l > t && l < past_jump_s => VehicleFit::LaterThan(l),
+                _ => VehicleFit::LaterThan(past_jump_s),
+            }
         }
     }
 }

@@ -63,8 +63,10 @@ pub struct FitAim<'a> {
     pub tolerance: f64,
     /// Whether a vehicle whose length jumps over its window (or stays short of it on every
     /// radius) keeps the radius just short of it, for the evaluation to elongate its path
-    /// ([`crate::problem::Elongation::Fallback`]); otherwise T moves past the jump, to the
-    /// radius that gains the loop.
+    /// ([`crate::problem::Elongation::Fallback`]), or `R_min` where no elongation reaches from
+    /// there (its path needs the most extra length, which a loiter of `R_min` may reach);
+    /// otherwise T moves past the jump, to the radius that gains the loop (or, with
+    /// [`FitAim::loiter`], no later than a loiter needs).
     pub elongate: bool,
     /// Radii to stay near, one per vehicle (`None`: the fit searches each vehicle's whole
     /// radius interval). With them, each vehicle first tries its own radius (kept when its
@@ -76,6 +78,13 @@ pub struct FitAim<'a> {
     /// where the length jumps, and where no elongation exists there, moves T past the jump. A
     /// search that moves a plan a little (a polish) must keep the plan's own way.
     pub near_radii_m: Option<&'a [f64]>,
+    /// Whether a vehicle whose length jumps over its window at the forming time, and that no
+    /// elongation reaches there, moves T no later than its path at `R_min` with one loiter
+    /// of `R_min` needs (docs/model.md (13b): a loiter adds every length from `2 pi R_min`
+    /// up, the trombone only up to a bound on a short straight), rather than past the jump;
+    /// only with the elongation fallback. Off, T moves past the jump, to the radius that
+    /// gains the loop.
+    pub loiter: bool,
 }
 
 impl FitAim<'_> {
@@ -88,6 +97,7 @@ impl FitAim<'_> {
             tolerance: crate::objective::FIT_AIM_TOLERANCE,
             elongate: true,
             near_radii_m: None,
+            loiter: false,
         }
     }
 
