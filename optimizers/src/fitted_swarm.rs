@@ -27,7 +27,7 @@ use reform_core::counted::EXHAUSTED;
 use reform_core::executor::{Run, Solver, Step};
 use reform_core::observer::{Observer, Progress};
 use reform_core::optimizer::{Budget, Fitness, Minimizer, Objective, SearchSpace};
-use reform_core::placement_fit::{FitAim, PlacementFit, WindowFractions};
+use reform_core::placement_fit::{EarliestArrivals, FitAim, PlacementFit, WindowFractions};
 use reform_core::CoreError;
 use std::ops::ControlFlow;
 
@@ -165,28 +165,19 @@ impl<'a> FittedObjective<'a> {
         let k = self.k;
         let near_radii_m = near.filter(|x| x.len() == k + self.n).map(|x| &x[k..]);
         let placement = &z[..k];
-        let earliest = self.fit.earliest(placement)?;
-        if !earliest.latest_s.is_finite() {
-            return None;
-        }
+        let (earliest, aim) = self.delay_aim(placement, z[k])?;
         let aim = FitAim {
-            not_before_s: earliest.latest_s * (1.0 + z[k]),
-            window_fraction: 0.5,
             vehicle_fractions: Some(&z[k + 1..]),
-            tolerance: FIT_TOLERANCE,
-            elongate: true,
             near_radii_m,
-            loiter: self.loiter,
+            ..aim
         };
         self.fit.fit(placement, &earliest, aim)?.x
     }
 
-    /// The decision vector of every vertex of the window fractions at `placement` and
-    /// `delay`: for vertex `v` in `0..2^n`, [`FittedObjective::decision`] of the point with
-    /// vehicle `i` at fraction `(v >> i) & 1` ([`PlacementFit::fit_vertices`]: each vehicle is
-    /// fitted at each end of its window once, not once per vertex). `None` when the placement
-    /// has no finite earliest forming time, the vehicles are too many, or the budget is spent.
-    pub fn vertex_decisions(&self, placement: &[f64], delay: f64) -> Option<Vec<Option<Vec<f64>>>> {
+    /// The earliest arrivals at `placement` and the aim of the forming time `T(p) (1 +
+    /// delay)` there, with no fractions or radii to stay near yet (`None`: no finite `T(p)`,
+    /// or the budget is spent).
+    fn delay_aim(&self, placement: &[f64], delay: f64) -> Option<(EarliestArrivals, FitAim<'static>)> {
         let earliest = self.fit.earliest(placement)?;
         if !earliest.latest_s.is_finite() {
             return None;
@@ -200,6 +191,16 @@ impl<'a> FittedObjective<'a> {
             near_radii_m: None,
             loiter: self.loiter,
         };
+        Some((earliest, aim))
+    }
+
+    /// The decision vector of every vertex of the window fractions at `placement` and
+    /// `delay`: for vertex `v` in `0..2^n`, [`FittedObjective::decision`] of the point with
+    /// vehicle `i` at fraction `(v >> i) & 1` ([`PlacementFit::fit_vertices`]: each vehicle is
+    /// fitted at each end of its window once, not once per vertex). `None` when the placement
+    /// has no finite earliest forming time, the vehicles are too many, or the budget is spent.
+    pub fn vertex_decisions(&self, placement: &[f64], delay: f64) -> Option<Vec<Option<Vec<f64>>>> {
+        let (earliest, aim) = self.delay_aim(placement, delay)?;
         let fits = self.fit.fit_vertices(placement, &earliest, aim)?;
         Some(fits.fits.into_iter().map(|f| f.x).collect())
     }

@@ -8,7 +8,7 @@
 mod wide_problem;
 
 use reform_core::dubins;
-use reform_core::objective::ReconfigurationObjective;
+use reform_core::objective::{ReconfigurationObjective, T_TIE_RESOLUTION_S};
 use reform_core::optimizer::Objective;
 use reform_core::placement_fit::PlacementFit;
 use reform_optimizers::fitted_swarm::FittedObjective;
@@ -55,7 +55,8 @@ fn a_vehicle_short_of_its_window_below_a_jump_loiters_instead_of_moving_t_past_i
     let f = objective.evaluate(&x);
     assert!(f.is_feasible(), "{f:?}");
     assert!(
-        f.value >= loiter_s - 1e-3,
+        // T is kept to the tie resolution (rounded), the loiter's time exact.
+        f.value >= loiter_s - T_TIE_RESOLUTION_S,
         "{} before the loiter's {loiter_s}",
         f.value
     );

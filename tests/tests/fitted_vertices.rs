@@ -16,6 +16,15 @@ use reform_core::placement_fit::{
 use reform_optimizers::fitted_swarm::FIT_TOLERANCE;
 use wide_problem::wide_problem;
 
+/// The fitted parametrisation's aim of a forming time of at least `not_before_s` (the
+/// fractions are the vertices').
+fn vertex_aim(not_before_s: f64) -> FitAim<'static> {
+    FitAim {
+        tolerance: FIT_TOLERANCE,
+        ..FitAim::common(not_before_s, 0.5)
+    }
+}
+
 #[test]
 fn the_vertices_fitted_at_once_are_the_fits_of_each_vertex() {
     let mut rng = ChaCha8Rng::seed_from_u64(23);
@@ -31,15 +40,7 @@ fn the_vertices_fitted_at_once_are_the_fits_of_each_vertex() {
                 .collect();
             let earliest = objective.earliest(&placement).unwrap();
             let delay = rng.random_range(0.0..2.0);
-            let aim = FitAim {
-                not_before_s: earliest.latest_s * (1.0 + delay),
-                window_fraction: 0.5,
-                vehicle_fractions: None,
-                tolerance: FIT_TOLERANCE,
-                elongate: true,
-                near_radii_m: None,
-                loiter: false,
-            };
+            let aim = vertex_aim(earliest.latest_s * (1.0 + delay));
             let all = objective.fit_vertices(&placement, &earliest, aim).unwrap();
             assert_eq!(all.fits.len(), 1 << vehicles);
             let mut spent = 0;
@@ -112,15 +113,7 @@ fn the_default_fits_each_vertex_and_counts_every_query() {
     let by_vertex = VertexByVertex(&objective);
     let placement = [363.0, 142.6];
     let earliest = objective.earliest(&placement).unwrap();
-    let aim = FitAim {
-        not_before_s: earliest.latest_s * 1.104,
-        window_fraction: 0.5,
-        vehicle_fractions: None,
-        tolerance: FIT_TOLERANCE,
-        elongate: true,
-        near_radii_m: None,
-        loiter: false,
-    };
+    let aim = vertex_aim(earliest.latest_s * 1.104);
     let shared = objective.fit_vertices(&placement, &earliest, aim).unwrap();
     let each = by_vertex.fit_vertices(&placement, &earliest, aim).unwrap();
     assert_eq!(each.fits.len(), 16);

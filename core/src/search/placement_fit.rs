@@ -147,8 +147,8 @@ pub struct FittedPlacement {
 pub struct VertexFits {
     /// One fit per vertex `v` in `0..2^n`, vehicle `i` at fraction `(v >> i) & 1`.
     pub fits: Vec<FittedPlacement>,
-    /// Dubins queries spent on them all (work shared by several vertices counted once; each
-    /// fit's own [`FittedPlacement::dubins_queries`] is what it spent alone).
+    /// Dubins queries spent on them all, work shared by several vertices counted once (a view
+    /// that shares work leaves each fit's own [`FittedPlacement::dubins_queries`] at 0).
     pub dubins_queries: usize,
 }
 
