@@ -29,8 +29,7 @@
 //! Each feasible candidate better than the best so far (than the plan given, at first, if one
 //! is) has its delay bisected towards 0 at the same placement and vertex
 //! ([`earliest_feasible_delay`]) and becomes the best; the ladder then goes on, every
-//! candidate evaluated against the best and every placement and delay whose aimed T is not
-//! below it skipped, until its delays are done or the run has counted `stop_at` evaluations.
+//! placement and delay whose aimed T is not below it skipped, until its delays are done or the run has counted `stop_at` evaluations.
 //! The run keeps every plan, and the hybrid's fitted swarm and polish refine the best. Why
 //! on: the first better vertex is often not the best one. On a three-vehicle problem of the
 //! wide bench population (problem 32 of base seed 8000) the ladder's first better plan puts
@@ -42,11 +41,25 @@
 //! run's counted objective. On the five-vehicle problem above the first delay, 0.75, finds a
 //! plan at the corner after 65 counted evaluations.
 //!
+//! **Near misses** ([`vertex_ladder_search`], [`near_miss_line`]). The ladder also keeps its
+//! infeasible candidate of least violation that forms earlier than every plan to beat. Where
+//! the plans of a placement and vertex lie in a band of delays narrower than the rungs, the
+//! rung next to the band misses it by a little, and its violation falls towards the band: a
+//! golden-section search of the violation along the delay, within the rungs next to it,
+//! reaches the band, and the hybrid polishes the plan it finds
+//! ([`crate::hybrid::NEAR_MISS_SHARE`]). On a three-vehicle problem of the wide bench
+//! population (problem 6 of base seed 8000) the plans of the vertex `(0, 1, 1)` at the edge
+//! point `x = 20.67`, `y` at its lower end, form at delays 1.27-1.31, between the rungs
+//! 1.3125 and 1.219 of a box of 1.5 (violations 0.7 and 1.7 m) or 1.165 and 1.359 of a box of
+//! 1.55 (2.8 and 3.0 m); the line finds them within 5 points and the polish comes to 44.25 s,
+//! 0.25 % above the bench reference's 44.142 s, where half the seed draws of the default
+//! without it stopped at a 50.8 s plan a swarm found.
+//!
 //! **Where it can fail.** It finds only plans whose vehicles sit at the ends of their windows
 //! at one of the placements tried, at one of the ladder's delays; with more than
 //! [`MAX_LADDER_VEHICLES`] vehicles it does nothing (the vertices are too many).
 
-use crate::fitted_swarm::FittedObjective;
+use crate::fitted_swarm::{FittedObjective, UNFIT};
 use reform_core::executor::Run;
 use reform_core::optimizer::{Fitness, Objective};
 
@@ -78,7 +91,7 @@ pub fn vertex_ladder(
 
 /// [`vertex_ladder`] for candidates better than `beat` (feasible and earlier; `None`: any
 /// feasible one): a placement and delay whose aimed forming time is not below the best so far
-/// (`beat`, then the best plan found) is skipped, and each candidate is evaluated against it.
+/// (`beat`, then the best plan found) is skipped, and a feasible candidate must beat it.
 pub fn vertex_ladder_against(
     run: &Run<'_>,
     placements: &[Vec<f64>],
@@ -86,12 +99,62 @@ pub fn vertex_ladder_against(
     stop_at: usize,
     beat: Option<&Fitness>,
 ) -> Option<(Vec<f64>, Fitness)> {
+    vertex_ladder_search(run, placements, max_delay, stop_at, beat).best
+}
+
+/// What the vertex ladder found ([`vertex_ladder_search`]).
+#[derive(Debug, Clone, Default)]
+pub struct LadderOutcome {
+    /// The best feasible decision vector found and its fitness, better than the plan to beat.
+    pub best: Option<(Vec<f64>, Fitness)>,
+    /// The infeasible candidate of least violation whose forming time is below that of every
+    /// plan to beat (the one given and the ladder's own), with its fitness: where the feasible
+    /// plans of a placement and vertex lie in a band of delays narrower than the rungs, the
+    /// rung next to the band misses it by a little, and a local search from there reaches it
+    /// (module docs, "Near misses").
+    pub near_miss: Option<NearMiss>,
+}
+
+/// The vertex ladder's infeasible candidate of least violation whose forming time is below
+/// that of every plan to beat ([`LadderOutcome::near_miss`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NearMiss {
+    /// Its decision vector.
+    pub x: Vec<f64>,
+    /// Its point of the fitted parametrisation: placement, delay, every fraction 0 or 1.
+    pub z: Vec<f64>,
+    /// Its fitness (infeasible).
+    pub fitness: Fitness,
+    /// The spacing of the ladder's delays where it stopped: the delays next to the near miss's
+    /// that the ladder tried at its placement and vertex are at most this far from it.
+    pub spacing: f64,
+    /// The ladder's delay box.
+    pub max_delay: f64,
+}
+
+/// [`vertex_ladder_against`], also returning the ladder's near miss ([`LadderOutcome`]).
+/// Each candidate is evaluated against the near miss so far (as an infeasible bound, so the
+/// violation of a candidate that beats it is exact), not against the plan to beat.
+pub fn vertex_ladder_search(
+    run: &Run<'_>,
+    placements: &[Vec<f64>],
+    max_delay: f64,
+    stop_at: usize,
+    beat: Option<&Fitness>,
+) -> LadderOutcome {
+    vertex_ladder_outcome(run, placements, max_delay, stop_at, beat).unwrap_or_default()
+}
+
+fn vertex_ladder_outcome(
+    run: &Run<'_>,
+    placements: &[Vec<f64>],
+    max_delay: f64,
+    stop_at: usize,
+    beat: Option<&Fitness>,
+) -> Option<LadderOutcome> {
     let inner: &dyn Objective = run.objective();
     let fit = inner.placement_fit()?;
-    let fitted = FittedObjective::new(inner)?
-        .with_max_delay(max_delay)
-        .ok()?
-        .with_loiter(true);
+    let fitted = ladder_view(inner, max_delay)?;
     let (k, n) = (fitted.placement_dimension(), fitted.vehicle_count());
     if n > MAX_LADDER_VEHICLES {
         return None;
@@ -114,14 +177,21 @@ pub fn vertex_ladder_against(
         Some(_) => improving_ladder_delays(max_delay),
     };
     let mut bound = beat.copied();
-    let mut found: Option<(Vec<f64>, Fitness)> = None;
-    for delay in delays {
+    let mut out = LadderOutcome::default();
+    // The spacing of the delays tried so far (coarse to fine, so that of the level reached).
+    let mut spacing = max_delay;
+    for (level, &delay) in delays.iter().enumerate() {
+        spacing = delays[..=level]
+            .iter()
+            .flat_map(|a| delays[..=level].iter().map(move |b| (a - b).abs()))
+            .filter(|d| *d > 0.0)
+            .fold(spacing, f64::min);
         for (placement, t) in placements.iter().zip(&earliest) {
             if placement.len() != k || bound.is_some_and(|b| t * (1.0 + delay) >= b.value) {
                 continue;
             }
             if run.evaluations() >= stop_at || run.exhausted() {
-                return found;
+                return Some(out);
             }
             // Every vertex's radii at once: each vehicle fitted at each end of its window.
             let Some(decisions) = fitted.vertex_decisions(placement, delay) else {
@@ -129,25 +199,158 @@ pub fn vertex_ladder_against(
             };
             for (vertex, x) in decisions.iter().enumerate() {
                 if run.evaluations() >= stop_at || run.exhausted() {
-                    return found;
+                    return Some(out);
                 }
                 let Some(x) = x else { continue };
-                if let Some(f) = inner.evaluate_against(x, bound.as_ref()) {
-                    if f.is_feasible() && bound.is_none_or(|b| f.better_than(&b)) {
-                        z[..k].copy_from_slice(placement);
-                        z[k] = delay;
-                        for (i, f) in z[k + 1..].iter_mut().enumerate() {
-                            *f = ((vertex >> i) & 1) as f64;
-                        }
+                // Against the near miss, an infeasible bound: a feasible candidate beats it
+                // (and is exact), an infeasible one only with a lower violation (exact then).
+                let against = out.near_miss.as_ref().map(|n| n.fitness);
+                let Some(f) = inner.evaluate_against(x, against.as_ref()) else {
+                    continue;
+                };
+                z[..k].copy_from_slice(placement);
+                z[k] = delay;
+                for (i, f) in z[k + 1..].iter_mut().enumerate() {
+                    *f = ((vertex >> i) & 1) as f64;
+                }
+                if f.is_feasible() {
+                    if bound.is_none_or(|b| f.better_than(&b)) {
                         let (x, f) = earliest_feasible_delay(run, &fitted, z.clone(), x.clone(), f, stop_at);
-                        found = Some((x, f));
+                        out.best = Some((x, f));
                         bound = Some(f);
+                        // A near miss no earlier than the new plan is no longer one.
+                        if out.near_miss.as_ref().is_some_and(|n| n.fitness.value >= f.value) {
+                            out.near_miss = None;
+                        }
                     }
+                } else if bound.is_none_or(|b| f.value < b.value)
+                    && out.near_miss.as_ref().is_none_or(|n| f.better_than(&n.fitness))
+                {
+                    out.near_miss = Some(NearMiss {
+                        x: x.clone(),
+                        z: z.clone(),
+                        fitness: f,
+                        spacing,
+                        max_delay,
+                    });
                 }
             }
         }
     }
-    found
+    Some(out)
+}
+
+/// The view the ladder fits through: the fitted parametrisation with delays up to
+/// `max_delay`, its fits loitering ([`FittedObjective::with_loiter`]).
+fn ladder_view(inner: &dyn Objective, max_delay: f64) -> Option<FittedObjective<'_>> {
+    Some(
+        FittedObjective::new(inner)?
+            .with_max_delay(max_delay)
+            .ok()?
+            .with_loiter(true),
+    )
+}
+
+/// Golden-section steps of the line search along the delay from the ladder's near miss
+/// ([`near_miss_line`]): 12 shrink its bracket, twice the ladder's spacing, by `0.618^12`, to
+/// about a 300th of the spacing (a few thousandths of `T(p)`).
+pub const NEAR_MISS_LINE_STEPS: usize = 12;
+
+/// A line search along the delay from the ladder's near miss, at its placement and vertex: a
+/// golden-section search of the least violation over the delays within its
+/// [`NearMiss::spacing`] (the bracket of the rungs next to it), which stops at the first
+/// feasible point and then bisects that point's delay towards 0
+/// ([`earliest_feasible_delay`]). Returns the best decision vector it evaluated and its
+/// fitness (feasible or not; `None` when it evaluated none), within [`NEAR_MISS_LINE_STEPS`]
+/// steps and `stop_at` counted evaluations.
+///
+/// Why: the violation of a vertex along the delay falls towards a band of feasible delays
+/// from either side, and a band narrower than the rungs is met by neither rung: on a
+/// three-vehicle problem of the wide bench population (problem 6 of base seed 8000) the
+/// plans of a vertex at an edge point of the box form at delays 1.27-1.31, between the rungs
+/// 1.165 and 1.359 (violations 2.8 and 3.0 m), and a compass search from the rung at 1.165
+/// stops at a violation of 1.2 m.
+pub fn near_miss_line(run: &Run<'_>, near: &NearMiss, stop_at: usize) -> Option<(Vec<f64>, Fitness)> {
+    const INV_PHI: f64 = 0.618_033_988_749_894_9;
+    let inner: &dyn Objective = run.objective();
+    let fitted = ladder_view(inner, near.max_delay)?;
+    let k = fitted.placement_dimension();
+    if near.z.len() != fitted.dimension() {
+        return None;
+    }
+    let spent = |run: &Run<'_>| run.evaluations() >= stop_at || run.exhausted();
+    let mut best: Option<(Vec<f64>, Fitness, f64)> = None;
+    let evaluate = |delay: f64, best: &mut Option<(Vec<f64>, Fitness, f64)>| -> Fitness {
+        let mut z = near.z.clone();
+        z[k] = delay;
+        match fitted.evaluate_near(&z, None, None) {
+            Some((f, Some(x))) => {
+                if best.as_ref().is_none_or(|(_, b, _)| f.better_than(b)) {
+                    *best = Some((x, f, delay));
+                }
+                f
+            }
+            _ => UNFIT,
+        }
+    };
+    let (mut a, mut b) = (
+        (near.z[k] - near.spacing).max(0.0),
+        (near.z[k] + near.spacing).min(near.max_delay),
+    );
+    let mut c = b - INV_PHI * (b - a);
+    let mut e = a + INV_PHI * (b - a);
+    if spent(run) {
+        return None;
+    }
+    let mut fc = evaluate(c, &mut best);
+    if spent(run) || fc.is_feasible() {
+        return finish(run, &fitted, near, best, stop_at);
+    }
+    let mut fe = evaluate(e, &mut best);
+    if fc.value == near.fitness.value && fe.value == near.fitness.value {
+        // The delay does not move the plan here (every fit lands on the same forming time,
+        // past a jump of a length, say): no band to find along it.
+        return finish(run, &fitted, near, best, stop_at);
+    }
+    for _ in 0..NEAR_MISS_LINE_STEPS {
+        if spent(run) || fe.is_feasible() {
+            break;
+        }
+        if fc.better_than(&fe) {
+            b = e;
+            e = c;
+            fe = fc;
+            c = b - INV_PHI * (b - a);
+            fc = evaluate(c, &mut best);
+            if fc.is_feasible() {
+                break;
+            }
+        } else {
+            a = c;
+            c = e;
+            fc = fe;
+            e = a + INV_PHI * (b - a);
+            fe = evaluate(e, &mut best);
+        }
+    }
+    finish(run, &fitted, near, best, stop_at)
+}
+
+/// The end of [`near_miss_line`]: a feasible best has its delay bisected towards 0.
+fn finish(
+    run: &Run<'_>,
+    fitted: &FittedObjective<'_>,
+    near: &NearMiss,
+    best: Option<(Vec<f64>, Fitness, f64)>,
+    stop_at: usize,
+) -> Option<(Vec<f64>, Fitness)> {
+    let (x, f, delay) = best?;
+    if !f.is_feasible() {
+        return Some((x, f));
+    }
+    let mut z = near.z.clone();
+    z[fitted.placement_dimension()] = delay;
+    Some(earliest_feasible_delay(run, fitted, z, x, f, stop_at))
 }
 
 /// Bisection steps of the delay of the ladder's plan ([`earliest_feasible_delay`]): 12 halve

@@ -32,7 +32,10 @@
 //!    box of two variables) and at step 1's best candidate, for feasible plans (with up to
 //!    [`LADDER_SHARE`] of the budget when no step before found one) or plans better than the
 //!    best (with up to [`IMPROVING_LADDER_SHARE`]), each one it finds the bound of the next;
-//!    its best plan joins the fitted swarm's start points.
+//!    its best plan joins the fitted swarm's start points. Where its least-violation
+//!    candidate forms earlier than every plan so far (a near miss), a line search along that
+//!    candidate's delay and a compass search from the plan it finds take up to
+//!    [`NEAR_MISS_SHARE`] of the budget next.
 //!    Skipped with step 2, and where step 1's bound is proven (a circle target under constant
 //!    speeds with every word and the fixed assignment): there the fits are exact and the
 //!    branch and bound covers the placement, the fitted swarm was neutral to slightly worse on
@@ -78,7 +81,7 @@
 //! iterations, `CAP_FACTOR * 30 (q + 1)` evaluations. The planner's default budget (100
 //! iterations) is thus 9,090 evaluations.
 
-use crate::fitted_ladder::vertex_ladder_against;
+use crate::fitted_ladder::{near_miss_line, vertex_ladder_search};
 use crate::fitted_swarm::run_fitted_swarm;
 use crate::placement_search::{PlacementSearch, Search};
 use crate::pso::{Pso, Swarm};
@@ -188,6 +191,20 @@ pub const LADDER_SHARE: f64 = 0.2;
 /// three-vehicle problem whose optimum lies in a corner of the box was 6-9 % above the
 /// reference in every draw, 1.7-2.7 % with it.
 pub const IMPROVING_LADDER_SHARE: f64 = 0.2;
+
+/// Share of the budget of the search from the vertex ladder's near miss
+/// ([`crate::fitted_ladder::LadderOutcome::near_miss`]), run after the ladder where the near
+/// miss forms earlier than every plan so far, out of the fitted swarm's share (which keeps what
+/// is left): a line search along its delay ([`crate::fitted_ladder::near_miss_line`]) and, when
+/// that finds a plan better than every plan so far, a compass search from it
+/// ([`crate::fitted_polish`]). On the wide bench population, over eight seed draws (1,472
+/// runs), it lowered the runs more than 2 % above the reference from 16 to 11, more than 10 %
+/// from 5 to 1 and the p95 gap from 0.26 % to 0.24 %; a three-vehicle problem (problem 6 of
+/// base seed 8000) went from 15 % above the reference in four draws to within 0.25 % in all
+/// eight. A polish from every near miss, whether the line found a plan or not, took the fitted
+/// swarm's budget where it found the optimum (a five-vehicle problem 2 % worse in every draw).
+/// The circles were the same.
+pub const NEAR_MISS_SHARE: f64 = 0.03;
 
 /// Where the vertex ladder tries each edge of a two-variable placement box, as fractions along
 /// it (its ends are the corners, tried before): a placement whose optimum lies on an edge, at
@@ -364,8 +381,24 @@ impl Hybrid {
         let start = run.evaluations();
         let cap = (self.cap(run.budget()) as f64 * share) as usize;
         let placements = ladder_placements(run, search);
-        if let Some(found) = vertex_ladder_against(run, &placements, max_delay, start + cap, best.as_ref()) {
+        let ladder = vertex_ladder_search(run, &placements, max_delay, start + cap, best.as_ref());
+        if let Some(found) = ladder.best {
             bests.push(found);
+        }
+        // The ladder's near miss, where it forms earlier than every plan so far: a line
+        // search along its delay, and a polish from the plan it finds if that is the best.
+        if let Some(near) = ladder.near_miss {
+            let before = best_feasible(run);
+            if before.is_none_or(|b| near.fitness.value < b.value) {
+                let share = (self.cap(run.budget()) as f64 * NEAR_MISS_SHARE) as usize;
+                let stop_at = run.evaluations() + share;
+                let line = near_miss_line(run, &near, stop_at)
+                    .filter(|(_, f)| f.is_feasible() && before.is_none_or(|b| f.better_than(&b)));
+                if let Some((x, f)) = line {
+                    let polished = crate::fitted_polish::polish(run, &x, stop_at);
+                    bests.push(polished.unwrap_or((x, f)));
+                }
+            }
         }
         evaluations = evaluations.saturating_sub(run.evaluations() - start);
         if evaluations < 2 * self.pso.particles.max(1) {

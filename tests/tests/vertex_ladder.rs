@@ -19,11 +19,11 @@ use reform_core::planner::DEFAULT_BUDGET;
 use reform_core::problem::Problem;
 use reform_core::CoreError;
 use reform_optimizers::fitted_ladder::{
-    improving_ladder_delays, ladder_delays, vertex_ladder, DELAY_BISECTIONS, IMPROVING_DELAY_PARTS,
-    LADDER_STEP,
+    improving_ladder_delays, ladder_delays, near_miss_line, vertex_ladder, NearMiss, DELAY_BISECTIONS,
+    IMPROVING_DELAY_PARTS, LADDER_STEP,
 };
 use reform_optimizers::fitted_swarm::{FittedObjective, FIT_TOLERANCE};
-use reform_optimizers::hybrid::{LADDER_SHARE, UNPLANNED_MAX_DELAY};
+use reform_optimizers::hybrid::{LADDER_SHARE, NEAR_MISS_SHARE, UNPLANNED_MAX_DELAY};
 use reform_optimizers::Pso;
 use wide_problem::{default_plan, independent_best_s, wide_problem};
 
@@ -331,4 +331,116 @@ fn the_ladder_goes_on_past_its_first_better_plan() {
             "seed {seed}: {t:.3} s against {BEYOND_THE_FIRST_BEST_S} s"
         );
     }
+}
+
+/// Seeds with which the default planned [`LATE_RUNG`] at 50.8-50.9 s before the ladder's near
+/// miss was searched (offsets 0, 7, 53 and 79 of the eight-draw measurement): a swarm found
+/// that plan before the ladder, and the ladder's rungs miss the band of delays of the better
+/// plans (docs/bench.md).
+const NEAR_MISS_SEEDS: [u64; 4] = [8006, 8013, 8059, 8085];
+
+/// How far above the reference the default may plan [`LATE_RUNG`] with [`NEAR_MISS_SEEDS`]:
+/// the p95 goal, 0.5 % (it planned 44.21-44.25 s, 0.16-0.25 % above).
+const NEAR_MISS_GAP: f64 = 0.005;
+
+#[test]
+fn the_default_reaches_a_band_of_delays_between_the_rungs() {
+    let problem = wide_problem(3, LATE_RUNG);
+    for seed in NEAR_MISS_SEEDS {
+        let plan = default_plan(&problem, seed);
+        let gap = plan.formation_time_s / LATE_RUNG_REFERENCE_S - 1.0;
+        println!(
+            "seed {seed}: {:.3} s, {:.2} % above the reference",
+            plan.formation_time_s,
+            100.0 * gap
+        );
+        assert!(gap < NEAR_MISS_GAP, "seed {seed}: {:.3} s", plan.formation_time_s);
+    }
+}
+
+/// A solver that runs the line search from one near miss alone.
+#[derive(Debug)]
+struct LineOnly {
+    near: NearMiss,
+}
+
+impl Solver for LineOnly {
+    type State = ();
+
+    fn name(&self) -> String {
+        "near-miss-line".into()
+    }
+
+    fn init(&self, _run: &Run<'_>) -> Result<(), CoreError> {
+        Ok(())
+    }
+
+    fn next_iter(&self, run: &Run<'_>, _state: &mut ()) -> Result<Step, CoreError> {
+        let (x, f) = near_miss_line(run, &self.near, LINE_EVALUATIONS).expect("no point evaluated");
+        assert_eq!(run.objective().evaluate(&x), f);
+        Ok(Step::Done)
+    }
+}
+
+/// Evaluations the line search may take in the test: the hybrid's share for the near miss.
+const LINE_EVALUATIONS: usize = (NEAR_MISS_SHARE * 9_090.0) as usize;
+
+#[test]
+fn the_near_miss_line_finds_the_band_between_two_rungs() {
+    // LATE_RUNG's plans at the middle of the box's edge of lowest y, every vehicle at an end
+    // of its window (0, 1, 1), lie in a band of delays narrower than the rungs: at the
+    // improving ladder's rungs of a box of 1.55 (a plan of 50.9 s to beat) around three
+    // quarters of it, none is feasible.
+    let problem = wide_problem(3, LATE_RUNG);
+    let objective = ReconfigurationObjective::new(&problem).unwrap();
+    let space = objective.search_space().clone();
+    let fitted = FittedObjective::new(&objective)
+        .unwrap()
+        .with_max_delay(1.55)
+        .unwrap()
+        .with_loiter(true);
+    let placement = [0.5 * (space.lower[0] + space.upper[0]), space.lower[1]];
+    let (max_delay, spacing) = (1.55, 1.55 / 4.0);
+    let at = |delay: f64| vec![placement[0], placement[1], delay, 0.0, 1.0, 1.0];
+    let rung = 0.75 * max_delay;
+    for delay in [rung - spacing, rung, rung + spacing] {
+        let f = fitted.evaluate(&at(delay));
+        assert!(!f.is_feasible(), "delay {delay}: {f:?}");
+    }
+    let z = at(rung);
+    let x = fitted.decision(&z).unwrap();
+    let fitness = objective.evaluate(&x);
+    assert!(!fitness.is_feasible() && fitness.value < 50.9, "{fitness:?}");
+    let near = NearMiss {
+        x,
+        z,
+        fitness,
+        spacing,
+        max_delay,
+    };
+    let r = Executor::new(
+        &LineOnly { near },
+        &objective,
+        &space,
+        Budget::Evaluations(10 * LINE_EVALUATIONS),
+        0,
+    )
+    .run()
+    .unwrap();
+    // A plan between the rungs, checked by the full evaluation (the exact separation).
+    let e = objective.evaluation(&r.best_x).unwrap();
+    assert!(e.fitness.is_feasible(), "{:?}", e.fitness);
+    assert!(e.separation.unwrap().lower_bound_m >= problem.options.d_min_m);
+    let delay = fitted.delay(&r.best_x).unwrap();
+    assert!(rung < delay && delay < rung + spacing, "delay {delay}");
+    assert!(r.best.value < 50.9, "{:?}", r.best);
+    assert!(
+        r.evaluations <= LINE_EVALUATIONS + ONE_CANDIDATE,
+        "{}",
+        r.evaluations
+    );
+    println!(
+        "line: {:.3} s at delay {delay:.4} in {} evaluations",
+        r.best.value, r.evaluations
+    );
 }
