@@ -8,6 +8,11 @@
 //!    Perttunen and Stuckman 1993), each vehicle's radius fitted exactly inside; it ends on
 //!    its own when every cell's lower bound is within [`crate::placement_search::BOUND_TOLERANCE`]
 //!    of its best plan.
+//!
+//!    1b. Where step 1's bound is not proven and it found no feasible plan, a compass search
+//!    ([`crate::fitted_polish`]) from its least-violation candidate with
+//!    [`SEARCH_NEAR_MISS_SHARE`] of the budget (taken from step 2): that candidate is often a
+//!    plan just short of the separation, which the compass search reaches.
 //! 2. A multi-start of [`FREE_SWARMS`] independent runs of [`Pso`] (Chen et al. 2018,
 //!    docs/model.md (14), (15)), unseeded, each with its own random streams and an equal part
 //!    of [`FREE_SHARE`] of the budget. The placement search's fits reach the radii along a few
@@ -192,6 +197,22 @@ pub const LADDER_SHARE: f64 = 0.2;
 /// reference in every draw, 1.7-2.7 % with it.
 pub const IMPROVING_LADDER_SHARE: f64 = 0.2;
 
+/// Share of the budget of the compass search ([`crate::fitted_polish`]) from the placement
+/// search's least-violation candidate, run between steps 1 and 2 (step 1b) where step 1's
+/// bound is not proven and it found no feasible plan, taken from the independent swarms of
+/// step 2. The candidate is often a plan the fits left a little short of the separation (on
+/// a five-vehicle problem of the wide bench population, problem 12 of base seed 10000, by
+/// 0.05 m at 73.26 s, where the swarms planned 73.5-75.0 s), and the compass search moves
+/// every vehicle along its window to a plan from there (71.09 s within 60 evaluations). On the
+/// wide population, over eight seed draws (1,472 runs), it lowered the runs more than 0.5 %
+/// above the reference from 53 to 44, more than 2 % from 11 to 5, more than 10 % from 1 to 0
+/// and the p95 gap from 0.24 % to 0.16 % (five vehicles 0.68 % to 0.10 %); shares of 1 %, 2 %
+/// and 3 % gave 9, 9 and 14 runs more than 2 % above it (p95 0.13-0.19 %), and the same
+/// search run after step 2, out of the final swarm's budget, 12 (a four-vehicle problem that
+/// the final swarm refines lost in seven draws of eight). The circles, whose bound is proven,
+/// are the same.
+pub const SEARCH_NEAR_MISS_SHARE: f64 = 0.015;
+
 /// Share of the budget of the search from the vertex ladder's near miss
 /// ([`crate::fitted_ladder::LadderOutcome::near_miss`]), run after the ladder where the near
 /// miss forms earlier than every plan so far, out of the fitted swarm's share (which keeps what
@@ -272,6 +293,8 @@ pub enum HybridState {
         done: usize,
         /// Personal bests of the finished swarms.
         bests: Vec<(Vec<f64>, Fitness)>,
+        /// Evaluations spent between step 1 and step 2, charged to step 2.
+        early: usize,
     },
     /// Step 3, with step 1's lower bound.
     Swarm {
@@ -343,6 +366,21 @@ impl Hybrid {
         matches!(self.placement.lower_bound(search), Some((_, BoundKind::Proven)))
     }
 
+    /// Step 1b (module docs): where step 1's bound is not proven and it found no feasible
+    /// plan, the compass search from its least-violation candidate with
+    /// [`SEARCH_NEAR_MISS_SHARE`] of the budget; the plan it finds, if feasible.
+    fn polish_search_near_miss(&self, run: &Run<'_>, search: &Search) -> Option<(Vec<f64>, Fitness)> {
+        if self.bound_proven(search) {
+            return None;
+        }
+        let (x, f) = search.best()?;
+        if f.is_feasible() {
+            return None;
+        }
+        let share = (self.cap(run.budget()) as f64 * SEARCH_NEAR_MISS_SHARE) as usize;
+        crate::fitted_polish::polish(run, x, run.evaluations() + share).filter(|(_, f)| f.is_feasible())
+    }
+
     /// In step 2b's place where step 1's bound is proven and it found no feasible plan: the
     /// compass search from its least-violation candidate with [`INFEASIBLE_POLISH_SHARE`] of
     /// the budget.
@@ -369,6 +407,7 @@ impl Hybrid {
             return Ok(());
         }
         let mut evaluations = self.fitted_evaluations(run.budget());
+        let before_all = run.evaluations();
         // The vertex ladder first, within the fitted swarm's share: for feasible plans, or for
         // plans better than the best.
         let best = best_feasible(run);
@@ -400,7 +439,7 @@ impl Hybrid {
                 }
             }
         }
-        evaluations = evaluations.saturating_sub(run.evaluations() - start);
+        evaluations = evaluations.saturating_sub(run.evaluations() - before_all);
         if evaluations < 2 * self.pso.particles.max(1) {
             return Ok(());
         }
@@ -453,10 +492,13 @@ impl Hybrid {
         }
     }
 
-    /// Independent swarm `k` of step 2 (`None`: its budget is too small for two iterations).
-    fn free_swarm(&self, run: &Run<'_>, k: usize) -> Result<Option<Swarm>, CoreError> {
+    /// Independent swarm `k` of step 2 (`None`: its budget is too small for two iterations),
+    /// its share less its part of the `early` evaluations that step 1b spent.
+    fn free_swarm(&self, run: &Run<'_>, k: usize, early: usize) -> Result<Option<Swarm>, CoreError> {
         let particles = self.pso.particles.max(1);
-        let evaluations = self.free_evaluations(run);
+        let evaluations = self
+            .free_evaluations(run)
+            .saturating_sub(early / FREE_SWARMS.max(1));
         if evaluations < 2 * particles {
             return Ok(None);
         }
@@ -473,14 +515,20 @@ impl Hybrid {
             let skipped = self.free_evaluations(run) * FREE_SWARMS + self.fitted_evaluations(run.budget());
             return self.start_swarm(run, &search, &[], skipped);
         }
-        match self.free_swarm(run, 0)? {
+        // Step 1b, charged to step 2.
+        let early_start = run.evaluations();
+        let bests: Vec<(Vec<f64>, Fitness)> =
+            self.polish_search_near_miss(run, &search).into_iter().collect();
+        let early = run.evaluations() - early_start;
+        match self.free_swarm(run, 0, early)? {
             Some(swarm) => Ok(HybridState::Free {
                 search,
                 swarm,
                 done: 0,
-                bests: vec![],
+                bests,
+                early,
             }),
-            None => self.start_swarm(run, &search, &[], 0),
+            None => self.start_swarm(run, &search, &bests, 0),
         }
     }
 
@@ -657,12 +705,13 @@ impl Solver for Hybrid {
                 mut swarm,
                 done,
                 mut bests,
+                early,
             } => {
                 if self.pso.next_iter(run, &mut swarm)? == Step::Done {
                     bests.extend(swarm.personal_bests());
                     let done = done + 1;
                     let next = if done < FREE_SWARMS {
-                        self.free_swarm(run, done)?
+                        self.free_swarm(run, done, early)?
                     } else {
                         None
                     };
@@ -673,6 +722,7 @@ impl Solver for Hybrid {
                                 swarm,
                                 done,
                                 bests,
+                                early,
                             },
                             Step::Continue,
                         ),
@@ -689,6 +739,7 @@ impl Solver for Hybrid {
                             swarm,
                             done,
                             bests,
+                            early,
                         },
                         Step::Continue,
                     )

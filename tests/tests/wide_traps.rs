@@ -13,12 +13,13 @@
 mod wide_problem;
 
 use reform_core::objective::ReconfigurationObjective;
-use reform_core::optimizer::{Minimizer, Objective};
+use reform_core::optimizer::{Budget, Minimizer, Objective};
 use reform_core::placement_fit::PlacementFit;
 use reform_core::planner::DEFAULT_BUDGET;
 use reform_core::problem::Problem;
 use reform_optimizers::fitted_swarm::FittedObjective;
-use reform_optimizers::Pso;
+use reform_optimizers::hybrid::PLACEMENT_SHARE;
+use reform_optimizers::{PlacementSearch, Pso};
 use wide_problem::{default_plan, independent_best_s, wide_problem};
 
 /// Within 10 % of the independent search: out of the traps (the previous default was 34-107 %
@@ -207,4 +208,40 @@ fn the_fitted_swarms_box_reaches_the_best_plan_found() {
     let problem = wide_problem(4, BEST_PLAN_BOX);
     let within_goal = seeds_within(&problem, &BEST_PLAN_BOX_SEEDS, P95_GOAL);
     assert_eq!(within_goal, BEST_PLAN_BOX_SEEDS.len(), "seeds within {P95_GOAL}");
+}
+
+/// The wide five-vehicle problem 10012: the placement search's least-violation candidate,
+/// 0.05 m short of the separation at 73.26 s, lies next to the best plans known, which the
+/// swarms did not reach (they planned 73.5-75.0 s, the bench's reference 73.401 s).
+const SHORT_OF_THE_SEPARATION: u64 = 10012;
+
+/// Seeds of the default: the problem's own (75.026 s before the compass search from the
+/// placement search's candidate, hybrid step 1b) and offsets 7 and 13 of the eight-draw
+/// measurement.
+const SHORT_SEEDS: [u64; 3] = [10012, 10019, 10025];
+
+/// The bench reference's T of [`SHORT_OF_THE_SEPARATION`], seconds.
+const SHORT_REFERENCE_S: f64 = 73.401;
+
+#[test]
+fn the_default_polishes_the_placement_searchs_near_miss() {
+    let problem = wide_problem(5, SHORT_OF_THE_SEPARATION);
+    // The premise: the placement search alone, with the hybrid's share of the default budget,
+    // ends on an infeasible candidate that forms earlier than the reference.
+    let objective = ReconfigurationObjective::new(&problem).unwrap();
+    let space = objective.search_space().clone();
+    let share = (PLACEMENT_SHARE * 9_090.0) as usize;
+    let r = PlacementSearch::default()
+        .minimize(&objective, &space, Budget::Evaluations(share), 0)
+        .unwrap();
+    assert!(
+        !r.best.is_feasible() && r.best.value < SHORT_REFERENCE_S,
+        "{:?}",
+        r.best
+    );
+    for seed in SHORT_SEEDS {
+        let t = default_plan(&problem, seed).formation_time_s;
+        println!("seed {seed}: {t:.3} s against the reference's {SHORT_REFERENCE_S} s");
+        assert!(t < SHORT_REFERENCE_S, "seed {seed}: {t:.3} s");
+    }
 }
