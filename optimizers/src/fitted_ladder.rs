@@ -142,12 +142,31 @@ pub fn vertex_ladder_search(
     stop_at: usize,
     beat: Option<&Fitness>,
 ) -> LadderOutcome {
-    vertex_ladder_outcome(run, placements, max_delay, stop_at, beat).unwrap_or_default()
+    let delays = match beat {
+        None => ladder_delays(max_delay),
+        Some(_) => improving_ladder_delays(max_delay),
+    };
+    vertex_rungs(run, placements, &delays, max_delay, stop_at, beat)
+}
+
+/// [`vertex_ladder_search`] on the rungs `delays` (in that order, each in `[0, max_delay]`)
+/// instead of the ladder's own: the hybrid's rung at delay 0
+/// ([`crate::hybrid::ZERO_DELAY_RUNG_SHARE`]).
+pub fn vertex_rungs(
+    run: &Run<'_>,
+    placements: &[Vec<f64>],
+    delays: &[f64],
+    max_delay: f64,
+    stop_at: usize,
+    beat: Option<&Fitness>,
+) -> LadderOutcome {
+    vertex_ladder_outcome(run, placements, delays, max_delay, stop_at, beat).unwrap_or_default()
 }
 
 fn vertex_ladder_outcome(
     run: &Run<'_>,
     placements: &[Vec<f64>],
+    delays: &[f64],
     max_delay: f64,
     stop_at: usize,
     beat: Option<&Fitness>,
@@ -172,10 +191,6 @@ fn vertex_ladder_outcome(
         })
         .collect();
     let mut z = vec![0.0; k + 1 + n];
-    let delays = match beat {
-        None => ladder_delays(max_delay),
-        Some(_) => improving_ladder_delays(max_delay),
-    };
     let mut bound = beat.copied();
     let mut out = LadderOutcome::default();
     // The spacing of the delays tried so far (coarse to fine, so that of the level reached).

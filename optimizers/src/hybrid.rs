@@ -40,7 +40,8 @@
 //!    its best plan joins the fitted swarm's start points. Where its least-violation
 //!    candidate forms earlier than every plan so far (a near miss), a line search along that
 //!    candidate's delay and a compass search from the plan it finds take up to
-//!    [`NEAR_MISS_SHARE`] of the budget next.
+//!    [`NEAR_MISS_SHARE`] of the budget next; where still no plan is feasible, the ladder's
+//!    placements at delay 0 take up to [`ZERO_DELAY_RUNG_SHARE`].
 //!    Skipped with step 2, and where step 1's bound is proven (a circle target under constant
 //!    speeds with every word and the fixed assignment): there the fits are exact and the
 //!    branch and bound covers the placement, the fitted swarm was neutral to slightly worse on
@@ -86,7 +87,7 @@
 //! iterations, `CAP_FACTOR * 30 (q + 1)` evaluations. The planner's default budget (100
 //! iterations) is thus 9,090 evaluations.
 
-use crate::fitted_ladder::{near_miss_line, vertex_ladder_search};
+use crate::fitted_ladder::{near_miss_line, vertex_ladder_search, vertex_rungs};
 use crate::fitted_swarm::run_fitted_swarm;
 use crate::placement_search::{PlacementSearch, Search};
 use crate::pso::{Pso, Swarm};
@@ -226,6 +227,23 @@ pub const SEARCH_NEAR_MISS_SHARE: f64 = 0.015;
 /// swarm's budget where it found the optimum (a five-vehicle problem 2 % worse in every draw).
 /// The circles were the same.
 pub const NEAR_MISS_SHARE: f64 = 0.03;
+
+/// Share of the budget of the vertex ladder's rung at delay 0
+/// ([`crate::fitted_ladder::vertex_rungs`]), run after the ladder and its near miss where no
+/// step has found a feasible plan yet, out of the fitted swarm's share: the ladder's
+/// placements with every vehicle at an end of its window at the placement's earliest `T(p)`,
+/// a rung the ladder leaves to the placement search's aims. On a four-vehicle problem of the
+/// wide population's kind (problem 18 of base seed 21000, held out from the tuning) the only
+/// plans known lie on the face of the box of upper y at delay 0, in a band 44 m wide of the
+/// box's 200 m that the placement search reaches only with four times its share; with one
+/// seed of two the default found no plan, with this rung it plans the band's 64.669 s, the
+/// bench reference's. Tried first in the ladder instead (before its other rungs, with the
+/// ladder's share): it found the same, but on another held-out five-vehicle problem (problem
+/// 0 of base seed 22000) it found a 32 s plan at a corner first, which then ranked above the
+/// 20.4 s near miss that the final swarm turns into a 20.44 s plan (57 % worse in both seed
+/// draws); run here, it leaves that problem at 20.44 s. Over eight seed draws of the tuned
+/// wide population and two of the circles every run is the same with it.
+pub const ZERO_DELAY_RUNG_SHARE: f64 = 0.05;
 
 /// Where the vertex ladder tries each edge of a two-variable placement box, as fractions along
 /// it (its ends are the corners, tried before): a placement whose optimum lies on an edge, at
@@ -437,6 +455,15 @@ impl Hybrid {
                     let polished = crate::fitted_polish::polish(run, &x, stop_at);
                     bests.push(polished.unwrap_or((x, f)));
                 }
+            }
+        }
+        // Where nothing is feasible yet: the ladder's placements at delay 0, every vehicle at
+        // an end of its window at the placement's earliest T(p).
+        if best_feasible(run).is_none() {
+            let stop_at =
+                run.evaluations() + (self.cap(run.budget()) as f64 * ZERO_DELAY_RUNG_SHARE) as usize;
+            if let Some(found) = vertex_rungs(run, &placements, &[0.0], max_delay, stop_at, None).best {
+                bests.push(found);
             }
         }
         evaluations = evaluations.saturating_sub(run.evaluations() - before_all);

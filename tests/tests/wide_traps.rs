@@ -245,3 +245,37 @@ fn the_default_polishes_the_placement_searchs_near_miss() {
         assert!(t < SHORT_REFERENCE_S, "seed {seed}: {t:.3} s");
     }
 }
+
+/// A four-vehicle problem of the wide kind held out from the tuning (problem 18 of base seed
+/// 21000): its only plans known lie on the face of upper y of the placement box at delay 0
+/// (every vehicle's window fraction at an end, T at the placement's earliest `T(p)`), for x
+/// in a band of 44 m of the box's 200 m, which the placement search reaches only with four
+/// times its share.
+const ON_A_FACE_AT_DELAY_0: u64 = 21018;
+
+/// Seeds of the default: the problem's own and offset 7 of the held-out measurement, with
+/// which the default found no plan before the ladder's rung at delay 0
+/// (`hybrid::ZERO_DELAY_RUNG_SHARE`).
+const FACE_SEEDS: [u64; 2] = [21018, 21025];
+
+/// The bench reference's T of [`ON_A_FACE_AT_DELAY_0`], seconds (the paper's PSO finds it
+/// with the problem's own seed too).
+const FACE_REFERENCE_S: f64 = 64.669;
+
+/// How far above the reference the default may plan it: the p95 goal, 0.5 %.
+const FACE_GAP: f64 = 0.005;
+
+#[test]
+fn the_default_plans_a_problem_whose_plans_lie_on_a_face_at_delay_0() {
+    let problem = wide_problem(4, ON_A_FACE_AT_DELAY_0);
+    for seed in FACE_SEEDS {
+        let plan = default_plan(&problem, seed);
+        let gap = plan.formation_time_s / FACE_REFERENCE_S - 1.0;
+        println!(
+            "seed {seed}: {:.3} s, {:.2} % above the reference",
+            plan.formation_time_s,
+            100.0 * gap
+        );
+        assert!(gap < FACE_GAP, "seed {seed}: {:.3} s", plan.formation_time_s);
+    }
+}
