@@ -160,23 +160,14 @@ pub fn vertex_rungs(
     stop_at: usize,
     beat: Option<&Fitness>,
 ) -> LadderOutcome {
-    vertex_ladder_outcome(run, placements, delays, max_delay, stop_at, beat).unwrap_or_default()
-}
-
-fn vertex_ladder_outcome(
-    run: &Run<'_>,
-    placements: &[Vec<f64>],
-    delays: &[f64],
-    max_delay: f64,
-    stop_at: usize,
-    beat: Option<&Fitness>,
-) -> Option<LadderOutcome> {
+    let mut out = LadderOutcome::default();
     let inner: &dyn Objective = run.objective();
-    let fit = inner.placement_fit()?;
-    let fitted = ladder_view(inner, max_delay)?;
+    let (Some(fit), Some(fitted)) = (inner.placement_fit(), ladder_view(inner, max_delay)) else {
+        return out;
+    };
     let (k, n) = (fitted.placement_dimension(), fitted.vehicle_count());
     if n > MAX_LADDER_VEHICLES {
-        return None;
+        return out;
     }
     // Each placement's earliest T, for the skip of candidates that aim no earlier than the
     // best plan so far.
@@ -192,13 +183,12 @@ fn vertex_ladder_outcome(
         .collect();
     let mut z = vec![0.0; k + 1 + n];
     let mut bound = beat.copied();
-    let mut out = LadderOutcome::default();
     // The spacing of the delays tried so far (coarse to fine, so that of the level reached).
     let mut spacing = max_delay;
     for (level, &delay) in delays.iter().enumerate() {
-        spacing = delays[..=level]
+        spacing = delays[..level]
             .iter()
-            .flat_map(|a| delays[..=level].iter().map(move |b| (a - b).abs()))
+            .map(|d| (d - delay).abs())
             .filter(|d| *d > 0.0)
             .fold(spacing, f64::min);
         for (placement, t) in placements.iter().zip(&earliest) {
@@ -206,7 +196,7 @@ fn vertex_ladder_outcome(
                 continue;
             }
             if run.evaluations() >= stop_at || run.exhausted() {
-                return Some(out);
+                return out;
             }
             // Every vertex's radii at once: each vehicle fitted at each end of its window.
             let Some(decisions) = fitted.vertex_decisions(placement, delay) else {
@@ -214,7 +204,7 @@ fn vertex_ladder_outcome(
             };
             for (vertex, x) in decisions.iter().enumerate() {
                 if run.evaluations() >= stop_at || run.exhausted() {
-                    return Some(out);
+                    return out;
                 }
                 let Some(x) = x else { continue };
                 // Against the near miss, an infeasible bound: a feasible candidate beats it
@@ -252,7 +242,7 @@ fn vertex_ladder_outcome(
             }
         }
     }
-    Some(out)
+    out
 }
 
 /// The view the ladder fits through: the fitted parametrisation with delays up to

@@ -189,7 +189,7 @@ pub const LADDER_SHARE: f64 = 0.2;
 /// wide bench population, over eight draws of every swarm's seed (1,472 runs), with this share
 /// 63 runs are more than 0.5 % above the reference, 19 more than 2 % and the p95 gap is 0.35 %;
 /// with 15 % of the budget 66, 24 and 0.38 %, with 30 % (the rest from the final swarm) 68, 28
-/// and 0.45 %. Before the ladder went on past its first better plan
+/// and 0.45 %. With a ladder that stopped at its first better plan
 /// ([`crate::fitted_ladder`]), a tenth of the budget left a four-vehicle problem whose
 /// optimum lies on an edge of the placement box (problem 0 of base seed 9000) 8.6 % above the
 /// reference in every draw, 15 % or more within 0.1 %. The circles were the same with all of
@@ -425,7 +425,6 @@ impl Hybrid {
             return Ok(());
         }
         let mut evaluations = self.fitted_evaluations(run.budget());
-        let before_all = run.evaluations();
         // The vertex ladder first, within the fitted swarm's share: for feasible plans, or for
         // plans better than the best.
         let best = best_feasible(run);
@@ -466,7 +465,7 @@ impl Hybrid {
                 bests.push(found);
             }
         }
-        evaluations = evaluations.saturating_sub(run.evaluations() - before_all);
+        evaluations = evaluations.saturating_sub(run.evaluations() - start);
         if evaluations < 2 * self.pso.particles.max(1) {
             return Ok(());
         }

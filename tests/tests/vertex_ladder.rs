@@ -25,7 +25,7 @@ use reform_optimizers::fitted_ladder::{
 use reform_optimizers::fitted_swarm::{FittedObjective, FIT_TOLERANCE};
 use reform_optimizers::hybrid::{LADDER_SHARE, NEAR_MISS_SHARE, UNPLANNED_MAX_DELAY};
 use reform_optimizers::Pso;
-use wide_problem::{default_plan, independent_best_s, wide_problem};
+use wide_problem::{assert_default_within, default_plan, independent_best_s, wide_problem, P95_GOAL};
 
 /// The wide five-vehicle sweep's problem 10019 (base seed 10000, index 19).
 const CORNER_PROBLEM: u64 = 10019;
@@ -184,7 +184,7 @@ fn the_default_plans_the_corner_problem() {
 /// The wide three-vehicle problem 8032 (checked against [`independent_best_s`]): its best
 /// plans known lie in a corner of the placement box with the separation active and one vehicle
 /// elongated by a loiter, the fractions `(0, 0, 1)`. The default stopped 5.3-9.4 % above the
-/// bench's reference in every one of eight seed draws before the ladder ran for a better plan
+/// bench's reference in every one of eight seed draws without a ladder for a better plan
 /// than the best found, 2.0-2.6 % with it (at `(0, 1, 0)`: the fit of `(0, 0, 1)` moved T past a
 /// jump of the first vehicle's length, to 132.5 s), and within 0.04 % since the ladder's fits
 /// move T no later than a loiter needs (`FitAim::loiter`).
@@ -293,19 +293,16 @@ const LATE_RUNG_SEEDS: [u64; 4] = [8019, 8035, 8047, 8073];
 /// The bench reference's T of [`LATE_RUNG`], seconds.
 const LATE_RUNG_REFERENCE_S: f64 = 44.142;
 
+/// How far above the reference the default may plan [`LATE_RUNG`] with [`LATE_RUNG_SEEDS`]:
+/// 1 %. These seeds check that the ladder reaches the late rung at all (they found no plan
+/// while each vertex was fitted on its own); how close the default then comes is checked
+/// against [`P95_GOAL`] with [`NEAR_MISS_SEEDS`].
+const LATE_RUNG_GAP: f64 = 0.01;
+
 #[test]
 fn the_default_plans_a_problem_whose_plans_lie_on_a_late_rung() {
     let problem = wide_problem(3, LATE_RUNG);
-    for seed in LATE_RUNG_SEEDS {
-        let plan = default_plan(&problem, seed);
-        let gap = plan.formation_time_s / LATE_RUNG_REFERENCE_S - 1.0;
-        println!(
-            "seed {seed}: {:.3} s, {:.2} % above the reference",
-            plan.formation_time_s,
-            100.0 * gap
-        );
-        assert!(gap < 0.01, "seed {seed}: {:.3} s", plan.formation_time_s);
-    }
+    assert_default_within(&problem, &LATE_RUNG_SEEDS, LATE_RUNG_REFERENCE_S, LATE_RUNG_GAP);
 }
 
 /// The wide five-vehicle problem 10003: with a ladder for a better plan that stopped at its
@@ -333,29 +330,16 @@ fn the_ladder_goes_on_past_its_first_better_plan() {
     }
 }
 
-/// Seeds with which the default planned [`LATE_RUNG`] at 50.8-50.9 s before the ladder's near
-/// miss was searched (offsets 0, 7, 53 and 79 of the eight-draw measurement): a swarm found
-/// that plan before the ladder, and the ladder's rungs miss the band of delays of the better
-/// plans (docs/bench.md).
+/// Seeds with which the default without the search from the ladder's near miss planned
+/// [`LATE_RUNG`] at 50.8-50.9 s (offsets 0, 7, 53 and 79 of the eight-draw measurement): a
+/// swarm finds that plan before the ladder, and the ladder's rungs miss the band of delays of
+/// the better plans (docs/bench.md). With it they plan 44.21-44.25 s, within [`P95_GOAL`].
 const NEAR_MISS_SEEDS: [u64; 4] = [8006, 8013, 8059, 8085];
-
-/// How far above the reference the default may plan [`LATE_RUNG`] with [`NEAR_MISS_SEEDS`]:
-/// the p95 goal, 0.5 % (it planned 44.21-44.25 s, 0.16-0.25 % above).
-const NEAR_MISS_GAP: f64 = 0.005;
 
 #[test]
 fn the_default_reaches_a_band_of_delays_between_the_rungs() {
     let problem = wide_problem(3, LATE_RUNG);
-    for seed in NEAR_MISS_SEEDS {
-        let plan = default_plan(&problem, seed);
-        let gap = plan.formation_time_s / LATE_RUNG_REFERENCE_S - 1.0;
-        println!(
-            "seed {seed}: {:.3} s, {:.2} % above the reference",
-            plan.formation_time_s,
-            100.0 * gap
-        );
-        assert!(gap < NEAR_MISS_GAP, "seed {seed}: {:.3} s", plan.formation_time_s);
-    }
+    assert_default_within(&problem, &NEAR_MISS_SEEDS, LATE_RUNG_REFERENCE_S, P95_GOAL);
 }
 
 /// A solver that runs the line search from one near miss alone.

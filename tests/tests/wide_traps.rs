@@ -20,7 +20,7 @@ use reform_core::problem::Problem;
 use reform_optimizers::fitted_swarm::FittedObjective;
 use reform_optimizers::hybrid::PLACEMENT_SHARE;
 use reform_optimizers::{PlacementSearch, Pso};
-use wide_problem::{default_plan, independent_best_s, wide_problem};
+use wide_problem::{assert_default_within, default_plan, independent_best_s, wide_problem, P95_GOAL};
 
 /// Within 10 % of the independent search: out of the traps (the previous default was 34-107 %
 /// above), not yet at the goal of 2 % (one of the three is 6 % above).
@@ -200,9 +200,6 @@ const BEST_PLAN_BOX: u64 = 9001;
 /// measurement (docs/bench.md).
 const BEST_PLAN_BOX_SEEDS: [u64; 4] = [9001, 9008, 9014, 9030];
 
-/// The goal for the p95 gap (docs/bench.md).
-const P95_GOAL: f64 = 0.005;
-
 #[test]
 fn the_fitted_swarms_box_reaches_the_best_plan_found() {
     let problem = wide_problem(4, BEST_PLAN_BOX);
@@ -215,7 +212,7 @@ fn the_fitted_swarms_box_reaches_the_best_plan_found() {
 /// swarms did not reach (they planned 73.5-75.0 s, the bench's reference 73.401 s).
 const SHORT_OF_THE_SEPARATION: u64 = 10012;
 
-/// Seeds of the default: the problem's own (75.026 s before the compass search from the
+/// Seeds of the default: the problem's own (75.026 s without the compass search from the
 /// placement search's candidate, hybrid step 1b) and offsets 7 and 13 of the eight-draw
 /// measurement.
 const SHORT_SEEDS: [u64; 3] = [10012, 10019, 10025];
@@ -239,11 +236,8 @@ fn the_default_polishes_the_placement_searchs_near_miss() {
         "{:?}",
         r.best
     );
-    for seed in SHORT_SEEDS {
-        let t = default_plan(&problem, seed).formation_time_s;
-        println!("seed {seed}: {t:.3} s against the reference's {SHORT_REFERENCE_S} s");
-        assert!(t < SHORT_REFERENCE_S, "seed {seed}: {t:.3} s");
-    }
+    // Below the reference: a gap under 0.
+    assert_default_within(&problem, &SHORT_SEEDS, SHORT_REFERENCE_S, 0.0);
 }
 
 /// A four-vehicle problem of the wide kind held out from the tuning (problem 18 of base seed
@@ -253,29 +247,17 @@ fn the_default_polishes_the_placement_searchs_near_miss() {
 /// times its share.
 const ON_A_FACE_AT_DELAY_0: u64 = 21018;
 
-/// Seeds of the default: the problem's own and offset 7 of the held-out measurement, with
-/// which the default found no plan before the ladder's rung at delay 0
-/// (`hybrid::ZERO_DELAY_RUNG_SHARE`).
+/// Seeds of the default: the problem's own and offset 7 of the held-out measurement (the
+/// default without the ladder's rung at delay 0, `hybrid::ZERO_DELAY_RUNG_SHARE`, found no
+/// plan with the second).
 const FACE_SEEDS: [u64; 2] = [21018, 21025];
 
 /// The bench reference's T of [`ON_A_FACE_AT_DELAY_0`], seconds (the paper's PSO finds it
 /// with the problem's own seed too).
 const FACE_REFERENCE_S: f64 = 64.669;
 
-/// How far above the reference the default may plan it: the p95 goal, 0.5 %.
-const FACE_GAP: f64 = 0.005;
-
 #[test]
 fn the_default_plans_a_problem_whose_plans_lie_on_a_face_at_delay_0() {
     let problem = wide_problem(4, ON_A_FACE_AT_DELAY_0);
-    for seed in FACE_SEEDS {
-        let plan = default_plan(&problem, seed);
-        let gap = plan.formation_time_s / FACE_REFERENCE_S - 1.0;
-        println!(
-            "seed {seed}: {:.3} s, {:.2} % above the reference",
-            plan.formation_time_s,
-            100.0 * gap
-        );
-        assert!(gap < FACE_GAP, "seed {seed}: {:.3} s", plan.formation_time_s);
-    }
+    assert_default_within(&problem, &FACE_SEEDS, FACE_REFERENCE_S, P95_GOAL);
 }

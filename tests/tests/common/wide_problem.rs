@@ -73,3 +73,20 @@ pub fn default_plan(problem: &Problem, seed: u64) -> Plan {
     assert!(plan.success(), "seed {seed}: {:?}", plan.violations());
     plan
 }
+
+/// The goal for the p95 gap to the bench's reference (docs/bench.md): 0.5 %.
+pub const P95_GOAL: f64 = 0.005;
+
+/// Plans `problem` with the default and each of `seeds` ([`default_plan`]) and checks that
+/// each plan forms less than `max_gap` (a fraction) above `reference_s`.
+pub fn assert_default_within(problem: &Problem, seeds: &[u64], reference_s: f64, max_gap: f64) {
+    for &seed in seeds {
+        let t = default_plan(problem, seed).formation_time_s;
+        let gap = t / reference_s - 1.0;
+        println!(
+            "seed {seed}: {t:.3} s, {:.2} % above the reference's {reference_s} s",
+            100.0 * gap
+        );
+        assert!(gap < max_gap, "seed {seed}: {t:.3} s against {reference_s} s");
+    }
+}
