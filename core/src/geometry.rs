@@ -3,6 +3,7 @@
 pub mod angle;
 pub mod cc_steer;
 pub mod dubins;
+pub mod dubins_existence;
 pub mod elongation;
 pub mod fresnel;
 pub mod math;

@@ -34,7 +34,9 @@ pub mod speed;
 
 // The flat paths (`reform_core::dubins`, `reform_core::plan`, ...) of every module.
 use geometry::trig;
-pub use geometry::{angle, cc_steer, dubins, elongation, fresnel, math, path, pose, steering, wind};
+pub use geometry::{
+    angle, cc_steer, dubins, dubins_existence, elongation, fresnel, math, path, pose, steering, wind,
+};
 pub use planning::{
     arrival, assignment, formation, objective, path_family, plan, plan_check, planner, problem, separation,
     separation_broad_phase, vehicle,

@@ -149,15 +149,37 @@ impl Poll {
             }
             match fitted.evaluate_near(&trial, self.at.as_deref(), Some(&self.best)) {
                 Some((f, Some(moved_to))) if f.better_than(&self.best) => {
+                    let lowered = lowers(&f, &self.best);
                     self.z = trial;
                     self.best = f;
                     self.at = Some(moved_to);
+                    if !lowered {
+                        // A tie-break step: taken, not followed, not a move (`lowers`).
+                        return moved;
+                    }
                     moved = true;
                 }
                 _ => return moved,
             }
         }
     }
+}
+
+/// Whether a point of fitness `f` lowers the forming time below `best`'s, or from an
+/// infeasible `best` the violation (the feasibility rules): a move of the polish. A point that
+/// only wins the tie-break (a larger separation margin at the same rounded T) is taken, one
+/// step, but is not a move: the line does not go on along it, and it does not keep the turned
+/// directions from being polled. Along a kink of T (two vehicles' arrivals that set it, on
+/// either side of a placement), T falls only along turned directions; there the coordinate
+/// polls' tie-break steps were most of the moves, each one followed to its end and each one
+/// keeping the turned polls from running. On the wide bench population (eight draws of the
+/// swarms' seeds) the four-vehicle p95 gap fell from 0.46 % to 0.29 % with tie-break steps not
+/// taken at all, and on the held-out problems (four draws) the runs more than 0.5 % above the
+/// reference from 25 to 20; taking them as single steps keeps those figures (docs/bench.md)
+/// and the polish's gain from a plan whose separation margin opens room for a later move
+/// (`tests/tests/fitted_near_radii.rs`: 37.23 s, against 37.36 s without them).
+fn lowers(f: &Fitness, best: &Fitness) -> bool {
+    f.better_than(best) && (!best.is_feasible() || f.value < best.value)
 }
 
 /// The `2 d` poll directions of OrthoMADS (Abramson, Audet, Dennis and Le Digabel,

@@ -14,7 +14,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use reform_core::objective::{ReconfigurationObjective, T_TIE_RESOLUTION_S};
 use reform_core::optimizer::Objective;
-use reform_optimizers::fitted_swarm::FittedObjective;
+use reform_optimizers::fitted_swarm::{FittedObjective, FIT_TOLERANCE};
 use wide_problem::wide_problem;
 
 /// The wide four-vehicle sweep's problem 28 (base seed 9000, index 28).
@@ -43,14 +43,23 @@ fn a_plan_comes_back_from_its_fitted_coordinates_near_its_radii() {
     assert!(plan.is_feasible() && (plan.value - 37.4).abs() < 1e-9, "{plan:?}");
     let fitted = FittedObjective::new(&objective).unwrap();
     let z = fitted.coordinates(&BRANCH_PLAN).unwrap();
-    // Fitted over the whole radius interval, the same coordinates give the plan back too: the
-    // vehicle that the plan elongates at R_min meets a jump of its length, where the path just
-    // short of the jump has no elongation, and is elongated at R_min (before that fallback the
-    // fit moved T past the jump, to 73.8 s, infeasible).
+    // Fitted over the whole radius interval, the same coordinates give a plan of the same
+    // forming time: the vehicle that the plan elongates at R_min meets a jump of its length,
+    // where the path just short of the jump has no elongation, and is elongated at R_min
+    // (before that fallback the fit moved T past the jump, to 73.8 s, infeasible). The same up
+    // to the fit's tolerance: the vehicle at fraction 1, which sets T, lands anywhere within
+    // FIT_TOLERANCE of its window's width of its aim (the whole interval's bisection takes
+    // another path to it than the plan's own radius).
     let whole = fitted.evaluate(&z);
+    let widest = problem
+        .vehicles
+        .iter()
+        .map(|v| v.v_max_mps / v.v_min_mps - 1.0)
+        .fold(0.0, f64::max);
+    let fit_tolerance_s = FIT_TOLERANCE * plan.value * widest;
     assert!(
-        whole.is_feasible() && (whole.value - plan.value).abs() <= T_TIE_RESOLUTION_S,
-        "{whole:?}"
+        whole.is_feasible() && (whole.value - plan.value).abs() <= fit_tolerance_s,
+        "{whole:?} against {plan:?} (tolerance {fit_tolerance_s} s)"
     );
     // Near its own radii, they give the plan back: feasible, at the same forming time.
     let back = fitted.decision_near(&z, Some(&BRANCH_PLAN)).unwrap();

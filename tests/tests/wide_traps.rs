@@ -9,16 +9,19 @@
 //! optimum): the check is that the default has left the trap, not that it is optimal. The
 //! goal of 2 % for the largest gap (docs/bench.md) is not met on all of them (one line stays 6 % above, docs/bench.md).
 
+#[path = "../../optimizers/tests/common/polish_only.rs"]
+mod polish_only;
 #[path = "common/wide_problem.rs"]
 mod wide_problem;
 
+use polish_only::polish_alone;
 use reform_core::objective::ReconfigurationObjective;
 use reform_core::optimizer::{Budget, Minimizer, Objective};
 use reform_core::placement_fit::PlacementFit;
 use reform_core::planner::DEFAULT_BUDGET;
 use reform_core::problem::Problem;
 use reform_optimizers::fitted_swarm::FittedObjective;
-use reform_optimizers::hybrid::PLACEMENT_SHARE;
+use reform_optimizers::hybrid::SEARCH_NEAR_MISS_SHARE;
 use reform_optimizers::{PlacementSearch, Pso};
 use wide_problem::{assert_default_within, default_plan, independent_best_s, wide_problem, P95_GOAL};
 
@@ -207,12 +210,13 @@ fn the_fitted_swarms_box_reaches_the_best_plan_found() {
     assert_eq!(within_goal, BEST_PLAN_BOX_SEEDS.len(), "seeds within {P95_GOAL}");
 }
 
-/// The wide five-vehicle problem 10012: the placement search's least-violation candidate,
-/// 0.05 m short of the separation at 73.26 s, lies next to the best plans known, which the
-/// swarms did not reach (they planned 73.5-75.0 s, the bench's reference 73.401 s).
+/// The wide five-vehicle problem 10012: the least-violation candidate of a short placement
+/// search, 0.038 m short of the separation at 74.53 s, lies next to the best plans known
+/// (71.09 s), which the swarms did not reach (they planned 73.5-75.0 s, the bench's reference
+/// 73.401 s).
 const SHORT_OF_THE_SEPARATION: u64 = 10012;
 
-/// Seeds of the default: the problem's own (75.026 s without the compass search from the
+/// Seeds of the default: the problem's own (75.026 s before the compass search from the
 /// placement search's candidate, hybrid step 1b) and offsets 7 and 13 of the eight-draw
 /// measurement.
 const SHORT_SEEDS: [u64; 3] = [10012, 10019, 10025];
@@ -220,23 +224,35 @@ const SHORT_SEEDS: [u64; 3] = [10012, 10019, 10025];
 /// The bench reference's T of [`SHORT_OF_THE_SEPARATION`], seconds.
 const SHORT_REFERENCE_S: f64 = 73.401;
 
+/// Evaluations of the short placement search whose candidate step 1b polishes: a fifth of its
+/// share in the default run, where it ends short of the separation (from 300 on, its fits
+/// near jumps of the lengths cheap, it plans 71.09 s itself).
+const SHORT_SEARCH_EVALUATIONS: usize = 200;
+
 #[test]
-fn the_default_polishes_the_placement_searchs_near_miss() {
+fn the_default_and_a_compass_search_from_the_placement_searchs_near_miss_plan_below_the_reference() {
     let problem = wide_problem(5, SHORT_OF_THE_SEPARATION);
-    // The premise: the placement search alone, with the hybrid's share of the default budget,
-    // ends on an infeasible candidate that forms earlier than the reference.
     let objective = ReconfigurationObjective::new(&problem).unwrap();
     let space = objective.search_space().clone();
-    let share = (PLACEMENT_SHARE * 9_090.0) as usize;
+    // The premise: a short placement search ends on an infeasible candidate.
     let r = PlacementSearch::default()
-        .minimize(&objective, &space, Budget::Evaluations(share), 0)
+        .minimize(
+            &objective,
+            &space,
+            Budget::Evaluations(SHORT_SEARCH_EVALUATIONS),
+            0,
+        )
         .unwrap();
-    assert!(
-        !r.best.is_feasible() && r.best.value < SHORT_REFERENCE_S,
-        "{:?}",
-        r.best
-    );
-    // Below the reference: a gap under 0.
+    assert!(!r.best.is_feasible(), "{:?}", r.best);
+    // Step 1b from it, with its share of the default budget: a plan below the reference,
+    // checked by the objective's own evaluation.
+    let share = (SEARCH_NEAR_MISS_SHARE * 9_090.0) as usize;
+    let (_, found) = polish_alone(&objective, &r.best_x, share, share);
+    let (x, f) = found.expect("the compass search finds a plan");
+    let e = objective.evaluation(&x).unwrap();
+    assert_eq!(e.fitness.violation, 0.0, "{f:?}");
+    assert!(e.fitness.value < SHORT_REFERENCE_S, "{:?}", e.fitness);
+    // And the default, below the reference: a gap under 0.
     assert_default_within(&problem, &SHORT_SEEDS, SHORT_REFERENCE_S, 0.0);
 }
 

@@ -38,9 +38,11 @@
 use crate::arrival::{arrival_window_s, constant_speed_window_with_reserve_s};
 use crate::assignment::{capt_assignment, refine_bottleneck};
 use crate::dubins::{self, DubinsPath, WordSet};
+use crate::dubins_existence::existence_radii_m;
 use crate::elongation::{elongate, ElongatedPath, Extension};
 use crate::error::CoreError;
 use crate::optimizer::{Fitness, Objective, SearchSpace};
+use crate::path_family::PathFamily;
 use crate::placement_fit::{
     EarliestArrivals, EarliestDrift, FitAim, FittedPlacement, PlacementFit, VertexFits, WindowFractions,
     MAX_VERTEX_VEHICLES,
@@ -1025,6 +1027,22 @@ impl ReconfigurationObjective<'_> {
         ok.then(|| arrival_window_s(self.problem, i, &p))
     }
 
+    /// The radii within `bounds` where a word of vehicle `i`'s set starts or stops joining its
+    /// start to `slot` ([`crate::dubins_existence::existence_radii_m`]): where its shortest length can
+    /// jump. Empty for other path families (their lengths have jumps of their own).
+    fn word_changes_m(&self, i: usize, slot: Pose, bounds: [f64; 2]) -> Vec<f64> {
+        match self.problem.options.path_family {
+            PathFamily::Dubins => existence_radii_m(
+                self.problem.vehicles[i].start,
+                slot,
+                self.problem.options.words,
+                bounds[0],
+                bounds[1],
+            ),
+            _ => vec![],
+        }
+    }
+
     /// Whether a vehicle with a speed range that no radius brings to T is elongated
     /// ([`Elongation::Fallback`], docs/model.md (13b)): under the constant speed model in calm
     /// air (in wind the paths are planned in the air frame, and a trombone flown in gusts
@@ -1150,14 +1168,50 @@ impl ReconfigurationObjective<'_> {
         let (mut w_low, mut w_high) = (w_lo, w_hi);
         // What the fit drives to zero: the aimed end of the window less its aim.
         let miss = |w: [f64; 2]| if critical { w[0] - t } else { w[1] - aim_s };
+        let word_changes = self.word_changes_m(i, slot, [lo, hi]);
         for step in 0..FIT_BISECTIONS {
+            if hi - lo <= JUMP_BRACKET_M {
+                break;
+            }
+            // A radius where a word appears or disappears inside the bracket: both its sides,
+            // so that a jump of the length there is bracketed at once.
+            if let Some(b) = inside_bracket(&word_changes, lo, hi) {
+                let below = b - JUMP_SIDE_M;
+                let Some(w) = self.window_at(i, slot, below, queries) else {
+                    return VehicleFit::TooShort;
+                };
+                if accept(w) {
+                    return VehicleFit::Radius(below);
+                }
+                if long(w) {
+                    (hi, w_high) = (below, w);
+                    continue;
+                }
+                (lo, w_low) = (below, w);
+                let above = b + JUMP_SIDE_M;
+                let Some(w) = self.window_at(i, slot, above, queries) else {
+                    return VehicleFit::TooShort;
+                };
+                if accept(w) {
+                    return VehicleFit::Radius(above);
+                }
+                if long(w) {
+                    (hi, w_high) = (above, w);
+                } else {
+                    (lo, w_low) = (above, w);
+                }
+                continue;
+            }
             // Safeguarded false position: the length is nearly linear in the radius on one
             // word, so interpolating the miss converges in a few queries; the point stays in
             // the middle 80 % of the bracket, and every third step halves it, so a jump (where
             // interpolation is useless) is still bracketed as fast as by bisection.
             let (m_lo, m_hi) = (miss(w_low), miss(w_high));
             let width = hi - lo;
-            let mid = if step % 3 == 2 || !(m_hi - m_lo).is_finite() || m_hi <= m_lo {
+            // A bracket no wider than a word change's two sides: halved (it holds the jump
+            // there, where interpolating is useless).
+            let at_change = width <= 2.0 * JUMP_SIDE_M;
+            let mid = if at_change || step % 3 == 2 || !(m_hi - m_lo).is_finite() || m_hi <= m_lo {
                 0.5 * (lo + hi)
             } else {
                 (lo - m_lo * width / (m_hi - m_lo)).clamp(lo + 0.1 * width, hi - 0.1 * width)
@@ -1209,6 +1263,27 @@ impl ReconfigurationObjective<'_> {
             }
         }
     }
+}
+
+/// How far on either side of a radius where a word appears or disappears
+/// ([`crate::dubins_existence::existence_radii_m`]) the fits query the length first, metres: a
+/// micrometre. The length's jump can lie a few nanometres off the closed form's radius (on the
+/// wide bench population, a loop gained 4e-9 m from where a word stops existing: the path
+/// queries snap angles within [`dubins::ANGLE_SNAP_RAD`] of a full turn), so the two sides
+/// bracket it, and the bisection goes on within them.
+pub const JUMP_SIDE_M: f64 = 1e-6;
+
+/// The bracket at which a radius fit stops bisecting, metres: a nanometre. Narrower, the two
+/// ends straddle a jump of the length (a loop gained, or a word that stops existing), not a
+/// steep piece, and the fit takes an end ([`FIT_BISECTIONS`]).
+pub const JUMP_BRACKET_M: f64 = 1e-9;
+
+/// The first of the sorted `radii` strictly inside `(lo, hi)` by more than [`JUMP_SIDE_M`].
+fn inside_bracket(radii: &[f64], lo: f64, hi: f64) -> Option<f64> {
+    radii
+        .iter()
+        .copied()
+        .find(|b| *b - JUMP_SIDE_M > lo && *b + JUMP_SIDE_M < hi)
 }
 
 /// A test of a vehicle's arrival window `[earliest, latest]`, seconds.
@@ -1270,7 +1345,35 @@ impl ReconfigurationObjective<'_> {
             step *= 2.0;
         }
         let mut across = outside?;
+        let word_changes = self.word_changes_m(i, slot, bounds);
         for _ in 0..FIT_BISECTIONS {
+            if (across - inside).abs() <= JUMP_BRACKET_M {
+                break;
+            }
+            // A radius where a word appears or disappears between the two: its side towards
+            // `inside` first; a change of `long` only across it is a jump (the caller decides).
+            if let Some(b) = inside_bracket(&word_changes, inside.min(across), inside.max(across)) {
+                let toward = if across > inside { -1.0 } else { 1.0 };
+                let near_side = b + toward * JUMP_SIDE_M;
+                let w = self.window_at(i, slot, near_side, queries)?;
+                if aimed(w) {
+                    return Some(VehicleFit::Radius(near_side));
+                }
+                if long(w) != side {
+                    across = near_side;
+                    continue;
+                }
+                let far_side = b - toward * JUMP_SIDE_M;
+                let w = self.window_at(i, slot, far_side, queries)?;
+                if aimed(w) {
+                    return Some(VehicleFit::Radius(far_side));
+                }
+                if long(w) != side {
+                    return None;
+                }
+                inside = far_side;
+                continue;
+            }
             let mid = 0.5 * (inside + across);
             let w = self.window_at(i, slot, mid, queries)?;
             if aimed(w) {
