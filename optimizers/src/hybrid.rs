@@ -7,7 +7,8 @@
 //!    over the placement only (Lipschitz branch and bound with the trisection of DIRECT, Jones,
 //!    Perttunen and Stuckman 1993), each vehicle's radius fitted exactly inside; it ends on
 //!    its own when every cell's lower bound is within [`crate::placement_search::BOUND_TOLERANCE`]
-//!    of its best plan.
+//!    of its best plan. Where its bound is proven it runs without its repair
+//!    ([`PROVEN_REPAIR_EVALUATIONS`]).
 //!
 //!    1b. Where step 1's bound is not proven and it found no feasible plan, a compass search
 //!    ([`crate::fitted_polish`]) from its least-violation candidate with
@@ -55,7 +56,7 @@
 //!    (radii included), the other particles started as the paper's from streams of their own.
 //!    It refines the radii freely in every basin that steps 1 to 2b found good.
 //! 4. A compass search from the run's best plan over the fitted parametrisation
-//!    ([`crate::fitted_polish`]) with [`POLISH_SHARE`] of the budget (taken from step 2), to
+//!    ([`crate::fitted_polish`]) with [`POLISH_SHARE`] of the budget (taken from steps 2 and 3), to
 //!    the cap or until its step is below its tolerance: it moves the placement, the forming
 //!    time and one vehicle's speed at a time, then along turned directions (OrthoMADS), each
 //!    vehicle kept in its window by fits near the plan it moves from, where a swarm's last
@@ -117,6 +118,16 @@ pub const PLACEMENT_SHARE: f64 = 0.1;
 /// (docs/bench.md).
 pub const PROVEN_PLACEMENT_SHARE: f64 = 0.2;
 
+/// The placement search's repair evaluations per vehicle ([`PlacementSearch::repair_evaluations`])
+/// where its bound is proven: none. There its fits are exact and its branch and bound covers
+/// the placement, and a repair's evaluations are taken from the cells it would have split. On
+/// the bench's circle population (eight draws of the swarms' seeds, 1,544 runs) the runs more
+/// than 0.5 % above the reference went from 33 to 17 and more than 2 % from 16 to 8; on the
+/// wide population, whose circles under constant speeds are proven too, the eight draws moved
+/// by one run (more than 2 %: 2 to 3) and the held-out problems' four draws by three (more
+/// than 0.5 %: 13 to 16), the p95 the same (docs/bench.md).
+pub const PROVEN_REPAIR_EVALUATIONS: usize = 0;
+
 /// Share of the budget of the independent swarms (step 2), split equally among them.
 pub const FREE_SHARE: f64 = 0.55;
 
@@ -124,7 +135,7 @@ pub const FREE_SHARE: f64 = 0.55;
 pub const FREE_SWARMS: usize = 3;
 
 /// Share of the budget of the fitted swarm (step 2b). With [`PLACEMENT_SHARE`], [`FREE_SHARE`]
-/// and [`POLISH_SHARE`] it leaves a tenth to the final swarm, which only refines the basins
+/// and [`POLISH_SHARE`] it leaves 7 % to the final swarm, which only refines the basins
 /// found. On the wide bench population, over three draws of every swarm's seed, it lowered the
 /// runs more than 2 % above the reference from 42 of 552 to 32; other splits (0.2 to 0.6 of
 /// the budget, taken from the free or the final swarms) gave 29 to 37, within the seeds'
@@ -132,13 +143,17 @@ pub const FREE_SWARMS: usize = 3;
 /// (docs/bench.md).
 pub const FITTED_SHARE: f64 = 0.2;
 
-/// Share of the budget of the polish (step 4), taken from the independent swarms. On the wide
-/// bench population, over eight draws of every swarm's seed (1,472 runs), it lowered the runs
-/// more than 0.5 % above the reference from 150 to 126, more than 2 % from 96 to 84, more than
-/// 10 % from 30 to 23, and the p95 gap from 3.5 % to 2.7 %; in an earlier comparison over four
-/// draws a share of 0.02 did as well, 0.1 worse, and the same share taken from the final swarm
-/// instead worse. On the circle population it was neutral (docs/bench.md).
-pub const POLISH_SHARE: f64 = 0.05;
+/// Share of the budget of the polish (step 4): 5 % taken from the independent swarms, 3 % more
+/// from the final swarm. When it came in at 5 %, on the wide bench population over eight
+/// draws of every swarm's seed (1,472 runs), it lowered the runs more than 0.5 % above the
+/// reference from 150 to 126, more than 2 % from 96 to 84, more than 10 % from 30 to 23, and
+/// the p95 gap from 3.5 % to 2.7 %. Since its fits near jumps of the lengths are cheap
+/// (`reform_core::dubins_existence`), 8 % keeps the wide population's eight draws (more than
+/// 0.5 % above the reference 34 -> 33 runs) and the circles' (17 -> 18), lowers the held-out
+/// problems' (16 -> 13, more than 2 % 6 -> 5, four draws), and brings the paper's circle to
+/// triangle within 0.03 % of its optimum in every one of eight draws (with 5 %: 0.06 % at the
+/// bench's seed, 0.4 % in one draw; with 10 %: 0.4 % in one draw; docs/bench.md).
+pub const POLISH_SHARE: f64 = 0.08;
 
 /// Share of the budget of the compass search ([`crate::fitted_polish`]) from the placement
 /// search's least-violation candidate, run in step 2b's place where step 1's bound is proven
@@ -346,6 +361,19 @@ impl Hybrid {
     fn free_evaluations(&self, run: &Run<'_>) -> usize {
         let share = FREE_SHARE - (self.placement_share(run) - PLACEMENT_SHARE);
         (self.cap(run.budget()) as f64 * share) as usize / FREE_SWARMS.max(1)
+    }
+
+    /// The placement search of `run`: [`Hybrid::placement`], with
+    /// [`PROVEN_REPAIR_EVALUATIONS`] where its bound is proven.
+    fn placement_search(&self, run: &Run<'_>) -> PlacementSearch {
+        if self.placement_share(run) == PROVEN_PLACEMENT_SHARE {
+            PlacementSearch {
+                repair_evaluations: PROVEN_REPAIR_EVALUATIONS,
+                ..self.placement.clone()
+            }
+        } else {
+            self.placement.clone()
+        }
     }
 
     /// The placement search's share of the run: [`PROVEN_PLACEMENT_SHARE`] where its bound is
@@ -709,7 +737,7 @@ impl Solver for Hybrid {
         }
         let share = (self.cap(run.budget()) as f64 * self.placement_share(run)) as usize;
         Ok(HybridState::Placement {
-            search: Box::new(self.placement.init_with_cap(run, share.max(1))?),
+            search: Box::new(self.placement_search(run).init_with_cap(run, share.max(1))?),
             share,
         })
     }
