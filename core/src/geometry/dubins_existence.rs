@@ -1,5 +1,5 @@
 //! The turning radii at which a Dubins word starts or stops joining two poses: where the
-//! shortest path's length can jump as the radius grows (docs/model.md (10)-(12)).
+//! shortest path's length can jump as the radius grows (docs/model.md (10)-(12a)).
 //!
 //! LSL and RSR join any two poses. The inner words LSR and RSL need the start's and the goal's
 //! turning circles not to overlap, their centres at least `2 rho` apart; the three-arc words

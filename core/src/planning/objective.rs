@@ -113,7 +113,8 @@ pub const STRETCH_SLOPE_BOUND: f64 = 25.0;
 /// Most steps of one radius fit of [`PlacementFit::fit`]: every step shrinks the bracket by at
 /// least a tenth and every third one halves it, so 72 steps shrink a few hundred metres of
 /// radius by more than 2^24 * 0.9^48 (below a micrometre), where a bracket that still
-/// straddles the window holds a jump of the length (a loop gained), not a steep piece.
+/// straddles the window holds a jump of the length (a loop gained), not a steep piece. The fit
+/// stops before, at a bracket of [`JUMP_BRACKET_M`].
 pub const FIT_BISECTIONS: usize = 72;
 
 /// How close to its aim a stretched vehicle's latest arrival must come under the common aims
