@@ -217,12 +217,13 @@ pub const IMPROVING_LADDER_SHARE: f64 = 0.2;
 /// search's least-violation candidate, run between steps 1 and 2 (step 1b) where step 1's
 /// bound is not proven and it found no feasible plan, taken from the independent swarms of
 /// step 2. The candidate is often a plan the fits left a little short of the separation (on
-/// a five-vehicle problem of the wide bench population, problem 12 of base seed 10000, by
-/// 0.05 m at 73.26 s, where the swarms planned 73.5-75.0 s), and the compass search moves
-/// every vehicle along its window to a plan from there (71.09 s within 60 evaluations). On the
-/// wide population, over eight seed draws (1,472 runs), it lowered the runs more than 0.5 %
-/// above the reference from 53 to 44, more than 2 % from 11 to 5, more than 10 % from 1 to 0
-/// and the p95 gap from 0.24 % to 0.16 % (five vehicles 0.68 % to 0.10 %); shares of 1 %, 2 %
+/// a five-vehicle problem of the wide bench population, problem 12 of base seed 10000, after
+/// a placement search of 200 evaluations by 0.038 m at 74.53 s, where the swarms planned
+/// 73.5-75.0 s), and the compass search moves every vehicle along its window to a plan from
+/// there (71.09 s; `tests/tests/wide_traps.rs`). When it came in, on the wide population over
+/// eight seed draws (1,472 runs), it lowered the runs more than 0.5 % above the reference from
+/// 53 to 44, more than 2 % from 11 to 5, more than 10 % from 1 to 0 and the p95 gap from
+/// 0.24 % to 0.16 % (five vehicles 0.68 % to 0.10 %); shares of 1 %, 2 %
 /// and 3 % gave 9, 9 and 14 runs more than 2 % above it (p95 0.13-0.19 %), and the same
 /// search run after step 2, out of the final swarm's budget, 12 (a four-vehicle problem that
 /// the final swarm refines lost in seven draws of eight). The circles, whose bound is proven,
