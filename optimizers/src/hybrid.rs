@@ -98,6 +98,14 @@ use reform_core::optimizer::{BoundKind, Budget, Fitness, Objective, Optimizer};
 use reform_core::CoreError;
 use serde::{Deserialize, Serialize};
 
+/// Whether the placement search's bound is proven on `run`'s objective: its placement view
+/// declares a drift of the slots ([`reform_core::placement_fit::PlacementFit::drift`]).
+fn bound_is_proven(run: &Run<'_>) -> bool {
+    run.objective()
+        .placement_fit()
+        .is_some_and(|p| p.drift().is_some())
+}
+
 /// The optimiser's typetag name.
 pub const NAME: &str = "hybrid";
 
@@ -144,7 +152,7 @@ pub const FREE_SWARMS: usize = 3;
 pub const FITTED_SHARE: f64 = 0.2;
 
 /// Share of the budget of the polish (step 4): 5 % taken from the independent swarms, 3 % more
-/// from the final swarm. When it came in at 5 %, on the wide bench population over eight
+/// from the final swarm. At 5 % against no polish, on the wide bench population over eight
 /// draws of every swarm's seed (1,472 runs), it lowered the runs more than 0.5 % above the
 /// reference from 150 to 126, more than 2 % from 96 to 84, more than 10 % from 30 to 23, and
 /// the p95 gap from 3.5 % to 2.7 %. Since its fits near jumps of the lengths are cheap
@@ -220,8 +228,8 @@ pub const IMPROVING_LADDER_SHARE: f64 = 0.2;
 /// a five-vehicle problem of the wide bench population, problem 12 of base seed 10000, after
 /// a placement search of 200 evaluations by 0.038 m at 74.53 s, where the swarms planned
 /// 73.5-75.0 s), and the compass search moves every vehicle along its window to a plan from
-/// there (71.09 s; `tests/tests/wide_traps.rs`). When it came in, on the wide population over
-/// eight seed draws (1,472 runs), it lowered the runs more than 0.5 % above the reference from
+/// there (71.09 s; `tests/tests/wide_traps.rs`). Against no such search, on the wide
+/// population over eight seed draws (1,472 runs), it lowered the runs more than 0.5 % above the reference from
 /// 53 to 44, more than 2 % from 11 to 5, more than 10 % from 1 to 0 and the p95 gap from
 /// 0.24 % to 0.16 % (five vehicles 0.68 % to 0.10 %); shares of 1 %, 2 %
 /// and 3 % gave 9, 9 and 14 runs more than 2 % above it (p95 0.13-0.19 %), and the same
@@ -367,7 +375,7 @@ impl Hybrid {
     /// The placement search of `run`: [`Hybrid::placement`], with
     /// [`PROVEN_REPAIR_EVALUATIONS`] where its bound is proven.
     fn placement_search(&self, run: &Run<'_>) -> PlacementSearch {
-        if self.placement_share(run) == PROVEN_PLACEMENT_SHARE {
+        if bound_is_proven(run) {
             PlacementSearch {
                 repair_evaluations: PROVEN_REPAIR_EVALUATIONS,
                 ..self.placement.clone()
@@ -380,11 +388,7 @@ impl Hybrid {
     /// The placement search's share of the run: [`PROVEN_PLACEMENT_SHARE`] where its bound is
     /// proven (the objective's placement view declares a drift), [`PLACEMENT_SHARE`] elsewhere.
     fn placement_share(&self, run: &Run<'_>) -> f64 {
-        let proven = run
-            .objective()
-            .placement_fit()
-            .is_some_and(|p| p.drift().is_some());
-        if proven {
+        if bound_is_proven(run) {
             PROVEN_PLACEMENT_SHARE
         } else {
             PLACEMENT_SHARE

@@ -8,7 +8,7 @@ mod wide_problem;
 
 use reform_core::dubins::{self, WordSet};
 use reform_core::dubins_existence::existence_radii_m;
-use reform_core::objective::ReconfigurationObjective;
+use reform_core::objective::{ReconfigurationObjective, JUMP_SIDE_M};
 use reform_core::placement_fit::{FitAim, PlacementFit};
 use reform_optimizers::fitted_swarm::FIT_TOLERANCE;
 use wide_problem::wide_problem;
@@ -78,7 +78,7 @@ fn a_fit_across_a_jump_of_the_length_is_bracketed_at_the_word_change() {
     let changes = existence_radii_m(vehicle.start, slot, WordSet::ALL, vehicle.r_min_m, rho);
     let jump = *changes.last().expect("a word change below the radius");
     let t = fit.formation_time_s;
-    let before = length(jump - 1e-6);
+    let before = length(jump - JUMP_SIDE_M);
     assert!(
         before < t * vehicle.v_min_mps,
         "{before} m before the jump at {jump} m, T {t} s"

@@ -46,7 +46,7 @@ fn a_plan_comes_back_from_its_fitted_coordinates_near_its_radii() {
     // Fitted over the whole radius interval, the same coordinates give a plan of the same
     // forming time: the vehicle that the plan elongates at R_min meets a jump of its length,
     // where the path just short of the jump has no elongation, and is elongated at R_min
-    // (before that fallback the fit moved T past the jump, to 73.8 s, infeasible). The same up
+    // (without that fallback the fit moves T past the jump, to 73.8 s, infeasible). The same up
     // to the fit's tolerance: the vehicle at fraction 1, which sets T, lands anywhere within
     // FIT_TOLERANCE of its window's width of its aim (the whole interval's bisection takes
     // another path to it than the plan's own radius).

@@ -216,7 +216,7 @@ fn the_fitted_swarms_box_reaches_the_best_plan_found() {
 /// 73.401 s).
 const SHORT_OF_THE_SEPARATION: u64 = 10012;
 
-/// Seeds of the default: the problem's own (75.026 s before the compass search from the
+/// Seeds of the default: the problem's own (75.026 s without the compass search from the
 /// placement search's candidate, hybrid step 1b) and offsets 7 and 13 of the eight-draw
 /// measurement.
 const SHORT_SEEDS: [u64; 3] = [10012, 10019, 10025];

@@ -49,8 +49,9 @@ pub fn existence_radii_m(from: Pose, to: Pose, words: WordSet, lo_m: f64, hi_m: 
         let qa = a * a + b * b - k * k;
         let qb = 2.0 * (x * a + y_word * b);
         let qc = x * x + y_word * y_word;
+        // `|N| = k` up to the rounding of `|N|^2` (a few ulps of `k^2`, which it can only equal
+        // for LSR and RSL with no heading change): the condition is linear in the radius.
         let roots: Vec<f64> = if qa.abs() <= f64::EPSILON * k * k {
-            // `|N| = k`: the condition is linear in the radius.
             if qb == 0.0 {
                 vec![]
             } else {
@@ -145,6 +146,7 @@ mod tests {
                     let r = lo + h * j as f64;
                     let now = exists(from, to, r, w);
                     if now != before {
+                        // A nanometre of slack for the rounding of the grid's radii.
                         assert!(
                             radii.iter().any(|b| *b > r - h - 1e-9 && *b < r + 1e-9),
                             "{w:?} changes in ({}, {r}) with no listed radius: {radii:?}",

@@ -52,6 +52,7 @@ use crate::pose::Pose;
 use crate::problem::{Elongation, Problem, SlotAssignment, SpeedModel};
 use crate::separation::{min_separation_certified_until, PreparedTrack, SegmentTrack};
 use crate::wind::{forming_time_search, Wind};
+use std::cell::OnceCell;
 use std::sync::Mutex;
 
 /// Forming times closer than this are ties, seconds. A millisecond is 2 cm of flight at
@@ -1103,7 +1104,9 @@ impl ReconfigurationObjective<'_> {
         } = aim;
         let k = self.free.len();
         let (mut lo, mut hi) = (self.space.lower[k + i], self.space.upper[k + i]);
-        let r_lo = lo;
+        let (r_lo, r_hi) = (lo, hi);
+        // The radii of word changes in the interval, computed once for both searches below.
+        let word_changes = OnceCell::new();
         let vehicle = &self.problem.vehicles[i];
         let width_s = t * (vehicle.v_max_mps / vehicle.v_min_mps - 1.0);
         let aim_s = t + fraction.clamp(0.0, 1.0) * width_s;
@@ -1121,9 +1124,17 @@ impl ReconfigurationObjective<'_> {
         let holds = |w: [f64; 2]| w[0] <= t + 0.5 * T_TIE_RESOLUTION_S && w[1] >= t;
         if let Some(near) = near_m.filter(|r| *r >= lo && *r <= hi) {
             let aimed = |w: [f64; 2]| holds(w) && (w[1] - aim_s).abs() <= tolerance_s;
-            if let Some(fit) =
-                self.fit_vehicle_near(i, slot, t, near, [lo, hi], (&long, &aimed), elongate, queries)
-            {
+            if let Some(fit) = self.fit_vehicle_near(
+                i,
+                slot,
+                t,
+                near,
+                [lo, hi],
+                (&long, &aimed),
+                elongate,
+                &word_changes,
+                queries,
+            ) {
                 return fit;
             }
         }
@@ -1169,14 +1180,14 @@ impl ReconfigurationObjective<'_> {
         let (mut w_low, mut w_high) = (w_lo, w_hi);
         // What the fit drives to zero: the aimed end of the window less its aim.
         let miss = |w: [f64; 2]| if critical { w[0] - t } else { w[1] - aim_s };
-        let word_changes = self.word_changes_m(i, slot, [lo, hi]);
+        let word_changes = word_changes.get_or_init(|| self.word_changes_m(i, slot, [r_lo, r_hi]));
         for step in 0..FIT_BISECTIONS {
             if hi - lo <= JUMP_BRACKET_M {
                 break;
             }
             // A radius where a word appears or disappears inside the bracket: both its sides,
             // so that a jump of the length there is bracketed at once.
-            if let Some(b) = inside_bracket(&word_changes, lo, hi) {
+            if let Some(b) = inside_bracket(word_changes, lo, hi) {
                 let below = b - JUMP_SIDE_M;
                 let Some(w) = self.window_at(i, slot, below, queries) else {
                     return VehicleFit::TooShort;
@@ -1304,6 +1315,7 @@ impl ReconfigurationObjective<'_> {
     /// else the aim met between `near` and the nearest radius on the other side of it
     /// (`long` changes), found by steps doubling away from `near` in both directions and then
     /// bisection. `None`: no such bracket within the interval (the caller searches all of it).
+    /// `word_changes` holds the radii of word changes within `bounds` once computed.
     #[allow(clippy::too_many_arguments, reason = "the fit's own state, passed through")]
     fn fit_vehicle_near(
         &self,
@@ -1314,6 +1326,7 @@ impl ReconfigurationObjective<'_> {
         bounds: [f64; 2],
         (long, aimed): (&WindowTest<'_>, &WindowTest<'_>),
         elongate: bool,
+        word_changes: &OnceCell<Vec<f64>>,
         queries: &mut usize,
     ) -> Option<VehicleFit> {
         let w_near = self.window_at(i, slot, near, queries)?;
@@ -1346,14 +1359,14 @@ impl ReconfigurationObjective<'_> {
             step *= 2.0;
         }
         let mut across = outside?;
-        let word_changes = self.word_changes_m(i, slot, bounds);
+        let word_changes = word_changes.get_or_init(|| self.word_changes_m(i, slot, bounds));
         for _ in 0..FIT_BISECTIONS {
             if (across - inside).abs() <= JUMP_BRACKET_M {
                 break;
             }
             // A radius where a word appears or disappears between the two: its side towards
             // `inside` first; a change of `long` only across it is a jump (the caller decides).
-            if let Some(b) = inside_bracket(&word_changes, inside.min(across), inside.max(across)) {
+            if let Some(b) = inside_bracket(word_changes, inside.min(across), inside.max(across)) {
                 let toward = if across > inside { -1.0 } else { 1.0 };
                 let near_side = b + toward * JUMP_SIDE_M;
                 let w = self.window_at(i, slot, near_side, queries)?;
